@@ -1,0 +1,50 @@
+// Batch entry points: many eigen-solves in one call, spread over threads. No Python in here; the
+// bindings release the GIL around these calls.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "bogie/model.hpp"
+#include "bogie/stability.hpp"
+
+namespace bogie {
+
+// A batch of cases i = 0..n-1, each (params[i], speeds[i], gains.row(i)); any of the three may have
+// a single entry that is used for every case (broadcast). gains has 4 columns, or 0 rows for the
+// open loop (and must have 0 rows for the passive configuration).
+struct CaseBatch {
+    std::vector<BogieParameters> params;
+    Eigen::VectorXd speeds;  // [m/s]
+    Eigen::MatrixXd gains;   // n x 4, 1 x 4 or 0 x 4
+    Configuration config = Configuration::with_oscillators;
+
+    long long size() const;  // validates the shapes; throws std::invalid_argument naming the input
+};
+
+// threads <= 0: all hardware threads.
+Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance = kDefaultNeutralTolerance,
+                               int threads = 0);
+// Eigenvalues of every case (rows: cases, columns: 2 * DOF count).
+Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads = 0);
+// Eigenvalues and unit eigenvectors of every case.
+std::vector<Modes> modes_batch(const CaseBatch& cases, int threads = 0);
+
+enum class CriticalSpeedStatus { found, stable_throughout, unstable_at_lowest_speed };
+
+struct CriticalSpeedResult {
+    CriticalSpeedStatus status;
+    double speed;          // [m/s]; the lowest speed with zeta_max = 0 when found
+    double lower_speed;    // the bracket of the root at convergence [m/s]
+    double upper_speed;
+    int evaluations;
+};
+
+// Lowest speed in [lowest, highest] at which zeta_max (any mode) crosses 0 from below: zeta_max on a
+// grid of grid_points speeds (one batch), then bisection of the first bracket to speed_tolerance.
+CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::MatrixXd& gains, Configuration config,
+                                   double lowest, double highest, int grid_points, double speed_tolerance,
+                                   double neutral_tolerance = kDefaultNeutralTolerance, int threads = 0);
+
+}  // namespace bogie

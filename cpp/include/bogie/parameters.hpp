@@ -1,0 +1,70 @@
+// Parameters of the linear bogie model (paper: Yao, Li, Sardahi & Sun, VSD 57(3), 2019).
+// All values are SI and "lumped" in the sense of the paper's matrices (see docs/parameters.md).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace bogie {
+
+struct BogieParameters {
+    double wheelset_mass = 1900.0;                     // m_w [kg]
+    double wheelset_yaw_inertia = 1000.0;              // I_w [kg m^2]
+    double frame_mass = 2400.0;                        // m_f [kg]
+    double frame_yaw_inertia = 2000.0;                 // I_f [kg m^2]
+    double oscillator_mass = 10.0;                     // m_o [kg], each oscillator
+    double oscillator_frequency = 5.0;                 // f_o [Hz]
+    double oscillator_damping_ratio = 0.5;             // xi_o [-]
+    double oscillator_arm = 1.5;                       // l_o [m]
+    double actuator_arm = 1.5;                         // l_e [m]
+    double primary_longitudinal_stiffness = 18.0e6;    // k_px [N/m]
+    double primary_lateral_stiffness = 10.0e6;         // k_py [N/m]
+    double secondary_longitudinal_stiffness = 0.32e6;  // k_sx [N/m]
+    double secondary_lateral_stiffness = 0.32e6;       // k_sy [N/m]
+    double yaw_damping = 500.0e3;                      // c_sx [N s/m], design value
+    double secondary_lateral_damping = 60.0e3;         // c_sy [N s/m]
+    double yaw_damper_fault_factor = 0.25;             // [-], c_sx is multiplied by it when faulty
+    double semi_wheelbase = 1.25;                      // b [m]
+    double primary_lateral_semispacing = 1.0;          // l_1 [m]
+    double yaw_damper_semispacing = 1.3;               // l_2 [m]
+    double contact_semispacing = 0.7465;               // l_0 [m]
+    double wheel_radius = 0.46;                        // r_0 [m]
+    double equivalent_conicity = 0.15;                 // lambda_e [-]
+    double kalker_longitudinal = 10.0e6;               // f_11 [N], per wheel
+    double kalker_lateral = 9.0e6;                     // f_22 [N], per wheel
+    double gravitational_lateral_stiffness = 0.0;      // k_gy [N/m]
+    double gravitational_yaw_stiffness = 0.0;          // k_gpsi [N m/rad]
+    bool yaw_damper_fault = false;                     // the paper's faulty state
+};
+
+// Name, unit, meaning and allowed range of one numeric parameter: the single source of truth that
+// the Python package, the documentation table and validation all read.
+struct ParameterSpec {
+    const char* name;
+    const char* symbol;
+    const char* unit;
+    const char* meaning;
+    double BogieParameters::*field;
+    double lower;
+    double upper;
+    bool lower_inclusive;
+    bool upper_inclusive;
+};
+
+const std::vector<ParameterSpec>& parameter_specs();
+
+// Throws std::invalid_argument naming the first parameter that is not finite or out of its range.
+void validate(const BogieParameters& p);
+
+// Speed check shared by every entry point: v must be finite and > 0 (C_r grows as 1/v).
+void validate_speed(double speed, const char* name = "speed");
+
+// Eq. 11 of the paper.
+double oscillator_stiffness(const BogieParameters& p);  // k_o = (2 pi f_o)^2 m_o [N/m]
+double oscillator_damping(const BogieParameters& p);    // c_o = 2 xi_o m_o 2 pi f_o [N s/m]
+// c_sx in use: the design value, or the faulty one.
+double effective_yaw_damping(const BogieParameters& p);
+
+std::string describe_range(const ParameterSpec& spec);
+
+}  // namespace bogie

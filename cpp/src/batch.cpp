@@ -1,0 +1,152 @@
+#include "bogie/batch.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "bogie/parallel.hpp"
+
+namespace bogie {
+namespace {
+
+long long broadcast_size(long long current, long long n, const char* name) {
+    if (n == 1 || n == current) return current;
+    if (current == 1) return n;
+    std::ostringstream msg;
+    msg << name << " has " << n << " entries, which does not broadcast against " << current
+        << " cases (give 1 or " << current << ")";
+    throw std::invalid_argument(msg.str());
+}
+
+// The system matrix of one case, reusing the state space while parameters and speed repeat.
+class CaseMatrices {
+public:
+    explicit CaseMatrices(const CaseBatch& cases) : cases_(cases) {}
+
+    const Eigen::MatrixXd& system_matrix(long long i) {
+        const long long pi = cases_.params.size() == 1 ? 0 : i;
+        const long long si = cases_.speeds.size() == 1 ? 0 : i;
+        if (pi != param_index_ || si != speed_index_) {
+            ss_ = state_space(cases_.params[pi], cases_.speeds(si), cases_.config);
+            if (cases_.gains.rows() > 0) full_output_ = output_matrix_full_state(cases_.params[pi]);
+            param_index_ = pi;
+            speed_index_ = si;
+            gain_index_ = -1;
+        }
+        if (cases_.gains.rows() == 0) return ss_.A;
+        const long long gi = cases_.gains.rows() == 1 ? 0 : i;
+        if (gi != gain_index_) {
+            const Eigen::Vector4d k = cases_.gains.row(gi).transpose();
+            closed_.noalias() = ss_.A - ss_.B * gain_matrix(k) * full_output_;
+            gain_index_ = gi;
+        }
+        return closed_;
+    }
+
+private:
+    const CaseBatch& cases_;
+    StateSpace ss_;
+    Eigen::MatrixXd full_output_, closed_;
+    long long param_index_ = -1, speed_index_ = -1, gain_index_ = -1;
+};
+
+}  // namespace
+
+long long CaseBatch::size() const {
+    if (params.empty()) throw std::invalid_argument("params must hold at least one parameter set");
+    if (speeds.size() == 0) throw std::invalid_argument("speeds must hold at least one speed");
+    if (gains.rows() > 0 && gains.cols() != 4) {
+        std::ostringstream msg;
+        msg << "gains must have shape (n, 4), got (" << gains.rows() << ", " << gains.cols() << ")";
+        throw std::invalid_argument(msg.str());
+    }
+    if (gains.rows() > 0 && config == Configuration::passive)
+        throw std::invalid_argument("gains were given, but configuration = passive has no oscillators to feed back");
+    long long n = static_cast<long long>(params.size());
+    n = broadcast_size(n, speeds.size(), "speeds");
+    if (gains.rows() > 0) n = broadcast_size(n, gains.rows(), "gains");
+    for (const auto& p : params) validate(p);
+    for (Eigen::Index i = 0; i < speeds.size(); ++i) validate_speed(speeds(i), "speeds");
+    for (Eigen::Index i = 0; i < gains.rows(); ++i) validate_gains(gains.row(i).transpose());
+    return n;
+}
+
+Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance, int threads) {
+    validate_neutral_tolerance(neutral_tolerance);
+    const long long n = cases.size();
+    Eigen::VectorXd result(n);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        CaseMatrices matrices(cases);
+        const Eigen::Index states = 2 * dof_count(cases.config);
+        Eigen::EigenSolver<Eigen::MatrixXd> solver(states);
+        for (long long i = begin; i < end; ++i) {
+            solver.compute(matrices.system_matrix(i), /*computeEigenvectors=*/false);
+            if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
+            result(i) = zeta_max(solver.eigenvalues(), neutral_tolerance);
+        }
+    });
+    return result;
+}
+
+Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads) {
+    const long long n = cases.size();
+    Eigen::MatrixXcd result(n, 2 * dof_count(cases.config));
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        CaseMatrices matrices(cases);
+        for (long long i = begin; i < end; ++i) result.row(i) = eigenvalues(matrices.system_matrix(i)).transpose();
+    });
+    return result;
+}
+
+std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
+    const long long n = cases.size();
+    std::vector<Modes> result(n);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        CaseMatrices matrices(cases);
+        for (long long i = begin; i < end; ++i) result[i] = modes(matrices.system_matrix(i));
+    });
+    return result;
+}
+
+CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::MatrixXd& gains, Configuration config,
+                                   double lowest, double highest, int grid_points, double speed_tolerance,
+                                   double neutral_tolerance, int threads) {
+    validate_speed(lowest, "lowest speed");
+    validate_speed(highest, "highest speed");
+    if (!(highest > lowest)) throw std::invalid_argument("highest speed must be greater than lowest speed");
+    if (grid_points < 2) throw std::invalid_argument("grid_points must be at least 2");
+    if (!std::isfinite(speed_tolerance) || speed_tolerance <= 0.0)
+        throw std::invalid_argument("speed_tolerance must be in (0, inf) m/s");
+    if (gains.rows() > 1) throw std::invalid_argument("critical_speed takes one gain vector (gains of shape (1, 4))");
+
+    CaseBatch cases{{p}, Eigen::VectorXd::LinSpaced(grid_points, lowest, highest), gains, config};
+    const Eigen::VectorXd grid_zeta = zeta_max_batch(cases, neutral_tolerance, threads);
+    CriticalSpeedResult result{CriticalSpeedStatus::stable_throughout, highest, lowest, highest, grid_points};
+    if (grid_zeta(0) >= 0.0) {
+        result.status = CriticalSpeedStatus::unstable_at_lowest_speed;
+        result.speed = lowest;
+        result.upper_speed = lowest;
+        return result;
+    }
+    Eigen::Index first_unstable = -1;
+    for (Eigen::Index i = 1; i < grid_zeta.size() && first_unstable < 0; ++i)
+        if (grid_zeta(i) >= 0.0) first_unstable = i;
+    if (first_unstable < 0) return result;
+
+    // Bisection keeps the bracket [stable, unstable] whatever the shape of zeta_max(v) inside it.
+    double lo = cases.speeds(first_unstable - 1), hi = cases.speeds(first_unstable);
+    CaseBatch single{{p}, Eigen::VectorXd::Constant(1, lo), gains, config};
+    while (hi - lo > speed_tolerance) {
+        const double mid = 0.5 * (lo + hi);
+        single.speeds(0) = mid;
+        (zeta_max_batch(single, neutral_tolerance, 1)(0) < 0.0 ? lo : hi) = mid;
+        ++result.evaluations;
+    }
+    result.status = CriticalSpeedStatus::found;
+    result.lower_speed = lo;
+    result.upper_speed = hi;
+    result.speed = 0.5 * (lo + hi);
+    return result;
+}
+
+}  // namespace bogie

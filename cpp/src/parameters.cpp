@@ -1,0 +1,99 @@
+#include "bogie/parameters.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace bogie {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kPi = 3.14159265358979323846;
+
+using P = BogieParameters;
+
+// Ranges: masses, inertias and lengths that divide or set geometry are strictly positive; springs and
+// dampers are non-negative; ratios are in [0, 1]; gravitational stiffnesses may take either sign.
+const std::vector<ParameterSpec> kSpecs = {
+    {"wheelset_mass", "m_w", "kg", "mass of one wheelset", &P::wheelset_mass, 0, kInf, false, false},
+    {"wheelset_yaw_inertia", "I_w", "kg m^2", "yaw moment of inertia of one wheelset", &P::wheelset_yaw_inertia, 0, kInf, false, false},
+    {"frame_mass", "m_f", "kg", "mass of the bogie frame", &P::frame_mass, 0, kInf, false, false},
+    {"frame_yaw_inertia", "I_f", "kg m^2", "yaw moment of inertia of the bogie frame", &P::frame_yaw_inertia, 0, kInf, false, false},
+    {"oscillator_mass", "m_o", "kg", "mass of each of the two additional oscillators", &P::oscillator_mass, 0, kInf, false, false},
+    {"oscillator_frequency", "f_o", "Hz", "oscillator suspension natural frequency (Eq. 11)", &P::oscillator_frequency, 0, kInf, true, false},
+    {"oscillator_damping_ratio", "xi_o", "-", "oscillator suspension damping ratio (Eq. 11)", &P::oscillator_damping_ratio, 0, 1, true, true},
+    {"oscillator_arm", "l_o", "m", "longitudinal distance from frame centre to each oscillator mount (front +, rear -)", &P::oscillator_arm, 0, kInf, true, false},
+    {"actuator_arm", "l_e", "m", "longitudinal distance from frame centre to each actuator (front +, rear -)", &P::actuator_arm, 0, kInf, true, false},
+    {"primary_longitudinal_stiffness", "k_px", "N/m", "primary longitudinal stiffness per wheelset, both sides together", &P::primary_longitudinal_stiffness, 0, kInf, true, false},
+    {"primary_lateral_stiffness", "k_py", "N/m", "primary lateral stiffness per wheelset, both sides together", &P::primary_lateral_stiffness, 0, kInf, true, false},
+    {"secondary_longitudinal_stiffness", "k_sx", "N/m", "secondary longitudinal stiffness per bogie, both sides together", &P::secondary_longitudinal_stiffness, 0, kInf, true, false},
+    {"secondary_lateral_stiffness", "k_sy", "N/m", "secondary lateral stiffness per bogie", &P::secondary_lateral_stiffness, 0, kInf, true, false},
+    {"yaw_damping", "c_sx", "N s/m", "yaw damping, design value, both yaw dampers together", &P::yaw_damping, 0, kInf, true, false},
+    {"secondary_lateral_damping", "c_sy", "N s/m", "secondary lateral damping per bogie", &P::secondary_lateral_damping, 0, kInf, true, false},
+    {"yaw_damper_fault_factor", "-", "-", "factor on c_sx in the faulty state (the paper: one fourth)", &P::yaw_damper_fault_factor, 0, 1, true, true},
+    {"semi_wheelbase", "b", "m", "half the wheelbase; wheelset 1 at +b (front), wheelset 2 at -b", &P::semi_wheelbase, 0, kInf, false, false},
+    {"primary_lateral_semispacing", "l_1", "m", "half the lateral spacing of the primary longitudinal springs", &P::primary_lateral_semispacing, 0, kInf, false, false},
+    {"yaw_damper_semispacing", "l_2", "m", "half the lateral spacing of the yaw dampers and secondary longitudinal springs", &P::yaw_damper_semispacing, 0, kInf, false, false},
+    {"contact_semispacing", "l_0", "m", "half the distance between the wheel-rail contact points", &P::contact_semispacing, 0, kInf, false, false},
+    {"wheel_radius", "r_0", "m", "nominal rolling radius", &P::wheel_radius, 0, kInf, false, false},
+    {"equivalent_conicity", "lambda_e", "-", "wheel-rail equivalent conicity (linear model)", &P::equivalent_conicity, 0, 1, true, true},
+    {"kalker_longitudinal", "f_11", "N", "Kalker longitudinal creep coefficient, per wheel", &P::kalker_longitudinal, 0, kInf, false, false},
+    {"kalker_lateral", "f_22", "N", "Kalker lateral creep coefficient, per wheel", &P::kalker_lateral, 0, kInf, false, false},
+    {"gravitational_lateral_stiffness", "k_gy", "N/m", "gravitational lateral stiffness per wheelset (0: neglected)", &P::gravitational_lateral_stiffness, -kInf, kInf, false, false},
+    {"gravitational_yaw_stiffness", "k_gpsi", "N m/rad", "gravitational yaw stiffness per wheelset (0: neglected)", &P::gravitational_yaw_stiffness, -kInf, kInf, false, false},
+};
+
+std::string format_number(double x) {
+    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
+    std::ostringstream out;
+    out << x;
+    return out.str();
+}
+
+}  // namespace
+
+const std::vector<ParameterSpec>& parameter_specs() { return kSpecs; }
+
+std::string describe_range(const ParameterSpec& s) {
+    return std::string(s.lower_inclusive ? "[" : "(") + format_number(s.lower) + ", " +
+           format_number(s.upper) + (s.upper_inclusive ? "]" : ")");
+}
+
+void validate(const BogieParameters& p) {
+    for (const auto& s : kSpecs) {
+        const double x = p.*(s.field);
+        const bool above = s.lower_inclusive ? x >= s.lower : x > s.lower;
+        const bool below = s.upper_inclusive ? x <= s.upper : x < s.upper;
+        if (!std::isfinite(x) || !above || !below) {
+            std::ostringstream msg;
+            msg << s.name << " = " << x << " [" << s.unit << "] is outside the allowed range "
+                << describe_range(s) << " and must be finite (" << s.meaning << ")";
+            throw std::invalid_argument(msg.str());
+        }
+    }
+}
+
+void validate_speed(double speed, const char* name) {
+    if (!std::isfinite(speed) || speed <= 0.0) {
+        std::ostringstream msg;
+        msg << name << " = " << speed << " m/s is outside the allowed range (0, inf): the wheel-rail "
+            << "damping grows as 1/v";
+        throw std::invalid_argument(msg.str());
+    }
+}
+
+double oscillator_stiffness(const BogieParameters& p) {
+    const double omega = 2.0 * kPi * p.oscillator_frequency;
+    return omega * omega * p.oscillator_mass;
+}
+
+double oscillator_damping(const BogieParameters& p) {
+    return 2.0 * p.oscillator_damping_ratio * p.oscillator_mass * 2.0 * kPi * p.oscillator_frequency;
+}
+
+double effective_yaw_damping(const BogieParameters& p) {
+    return p.yaw_damper_fault ? p.yaw_damping * p.yaw_damper_fault_factor : p.yaw_damping;
+}
+
+}  // namespace bogie

@@ -1,0 +1,51 @@
+#include "bogie/stability.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace bogie {
+
+void validate_neutral_tolerance(double tolerance) {
+    if (!std::isfinite(tolerance) || tolerance < 0.0) {
+        std::ostringstream msg;
+        msg << "neutral_tolerance = " << tolerance << " rad/s is outside the allowed range [0, inf)";
+        throw std::invalid_argument(msg.str());
+    }
+}
+
+Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) {
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/false);
+    if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
+    return solver.eigenvalues();
+}
+
+Modes modes(const Eigen::MatrixXd& A) {
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/true);
+    if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
+    Modes result{solver.eigenvalues(), solver.eigenvectors()};
+    result.vectors.colwise().normalize();
+    return result;
+}
+
+double damping_ratio(std::complex<double> lambda) {
+    const double modulus = std::abs(lambda);
+    return modulus > 0.0 ? lambda.real() / modulus : 0.0;
+}
+
+double zeta_max(const Eigen::Ref<const Eigen::VectorXcd>& values, double neutral_tolerance) {
+    double best = -std::numeric_limits<double>::infinity();
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+        if (std::abs(values(i)) > neutral_tolerance) best = std::max(best, damping_ratio(values(i)));
+    }
+    if (!std::isfinite(best)) {
+        std::ostringstream msg;
+        msg << "neutral_tolerance = " << neutral_tolerance
+            << " rad/s leaves no eigenvalue to take zeta_max over";
+        throw std::invalid_argument(msg.str());
+    }
+    return best;
+}
+
+}  // namespace bogie

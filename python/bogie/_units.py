@@ -1,0 +1,17 @@
+"""Speed conversion at the interface: the core works in m/s, users speak km/h (``speed_kmh``)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+KMH_PER_MS = 3.6
+
+
+def kmh_to_ms(speed_kmh):
+    """Speed in km/h to m/s (scalars or arrays)."""
+    return np.asarray(speed_kmh, dtype=float) / KMH_PER_MS
+
+
+def ms_to_kmh(speed):
+    """Speed in m/s to km/h (scalars or arrays)."""
+    return np.asarray(speed, dtype=float) * KMH_PER_MS

@@ -1,0 +1,101 @@
+#include <doctest/doctest.h>
+
+#include <stdexcept>
+
+#include "bogie/batch.hpp"
+#include "helpers.hpp"
+
+using namespace bogie;
+
+namespace {
+Eigen::MatrixXd some_gains(int n) {
+    Eigen::MatrixXd g(n, 4);
+    for (int i = 0; i < n; ++i) g.row(i) << 500.0 * i, 3000.0 * i, -200.0 * i, 2500.0 * i;
+    return g;
+}
+BogieParameters faulty() {
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    return p;
+}
+}  // namespace
+
+TEST_CASE("batch zeta_max equals the case-by-case eigen-analysis, whatever the thread count") {
+    const BogieParameters p = faulty();
+    const double v = 350.0 / 3.6;
+    const Eigen::MatrixXd gains = some_gains(37);
+    const CaseBatch cases{{p}, Eigen::VectorXd::Constant(1, v), gains, Configuration::with_oscillators};
+    const Eigen::VectorXd serial = zeta_max_batch(cases, kDefaultNeutralTolerance, 1);
+    const Eigen::VectorXd threaded = zeta_max_batch(cases, kDefaultNeutralTolerance, 4);
+    CHECK((serial - threaded).norm() == 0.0);
+    const StateSpace ss = state_space(p, v, Configuration::with_oscillators);
+    for (int i = 0; i < gains.rows(); ++i) {
+        const Eigen::Vector4d k = gains.row(i).transpose();
+        CHECK(serial(i) == doctest::Approx(zeta_max(eigenvalues(closed_loop_reordered(ss, p, k)))).epsilon(1e-9));
+    }
+}
+
+TEST_CASE("batch over speeds and over parameter sets broadcasts single entries") {
+    const BogieParameters p = faulty();
+    const Eigen::VectorXd speeds = Eigen::VectorXd::LinSpaced(9, 20.0, 160.0);
+    const Eigen::MatrixXd one_gain = some_gains(2).bottomRows(1);
+    const Eigen::VectorXd over_speeds =
+        zeta_max_batch({{p}, speeds, one_gain, Configuration::with_oscillators});
+    std::vector<BogieParameters> params(9, p);
+    for (int i = 0; i < 9; ++i) params[i].equivalent_conicity = 0.05 + 0.02 * i;
+    const Eigen::VectorXd over_params =
+        zeta_max_batch({params, Eigen::VectorXd::Constant(1, 90.0), one_gain, Configuration::with_oscillators});
+    for (int i = 0; i < 9; ++i) {
+        const Eigen::Vector4d k = one_gain.row(0).transpose();
+        CHECK(over_speeds(i) == doctest::Approx(zeta_max(eigenvalues(closed_loop(state_space(p, speeds(i), Configuration::with_oscillators), p, k)))));
+        CHECK(over_params(i) == doctest::Approx(zeta_max(eigenvalues(closed_loop(state_space(params[i], 90.0, Configuration::with_oscillators), params[i], k)))));
+    }
+    const Eigen::MatrixXcd values = eigenvalues_batch({{p}, speeds, Eigen::MatrixXd(0, 4), Configuration::passive});
+    CHECK(values.rows() == 9);
+    CHECK(values.cols() == 12);
+    const std::vector<Modes> modes = modes_batch({{p}, speeds, Eigen::MatrixXd(0, 4), Configuration::passive});
+    const Eigen::MatrixXd A = state_space(p, speeds(3), Configuration::passive).A;
+    for (Eigen::Index j = 0; j < 12; ++j) {
+        const Eigen::VectorXcd residual = A * modes[3].vectors.col(j) - modes[3].values(j) * modes[3].vectors.col(j);
+        CHECK(residual.norm() <= 1e-9 * A.norm());
+    }
+}
+
+TEST_CASE("batch inputs of the wrong shape or value are rejected before any work") {
+    const BogieParameters p;
+    const Eigen::VectorXd three = Eigen::VectorXd::Constant(3, 50.0);
+    CHECK_THROWS_AS(zeta_max_batch({{p}, three, some_gains(2), Configuration::with_oscillators}), std::invalid_argument);
+    CHECK_THROWS_AS(zeta_max_batch({{p}, three, Eigen::MatrixXd::Zero(3, 3), Configuration::with_oscillators}), std::invalid_argument);
+    CHECK_THROWS_AS(zeta_max_batch({{p}, three, some_gains(3), Configuration::passive}), std::invalid_argument);
+    CHECK_THROWS_AS(zeta_max_batch({{}, three, some_gains(3), Configuration::with_oscillators}), std::invalid_argument);
+    CHECK_THROWS_AS(zeta_max_batch({{p}, Eigen::VectorXd(0), some_gains(3), Configuration::with_oscillators}), std::invalid_argument);
+    Eigen::VectorXd bad_speed = three;
+    bad_speed(1) = -1.0;
+    CHECK_THROWS_AS(zeta_max_batch({{p}, bad_speed, some_gains(3), Configuration::with_oscillators}), std::invalid_argument);
+}
+
+TEST_CASE("critical speed: the fault lowers it, and the bracket meets the tolerance") {
+    const Eigen::MatrixXd none(0, 4);
+    const CriticalSpeedResult design = critical_speed(BogieParameters{}, none, Configuration::passive, 20 / 3.6, 800 / 3.6, 60, 1e-3);
+    const CriticalSpeedResult fault = critical_speed(faulty(), none, Configuration::passive, 20 / 3.6, 800 / 3.6, 60, 1e-3);
+    REQUIRE(design.status == CriticalSpeedStatus::found);
+    REQUIRE(fault.status == CriticalSpeedStatus::found);
+    CHECK(fault.speed < design.speed);
+    CHECK(fault.upper_speed - fault.lower_speed <= 1e-3);
+    // Just below the critical speed the bogie is stable, just above it is not.
+    const auto zeta_at = [](double v) {
+        return zeta_max_batch({{faulty()}, Eigen::VectorXd::Constant(1, v), Eigen::MatrixXd(0, 4), Configuration::passive})(0);
+    };
+    CHECK(zeta_at(fault.lower_speed) < 0.0);
+    CHECK(zeta_at(fault.upper_speed) >= 0.0);
+}
+
+TEST_CASE("critical speed reports a range without a crossing instead of inventing one") {
+    const Eigen::MatrixXd none(0, 4);
+    const CriticalSpeedResult low = critical_speed(BogieParameters{}, none, Configuration::passive, 5.0, 30.0, 10, 1e-3);
+    CHECK(low.status == CriticalSpeedStatus::stable_throughout);
+    const CriticalSpeedResult high = critical_speed(faulty(), none, Configuration::passive, 150.0, 200.0, 10, 1e-3);
+    CHECK(high.status == CriticalSpeedStatus::unstable_at_lowest_speed);
+    CHECK_THROWS_AS(critical_speed(BogieParameters{}, none, Configuration::passive, 50.0, 40.0, 10, 1e-3), std::invalid_argument);
+    CHECK_THROWS_AS(critical_speed(BogieParameters{}, none, Configuration::passive, 5.0, 40.0, 1, 1e-3), std::invalid_argument);
+}
