@@ -45,7 +45,8 @@ add_library(bogie_core STATIC
   cpp/src/parameters.cpp
   cpp/src/model.cpp
   cpp/src/stability.cpp
-  cpp/src/batch.cpp)
+  cpp/src/batch.cpp
+  cpp/src/eigenvalues.cpp)
 target_include_directories(bogie_core PUBLIC cpp/include)
 target_link_libraries(bogie_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(bogie_core PRIVATE -Wall -Wextra -Wpedantic)

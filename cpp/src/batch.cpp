@@ -4,6 +4,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/eigenvalues.hpp"
 #include "bogie/parallel.hpp"
 
 namespace bogie {
@@ -78,12 +79,8 @@ Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance,
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         const Eigen::Index states = 2 * dof_count(cases.config);
-        Eigen::EigenSolver<Eigen::MatrixXd> solver(states);
-        for (long long i = begin; i < end; ++i) {
-            solver.compute(matrices.system_matrix(i), /*computeEigenvectors=*/false);
-            if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
-            result(i) = zeta_max(solver.eigenvalues(), neutral_tolerance);
-        }
+        EigenvalueSolver solver(states);
+        for (long long i = begin; i < end; ++i) result(i) = zeta_max(solver.compute(matrices.system_matrix(i)), neutral_tolerance);
     });
     return result;
 }
@@ -93,7 +90,8 @@ Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads) {
     Eigen::MatrixXcd result(n, 2 * dof_count(cases.config));
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
-        for (long long i = begin; i < end; ++i) result.row(i) = eigenvalues(matrices.system_matrix(i)).transpose();
+        EigenvalueSolver solver(2 * dof_count(cases.config));
+        for (long long i = begin; i < end; ++i) result.row(i) = solver.compute(matrices.system_matrix(i)).transpose();
     });
     return result;
 }

@@ -1,5 +1,7 @@
 #include "bogie/stability.hpp"
 
+#include "bogie/eigenvalues.hpp"
+
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -15,11 +17,7 @@ void validate_neutral_tolerance(double tolerance) {
     }
 }
 
-Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) {
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/false);
-    if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
-    return solver.eigenvalues();
-}
+Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) { return EigenvalueSolver(A.rows()).compute(A); }
 
 Modes modes(const Eigen::MatrixXd& A) {
     Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/true);

@@ -1,0 +1,31 @@
+// Eigenvalues of a real square matrix, eigenvalues only: Householder reduction to Hessenberg form,
+// then Francis double-shift QR applied to the active window only (as LAPACK's dlahqr does when the
+// Schur form is not wanted). Eigen's RealSchur always updates the whole Schur form, which costs
+// about twice the work when only the eigenvalues are needed; this is the hot loop of every batch.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace bogie {
+
+class EigenvalueSolver {
+public:
+    explicit EigenvalueSolver(Eigen::Index size = 0);
+
+    // Eigenvalues of A (any order; complex pairs adjacent). Throws std::runtime_error if the QR
+    // iteration does not converge in 40 sweeps per row, or if A is not square or not finite.
+    const Eigen::VectorXcd& compute(const Eigen::MatrixXd& A);
+
+private:
+    void balance();
+    void reduce_to_hessenberg();
+    Eigen::Index find_small_subdiagonal(Eigen::Index iu, double considered_zero) const;
+    void two_by_two(Eigen::Index iu, double exshift);
+    void francis_step(Eigen::Index il, Eigen::Index iu, Eigen::Index& iter, double& exshift);
+
+    Eigen::MatrixXd h_;
+    Eigen::VectorXd householder_, householder_work_;
+    Eigen::VectorXcd values_;
+};
+
+}  // namespace bogie

@@ -1,0 +1,79 @@
+#include <doctest/doctest.h>
+
+#include <random>
+#include <stdexcept>
+
+#include "bogie/eigenvalues.hpp"
+#include "bogie/model.hpp"
+#include "helpers.hpp"
+
+using namespace bogie;
+
+namespace {
+// Eigen's full real Schur solver: an independent reference for the eigenvalues-only QR.
+Eigen::VectorXcd reference(const Eigen::MatrixXd& A) { return Eigen::EigenSolver<Eigen::MatrixXd>(A, false).eigenvalues(); }
+
+void check_against_reference(const Eigen::MatrixXd& A, double tolerance) {
+    EigenvalueSolver solver(A.rows());
+    const Eigen::VectorXcd ours = solver.compute(A);
+    REQUIRE(ours.size() == A.rows());
+    CHECK(bogie_test::spectral_distance(ours, reference(A)) <= tolerance);
+    CHECK(bogie_test::spectral_distance(reference(A), ours) <= tolerance);
+}
+}  // namespace
+
+TEST_CASE("eigenvalues of random dense matrices of every size up to 24 match Eigen's solver") {
+    std::mt19937 rng(7);
+    std::normal_distribution<double> normal;
+    for (int n = 1; n <= 24; ++n) {
+        for (int trial = 0; trial < 20; ++trial) {
+            Eigen::MatrixXd A(n, n);
+            for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = normal(rng);
+            check_against_reference(A, 1e-10);
+        }
+    }
+}
+
+TEST_CASE("eigenvalues of the bogie's closed loops, badly scaled, match Eigen's solver") {
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> gain(-1e5, 1e5);
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    for (const double speed : {5.0, 97.0, 170.0}) {
+        const StateSpace ss = state_space(p, speed, Configuration::with_oscillators);
+        for (int trial = 0; trial < 50; ++trial) {
+            const Eigen::Vector4d k(gain(rng), gain(rng), gain(rng), gain(rng));
+            check_against_reference(closed_loop(ss, p, k), 1e-9);
+        }
+    }
+}
+
+TEST_CASE("structured matrices: zero, diagonal, triangular, Jordan block, rotation, companion") {
+    EigenvalueSolver solver;
+    CHECK(solver.compute(Eigen::MatrixXd::Zero(5, 5)).cwiseAbs().maxCoeff() == 0.0);
+    Eigen::MatrixXd D = Eigen::VectorXd::LinSpaced(6, -3.0, 2.0).asDiagonal();
+    check_against_reference(D, 1e-14);
+    Eigen::MatrixXd U = Eigen::MatrixXd::Random(7, 7).triangularView<Eigen::Upper>();
+    check_against_reference(U, 1e-12);
+    Eigen::MatrixXd J = Eigen::MatrixXd::Identity(4, 4) * 2.0;
+    J(0, 1) = J(1, 2) = J(2, 3) = 1.0;  // defective: errors of order eps^(1/4)
+    for (int i = 0; i < 4; ++i) CHECK(std::abs(solver.compute(J)(i) - 2.0) <= 1e-3);
+    Eigen::MatrixXd R(2, 2);
+    R << 0.0, -3.0, 3.0, 0.0;
+    const Eigen::VectorXcd rot = solver.compute(R);
+    CHECK(std::abs(bogie_test::nearest(rot, {0.0, 3.0}) - std::complex<double>(0.0, 3.0)) <= 1e-14);
+    Eigen::MatrixXd C = Eigen::MatrixXd::Zero(5, 5);  // roots 1..5
+    const double coefficients[5] = {-120.0, 274.0, -225.0, 85.0, -15.0};
+    for (int i = 0; i < 4; ++i) C(i + 1, i) = 1.0;
+    for (int i = 0; i < 5; ++i) C(i, 4) = -coefficients[i];
+    const Eigen::VectorXcd roots = solver.compute(C);
+    for (int r = 1; r <= 5; ++r) CHECK(std::abs(bogie_test::nearest(roots, {double(r), 0.0}) - double(r)) <= 1e-8);
+}
+
+TEST_CASE("bad matrices are refused") {
+    EigenvalueSolver solver;
+    CHECK_THROWS_AS(solver.compute(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);
+    Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
+    A(1, 2) = std::nan("");
+    CHECK_THROWS_AS(solver.compute(A), std::invalid_argument);
+}
