@@ -12,7 +12,7 @@ from typing import Sequence
 import numpy as np
 
 from bogie.model import PAPER_GAINS
-from bogie.parameters import PARAMETER_SPECS, BogieParameters, field_names
+from bogie.parameters import BogieParameters, markdown_table
 
 
 def _parse_assignment(text: str) -> tuple[str, object]:
@@ -73,6 +73,9 @@ def _write_json(path: Path | None, data) -> None:
 
 
 def cmd_params(args) -> None:
+    if args.markdown:
+        print(markdown_table())
+        return
     params = _params(args)
     print(params.table())
     if args.write:
@@ -161,6 +164,7 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("params", help="show the parameters (name, value, unit, meaning); write a TOML file")
     _common(p)
     p.add_argument("--write", type=Path, help="write the parameters to this TOML file")
+    p.add_argument("--markdown", action="store_true", help="print the documentation's table of every parameter")
     p.set_defaults(run=cmd_params)
 
     p = sub.add_parser("stability", help="modes, damping ratios and zeta_max at one speed")

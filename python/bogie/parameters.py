@@ -155,6 +155,15 @@ class BogieParameters:
         )
 
 
+def markdown_table() -> str:
+    """The documentation's parameter table (name, symbol, unit, default, allowed range, meaning)."""
+    lines = ["| name | symbol | unit | default | allowed range | meaning |", "|---|---|---|---|---|---|"]
+    for s in PARAMETER_SPECS:
+        lines.append(f"| `{s['name']}` | {s['symbol']} | {s['unit']} | {_format(s['default'])} | {s['range']} | {s['meaning']} |")
+    lines.append("| `yaw_damper_fault` | - | - | false | true, false | the paper's faulty state: c_sx times `yaw_damper_fault_factor` |")
+    return "\n".join(lines)
+
+
 def _from_values(values: dict[str, Any]) -> BogieParameters:
     return BogieParameters(**values)
 
