@@ -21,8 +21,8 @@ from bogie.stability import critical_speed, modal_analysis, root_locus, zeta_max
 
 #: What the paper states that these cases can be compared with (see docs/paper-comparison.md).
 PAPER_VALUES = {
-    ("fault", "controlled"): {"critical_speed_kmh": 520.0, "zeta_max_350": -0.15},
-    ("fault", "passive"): {"note": "critically stable at 350 km/h (section 3.2)"},
+    ("fault", "controlled"): "critical speed 520 km/h (Fig. 9 b); zeta_max -0.15 at 350 km/h (section 4.1)",
+    ("fault", "passive"): "critically stable at 350 km/h (section 3.2)",
 }
 OPERATING_SPEED_KMH = 350.0
 
@@ -87,9 +87,10 @@ def linear_report(
             "case": case.name, "fault": case.fault, "controlled": case.controlled,
             "gains": list(PAPER_GAINS) if case.controlled else None,
             "critical_speed_kmh": crit.speed_kmh, "critical_speed_status": crit.status,
+            "critical_speed_text": str(crit),
             "zeta_max_350": modes.zeta_max, "hunting_frequency_350_hz": modes.hunting.frequency_hz,
             "hunting_damping_ratio_350": modes.hunting.damping_ratio,
-            "paper": PAPER_VALUES.get(case.key, {}),
+            "paper": PAPER_VALUES.get(case.key, ""),
         })
 
     fig, axes = plt.subplots(2, 2, figsize=(11, 8.5), sharex=True, sharey=True)
@@ -123,14 +124,12 @@ def linear_report(
 def summary_table(summary: dict[str, Any]) -> str:
     """The summary as a Markdown table."""
     lines = [
-        "| case | critical speed [km/h] | zeta_max at 350 km/h | hunting at 350 km/h | paper |",
+        "| case | linear critical speed | zeta_max at 350 km/h | hunting at 350 km/h | the paper |",
         "|---|---|---|---|---|",
     ]
     for row in summary["cases"]:
-        crit = f"{row['critical_speed_kmh']:.1f}" if row["critical_speed_kmh"] is not None else row["critical_speed_status"]
-        paper = ", ".join(f"{k} {v}" for k, v in row["paper"].items()) or "-"
-        lines.append(f"| {row['case']} | {crit} | {row['zeta_max_350']:.4f} | "
-                     f"{row['hunting_frequency_350_hz']:.2f} Hz, {row['hunting_damping_ratio_350']:.4f} | {paper} |")
+        lines.append(f"| {row['case']} | {row['critical_speed_text']} | {row['zeta_max_350']:.4f} | "
+                     f"{row['hunting_frequency_350_hz']:.2f} Hz, {row['hunting_damping_ratio_350']:.4f} | {row['paper'] or '-'} |")
     return "\n".join(lines)
 
 
