@@ -15,6 +15,8 @@ import numpy as np
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
+from bogie.numpy_reference import closed_loops as numpy_closed_loops
+from bogie.numpy_reference import zeta_max_of_matrices as numpy_zeta_max
 
 
 def best_time(function, repeat: int) -> float:
@@ -24,21 +26,6 @@ def best_time(function, repeat: int) -> float:
         function()
         times.append(time.perf_counter() - start)
     return min(times)
-
-
-def numpy_closed_loops(model: LinearModel, gains: np.ndarray) -> np.ndarray:
-    """A_cl = A - B K_c D T_1 for every gain vector, vectorised the way a NumPy user would."""
-    Kc = np.zeros((gains.shape[0], 2, 4))
-    Kc[:, 0, 0], Kc[:, 0, 2], Kc[:, 1, 1], Kc[:, 1, 3] = gains.T
-    DT1 = model.D @ model.T[:8]
-    return model.A[np.newaxis] - model.B[np.newaxis] @ (Kc @ DT1[np.newaxis])
-
-
-def numpy_zeta_max(matrices: np.ndarray) -> np.ndarray:
-    values = np.linalg.eigvals(matrices)
-    modulus = np.abs(values)
-    ratio = np.where(modulus > bogie.stability.DEFAULT_NEUTRAL_TOLERANCE, values.real / np.maximum(modulus, 1e-300), -np.inf)
-    return ratio.max(axis=1)
 
 
 def main() -> None:

@@ -30,12 +30,17 @@ def _parse_assignment(text: str) -> tuple[str, object]:
         raise argparse.ArgumentTypeError(f"--set {name}: {value!r} is not a number") from None
 
 
-def _common(parser: argparse.ArgumentParser) -> None:
+def _common(parser: argparse.ArgumentParser, fault_by_default: bool = False) -> None:
     group = parser.add_argument_group("bogie parameters")
     group.add_argument("--params", type=Path, help="TOML parameter file (names not given keep the defaults)")
     group.add_argument("--set", dest="overrides", action="append", default=[], type=_parse_assignment,
                        metavar="NAME=VALUE", help="override one parameter (SI units); repeatable")
-    group.add_argument("--fault", action="store_true", help="the paper's yaw-damper fault (c_sx at 1/4)")
+    if fault_by_default:  # the paper's design studies run at the faulty state
+        group.add_argument("--no-fault", dest="fault", action="store_false",
+                           help="design yaw damping instead of the paper's faulty state (the default here)")
+        parser.set_defaults(fault=True)
+    else:
+        group.add_argument("--fault", action="store_true", help="the paper's yaw-damper fault (c_sx at 1/4)")
 
 
 def _gains_options(parser: argparse.ArgumentParser) -> None:
@@ -149,6 +154,110 @@ def cmd_root_locus(args) -> None:
     print(f"wrote {args.out / 'root_locus.csv'} and {args.out / 'root_locus.png'}")
 
 
+class _ProgressBar:
+    """A tqdm bar fed by (done, total) or (generation, generations, best) callbacks."""
+
+    def __init__(self, description: str) -> None:
+        self.description, self.bar = description, None
+
+    def __call__(self, done: int, total: int, best: float | None = None) -> None:
+        from tqdm import tqdm
+
+        if self.bar is None:
+            self.bar = tqdm(total=total, initial=done, desc=self.description, unit="step", dynamic_ncols=True)
+        self.bar.update(done - self.bar.n)
+        if best is not None:
+            self.bar.set_postfix(zeta_max=f"{best:.4f}")
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def cmd_optimize(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bogie.optimize import optimize_gains
+
+    population, generations = (100, 100) if args.quick else (args.population, args.generations)
+    args.out.mkdir(parents=True, exist_ok=True)
+    bar = _ProgressBar("NSGA-II generations")
+    try:
+        front = optimize_gains(_params(args), args.speed_kmh, tuple(args.bounds), population, generations, args.seed,
+                               progress=bar, checkpoint=args.out / "checkpoint.pkl")
+    finally:
+        bar.close()
+    stem = front.save(args.out / "pareto_front")
+    chosen = front.select(args.zeta_limit)
+    fig, ax = plt.subplots(figsize=(6.5, 4.5))
+    front.plot(ax=ax, zeta_limit=args.zeta_limit)
+    ax.set_title(f"Pareto front, {args.speed_kmh:g} km/h, m_o = {front.settings['params']['oscillator_mass']:g} kg")
+    fig.tight_layout()
+    fig.savefig(args.out / "pareto_front.png", dpi=120)
+    print(f"NSGA-II population {population}, {generations} generations, seed {args.seed}: "
+          f"{len(front.zeta_max)} Pareto designs in {front.settings['seconds']:.1f} s")
+    print(f"minimum zeta_max on the front: {front.zeta_max.min():.4f}")
+    print(f"Eq. 13 design (zeta_set = {chosen.zeta_set:.4f}): gains k1..k4 = "
+          + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
+    print(f"wrote {stem}.npz, .csv, .json and {args.out / 'pareto_front.png'}")
+
+
+def cmd_design_map(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bogie import design
+
+    if args.quick:
+        frequencies, ratios = np.linspace(0, 10, 6), np.linspace(0, 1, 6)
+        masses_fig4, budget = (10.0, 200.0, 850.0), {"population": 40, "generations": 150}
+    else:
+        frequencies, ratios = design.PAPER_FREQUENCIES_HZ, design.PAPER_DAMPING_RATIOS
+        masses_fig4, budget = design.MASS_EFFECT_MASSES_KG, {"population": 60, "generations": 300}
+    options = dict(params=_params(args), speed_kmh=args.speed_kmh, method=args.method, executor=None, **budget)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with _executor(args) as executor:
+        options["executor"] = executor
+        bar = _ProgressBar("Fig. 2 points")
+        try:
+            fig2 = design.design_map(args.out / "fig2_store.jsonl", masses_kg=tuple(args.masses),
+                                     frequencies_hz=frequencies, damping_ratios=ratios, progress=bar, **options)
+        finally:
+            bar.close()
+        bar = _ProgressBar("Fig. 4 points")
+        try:
+            fig4 = design.mass_effect(args.out / "fig4_store.jsonl", masses_kg=masses_fig4, progress=bar, **options)
+        finally:
+            bar.close()
+    fig2.save(args.out / "fig2_design_map.json")
+    fig4.save(args.out / "fig4_mass_effect.json")
+    axes = fig2.plot()
+    axes[0].figure.tight_layout()
+    axes[0].figure.savefig(args.out / "fig2_design_map.png", dpi=120)
+    plt.close(axes[0].figure)
+    ax = fig4.plot()
+    ax.figure.tight_layout()
+    ax.figure.savefig(args.out / "fig4_mass_effect.png", dpi=120)
+    for mass, zeta in zip(fig2.masses_kg, fig2.zeta_max):
+        i, j = np.unravel_index(np.argmin(zeta), zeta.shape)
+        print(f"m_o = {mass:g} kg: minimum zeta_max {zeta.min():.4f} at f_o = {fig2.frequencies_hz[i]:g} Hz, "
+              f"xi_o = {fig2.damping_ratios[j]:g}")
+    print(f"method: {args.method}; wrote {args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
+
+
+def _executor(args):
+    import contextlib
+
+    from bogie.sweep import dask_executor
+
+    return dask_executor(args.dask) if args.dask else contextlib.nullcontext(None)
+
+
 def cmd_report(args) -> None:
     from bogie.report import linear_report, summary_table
 
@@ -195,6 +304,32 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("root-locus"), help="output folder")
     p.set_defaults(run=cmd_root_locus)
 
+    p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
+    _common(p, fault_by_default=True)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
+    p.add_argument("--population", type=int, default=500, help="NSGA-II population (paper: 500)")
+    p.add_argument("--generations", type=int, default=1000, help="NSGA-II generations (paper: 1000)")
+    p.add_argument("--quick", action="store_true", help="population 100, 100 generations")
+    p.add_argument("--seed", type=int, default=1, help="random seed (reproducible runs)")
+    p.add_argument("--bounds", type=float, nargs=2, default=(-1e5, 1e5), metavar=("LOW", "HIGH"),
+                   help="search box of every gain (default -1e5 1e5)")
+    p.add_argument("--zeta-limit", type=float, default=-0.15, help="the -0.15 of Eq. 13")
+    p.add_argument("--out", type=Path, default=Path("optimize"), help="output folder (a checkpoint lives there "
+                   "while running: rerun the same command to resume)")
+    p.set_defaults(run=cmd_optimize)
+
+    p = sub.add_parser("design-map", help="Figs. 2 and 4: minimum zeta_max over oscillator frequency, damping, mass")
+    _common(p, fault_by_default=True)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
+    p.add_argument("--masses", type=float, nargs="+", default=[10.0, 850.0], help="Fig. 2 masses [kg]")
+    p.add_argument("--method", choices=("de", "nsga2"), default="de",
+                   help="de: differential evolution on zeta_max (fast, validated); nsga2: the front's minimum")
+    p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
+    p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
+    p.add_argument("--out", type=Path, default=Path("design-map"),
+                   help="output folder; its stores make an interrupted run resume")
+    p.set_defaults(run=cmd_design_map)
+
     p = sub.add_parser("report", help="the main job: linear analyses of the bogie, figures and summary")
     _common(p)
     p.add_argument("--out", type=Path, default=Path("bogie-report"), help="output folder (default bogie-report)")
@@ -205,11 +340,16 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
+    from bogie.sweep import SweepInterrupted
+
     try:
         args.run(args)
     except ValueError as error:
         print(f"bogie {args.command}: error: {error}", file=sys.stderr)
         return 2
+    except (SweepInterrupted, KeyboardInterrupt) as error:
+        print(f"bogie {args.command}: {error or 'interrupted'}; rerun the same command to resume", file=sys.stderr)
+        return 130
     return 0
 
 

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import numpy as np
-from scipy.optimize import linear_sum_assignment
 
 from bogie.model import DOF_NAMES
 
@@ -31,6 +30,8 @@ def match_modes(previous_values, previous_vectors, values, vectors) -> np.ndarra
     overlap = np.abs(previous_vectors.conj().T @ vectors) ** 2
     norms = np.outer(np.sum(np.abs(previous_vectors) ** 2, axis=0), np.sum(np.abs(vectors) ** 2, axis=0))
     mac = overlap / np.maximum(norms, np.finfo(float).tiny)
+    from scipy.optimize import linear_sum_assignment  # imported here: scipy.optimize is slow to import
+
     distance = np.abs(previous_values[:, np.newaxis] - values[np.newaxis, :])
     scale = np.abs(previous_values)[:, np.newaxis] + np.abs(values)[np.newaxis, :] + 1e-12
     _, columns = linear_sum_assignment((1.0 - mac) + distance / scale)

@@ -3,22 +3,19 @@ import pytest
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
+from bogie import numpy_reference
+from bogie.numpy_reference import zeta_max_of_matrices
 from bogie.tracking import klingel_frequency_hz
 
 FAULT = BogieParameters().with_yaw_damper_fault()
-
-
-def numpy_zeta_max(matrices, neutral=bogie.stability.DEFAULT_NEUTRAL_TOLERANCE):
-    values = np.linalg.eigvals(matrices)
-    ratio = np.where(np.abs(values) > neutral, values.real / np.maximum(np.abs(values), 1e-300), -np.inf)
-    return ratio.max(axis=-1)
 
 
 def test_batch_zeta_max_matches_numpy_on_the_same_closed_loops():
     rng = np.random.default_rng(1)
     gains = rng.uniform(-1e5, 1e5, size=(200, 4))
     model = LinearModel(FAULT, 350.0)
-    reference = numpy_zeta_max(np.stack([model.closed_loop(k) for k in gains]))
+    reference = zeta_max_of_matrices(np.stack([model.closed_loop(k) for k in gains]))
+    assert np.allclose(numpy_reference.zeta_max(model, gains), reference, rtol=0, atol=1e-12)
     assert np.allclose(bogie.zeta_max(FAULT, 350.0, gains), reference, rtol=0, atol=1e-9)
     assert np.array_equal(bogie.zeta_max(FAULT, 350.0, gains, threads=1), bogie.zeta_max(FAULT, 350.0, gains, threads=2))
 

@@ -1,0 +1,214 @@
+"""Oscillator design studies (paper section 3.2, Figs. 2 and 4): the minimum achievable zeta_max
+over oscillator frequency, damping ratio and mass.
+
+The quantity of Figs. 2 and 4 is the extreme of the Pareto front of Eq. 12: the least zeta_max any
+gains in the box can reach. Two methods give it:
+
+- ``"de"`` (default, the fast path): differential evolution on zeta_max alone over the gain box
+  (scipy, one batch call per generation). Validated against NSGA-II in the tests: it reaches the
+  NSGA-II front's minimum or a lower one.
+- ``"nsga2"``: the paper's NSGA-II (population and generations settable), the front's minimum.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from bogie.optimize import DEFAULT_GAIN_BOUND, gain_bounds, optimize_gains
+from bogie.parameters import BogieParameters, field_names
+from bogie.stability import zeta_max
+from bogie.sweep import Grid, Progress, run_sweep
+
+METHODS = ("de", "nsga2")
+#: Fig. 2's grid: f_o 0-10 Hz and xi_o 0-1, 21 values each.
+PAPER_FREQUENCIES_HZ = np.linspace(0.0, 10.0, 21)
+PAPER_DAMPING_RATIOS = np.linspace(0.0, 1.0, 21)
+PAPER_MASSES_KG = (10.0, 850.0)
+#: Fig. 4: oscillator masses and suspension settings (f_o [Hz], xi_o).
+MASS_EFFECT_MASSES_KG = (10.0, 50.0, 100.0, 200.0, 300.0, 450.0, 600.0, 850.0)
+MASS_EFFECT_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
+MASS_EFFECT_DAMPING_RATIOS = (0.5,)
+
+
+def minimum_zeta_max(
+    params: BogieParameters,
+    speed_kmh: float = 350.0,
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    method: str = "de",
+    seed: int = 1,
+    population: int = 60,
+    generations: int = 300,
+    threads: int = 0,
+) -> dict[str, Any]:
+    """The least zeta_max reachable with gains in ``bounds`` at one condition.
+
+    ``population`` and ``generations`` are the optimiser's budget (DE: population is rounded to a
+    multiple of the 4 gains). Returns ``{"zeta_max", "gains", "method", "evaluations"}``.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    low, high = gain_bounds(bounds)
+    if method == "nsga2":
+        front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads)
+        best = int(np.argmin(front.zeta_max))
+        return {"zeta_max": float(front.zeta_max[best]), "gains": front.gains[best].tolist(), "method": method,
+                "evaluations": int(front.settings["evaluations"])}
+    from scipy.optimize import differential_evolution
+
+    count = {"n": 0}
+
+    def objective(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
+        count["n"] += X.shape[1]
+        return zeta_max(params, speed_kmh, X.T, threads=threads)
+
+    result = differential_evolution(
+        objective, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
+        seed=seed, vectorized=True, updating="deferred", polish=False,
+    )
+    return {"zeta_max": float(result.fun), "gains": [float(x) for x in result.x], "method": method,
+            "evaluations": count["n"]}
+
+
+def _design_point(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: the minimum zeta_max at one grid point (module level, so it pickles)."""
+    values = dict(point)
+    speed = values.pop("speed_kmh", settings["speed_kmh"])
+    params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    return minimum_zeta_max(params, speed, tuple(settings["bounds"]), settings["method"], settings["seed"],
+                            settings["population"], settings["generations"], threads=1)
+
+
+def design_sweep(
+    grid: Grid,
+    store: str | Path,
+    params: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    method: str = "de",
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    seed: int = 1,
+    population: int = 60,
+    generations: int = 300,
+    executor=None,
+    progress: Progress | None = None,
+):
+    """The minimum zeta_max at every point of ``grid`` (axes: parameter names or ``speed_kmh``),
+    on the sweep engine: parallel, saved to ``store`` as it goes, resumable."""
+    grid.validate_names(field_names() + ("speed_kmh",))
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    settings = {"params": params.to_dict(), "speed_kmh": float(speed_kmh), "method": method,
+                "bounds": list(map(float, bounds)), "seed": int(seed), "population": int(population),
+                "generations": int(generations)}
+    gain_bounds(bounds)
+    # Check every point's parameters before any work starts.
+    for point in grid.points():
+        values = {k: v for k, v in point.items() if k != "speed_kmh"}
+        params.replace(**values)
+    task = functools.partial(_design_point, settings=settings)
+    header = {"task": "bogie.design.minimum_zeta_max", **settings}
+    return run_sweep(task, grid, store, header=header, executor=executor, progress=progress)
+
+
+@dataclasses.dataclass(frozen=True)
+class DesignMap:
+    """Fig. 2: minimum zeta_max over oscillator frequency and damping ratio, per oscillator mass."""
+
+    masses_kg: np.ndarray  #: (m,)
+    frequencies_hz: np.ndarray  #: (f,)
+    damping_ratios: np.ndarray  #: (d,)
+    zeta_max: np.ndarray  #: (m, f, d)
+    method: str
+
+    def plot(self, axes=None):
+        """One contour plot per mass (x: f_o, y: xi_o); returns the axes."""
+        import matplotlib.pyplot as plt
+
+        if axes is None:
+            _, axes = plt.subplots(1, len(self.masses_kg), figsize=(5.5 * len(self.masses_kg), 4.5), squeeze=False)
+            axes = axes[0]
+        levels = np.linspace(np.nanmin(self.zeta_max), np.nanmax(self.zeta_max), 15)
+        for ax, mass, zeta in zip(axes, self.masses_kg, self.zeta_max):
+            contour = ax.contourf(self.frequencies_hz, self.damping_ratios, zeta.T, levels=levels, cmap="viridis_r")
+            ax.contour(self.frequencies_hz, self.damping_ratios, zeta.T, levels=levels, colors="k", linewidths=0.3)
+            ax.set_xlabel("oscillator frequency f_o [Hz]")
+            ax.set_ylabel("oscillator damping ratio xi_o [-]")
+            ax.set_title(f"minimum zeta_max, m_o = {mass:g} kg ({self.method})")
+            ax.figure.colorbar(contour, ax=ax, label="minimum zeta_max [-]")
+        return axes
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
+                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
+                "method": self.method}
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+
+
+def design_map(
+    store: str | Path,
+    masses_kg: Sequence[float] = PAPER_MASSES_KG,
+    frequencies_hz: Sequence[float] = PAPER_FREQUENCIES_HZ,
+    damping_ratios: Sequence[float] = PAPER_DAMPING_RATIOS,
+    **options: Any,
+) -> DesignMap:
+    """Fig. 2 on the sweep engine (options as :func:`design_sweep`)."""
+    grid = Grid({"oscillator_mass": masses_kg, "oscillator_frequency": frequencies_hz,
+                 "oscillator_damping_ratio": damping_ratios})
+    result = design_sweep(grid, store, **options)
+    return DesignMap(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
+                     np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))
+
+
+@dataclasses.dataclass(frozen=True)
+class MassEffect:
+    """Fig. 4: minimum zeta_max against oscillator mass for several suspension settings."""
+
+    masses_kg: np.ndarray  #: (m,)
+    frequencies_hz: np.ndarray  #: (f,)
+    damping_ratios: np.ndarray  #: (d,)
+    zeta_max: np.ndarray  #: (m, f, d)
+    method: str
+
+    def plot(self, ax=None):
+        import matplotlib.pyplot as plt
+
+        ax = ax if ax is not None else plt.subplots(figsize=(6.5, 4.5))[1]
+        for i, f in enumerate(self.frequencies_hz):
+            for j, xi in enumerate(self.damping_ratios):
+                ax.plot(self.masses_kg, self.zeta_max[:, i, j], "o-", label=f"f_o = {f:g} Hz, xi_o = {xi:g}")
+        ax.set_xlabel("oscillator mass m_o [kg]")
+        ax.set_ylabel("minimum zeta_max [-]")
+        ax.set_title(f"effect of oscillator mass ({self.method})")
+        ax.legend(fontsize=8)
+        return ax
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
+                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
+                "method": self.method}
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+
+
+def mass_effect(
+    store: str | Path,
+    masses_kg: Sequence[float] = MASS_EFFECT_MASSES_KG,
+    frequencies_hz: Sequence[float] = MASS_EFFECT_FREQUENCIES_HZ,
+    damping_ratios: Sequence[float] = MASS_EFFECT_DAMPING_RATIOS,
+    **options: Any,
+) -> MassEffect:
+    """Fig. 4 on the sweep engine (options as :func:`design_sweep`)."""
+    grid = Grid({"oscillator_mass": masses_kg, "oscillator_frequency": frequencies_hz,
+                 "oscillator_damping_ratio": damping_ratios})
+    result = design_sweep(grid, store, **options)
+    return MassEffect(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
+                      np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))

@@ -1,0 +1,218 @@
+"""Optimal feedback gains by NSGA-II (paper section 3, Eq. 12-13).
+
+The multi-objective problem ``min {zeta_max(K_c), K_c^T K_c}`` over the four gains
+``[k1, k2, k3, k4]`` is solved by pymoo's NSGA-II; every generation is evaluated by one batch call
+into the C++ core (a vectorised pymoo ``Problem``, no per-individual Python). The design of the
+paper's Eq. 13 is then taken from the Pareto set: ``zeta_set = max(min zeta_max, -0.15)`` and the
+point of least effort with ``zeta_max <= zeta_set``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import os
+import pickle
+import time
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+import numpy as np
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.core.problem import Problem
+
+from bogie.parameters import BogieParameters
+from bogie.stability import zeta_max
+
+#: The paper's NSGA-II settings (section 3.1).
+PAPER_POPULATION = 500
+PAPER_GENERATIONS = 1000
+#: Default search box of every gain [N/m or N s/m].
+DEFAULT_GAIN_BOUND = 1.0e5
+#: zeta_set of Eq. 13 before the front's own minimum is taken into account.
+PAPER_ZETA_LIMIT = -0.15
+
+Progress = Callable[[int, int, float], None]  # (generation, generations, best zeta_max so far)
+
+
+def gain_bounds(bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)
+                ) -> tuple[np.ndarray, np.ndarray]:
+    """Lower and upper bounds ``(4,)`` from ``(low, high)`` or from two 4-vectors; ``ValueError`` if empty."""
+    low, high = (np.broadcast_to(np.asarray(b, dtype=float), (4,)).copy() for b in bounds)
+    if not (np.all(np.isfinite(low)) and np.all(np.isfinite(high))):
+        raise ValueError(f"gain bounds must be finite, got {bounds}")
+    if np.any(low >= high):
+        raise ValueError(f"infeasible gain bounds: every lower bound must be below its upper bound, got {bounds}")
+    return low, high
+
+
+class GainDesignProblem(Problem):
+    """Eq. 12 as a vectorised pymoo problem: objectives ``[zeta_max, k1^2 + k2^2 + k3^2 + k4^2]``."""
+
+    def __init__(self, params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
+                 threads: int = 0) -> None:
+        super().__init__(n_var=4, n_obj=2, xl=low, xu=high)
+        self.params, self.speed_kmh, self.threads = params, float(speed_kmh), threads
+        self.evaluations = 0
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        out["F"] = np.column_stack([zeta_max(self.params, self.speed_kmh, X, threads=self.threads), np.sum(X**2, axis=1)])
+        self.evaluations += X.shape[0]
+
+
+@dataclasses.dataclass(frozen=True)
+class SelectedDesign:
+    """The design of Eq. 13 taken from a Pareto set."""
+
+    gains: tuple[float, float, float, float]  #: [k1, k2, k3, k4] [N/m, N s/m, N/m, N s/m]
+    zeta_max: float  #: [-]
+    effort: float  #: k1^2 + ... + k4^2
+    zeta_set: float  #: max(min zeta_max of the front, zeta_limit)
+    zeta_limit: float
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+
+def select_design(gains: np.ndarray, zeta: np.ndarray, effort: np.ndarray,
+                  zeta_limit: float = PAPER_ZETA_LIMIT) -> SelectedDesign:
+    """Eq. 13: ``zeta_set = max(min zeta, zeta_limit)``, then the least effort with ``zeta <= zeta_set``."""
+    zeta, effort = np.asarray(zeta, dtype=float), np.asarray(effort, dtype=float)
+    if zeta.size == 0:
+        raise ValueError("the Pareto set is empty: nothing to select from")
+    zeta_set = max(float(zeta.min()), float(zeta_limit))
+    feasible = np.flatnonzero(zeta <= zeta_set)
+    best = feasible[np.argmin(effort[feasible])]
+    return SelectedDesign(gains=tuple(float(g) for g in gains[best]), zeta_max=float(zeta[best]),
+                          effort=float(effort[best]), zeta_set=zeta_set, zeta_limit=float(zeta_limit))
+
+
+@dataclasses.dataclass(frozen=True)
+class ParetoFront:
+    """The non-dominated designs of one NSGA-II run, sorted by increasing ``zeta_max``."""
+
+    gains: np.ndarray  #: (n, 4)
+    zeta_max: np.ndarray  #: (n,)
+    effort: np.ndarray  #: (n,) k1^2 + ... + k4^2
+    settings: dict[str, Any]  #: speed, parameters, bounds, population, generations, seed, timing
+
+    def select(self, zeta_limit: float = PAPER_ZETA_LIMIT) -> SelectedDesign:
+        """The paper's design choice (Eq. 13)."""
+        return select_design(self.gains, self.zeta_max, self.effort, zeta_limit)
+
+    def hypervolume(self, zeta_reference: float = 0.0) -> float:
+        """Hypervolume of the front in (zeta_max, effort / max effort of the box), reference
+        ``(zeta_reference, 1)``. The normalised effort lies in [0, 1], so fronts found in the same
+        box compare directly."""
+        from pymoo.indicators.hv import HV
+
+        points = np.column_stack([self.zeta_max, self.effort / self.settings["max_effort"]])
+        return float(HV(ref_point=np.array([zeta_reference, 1.0]))(points))
+
+    def save(self, path: str | Path) -> Path:
+        """Write ``<path>.npz`` (arrays), ``<path>.csv`` (one design per row) and ``<path>.json``
+        (settings and the selected design). Returns the stem."""
+        stem = Path(path).with_suffix("")
+        stem.parent.mkdir(parents=True, exist_ok=True)
+        np.savez(stem.with_suffix(".npz"), gains=self.gains, zeta_max=self.zeta_max, effort=self.effort)
+        rows = ["k1_N_per_m,k2_Ns_per_m,k3_N_per_m,k4_Ns_per_m,zeta_max,effort"]
+        rows += [",".join(f"{x:.10g}" for x in (*g, z, e)) for g, z, e in zip(self.gains, self.zeta_max, self.effort)]
+        stem.with_suffix(".csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+        meta = {"settings": self.settings, "selected": self.select().to_dict()}
+        stem.with_suffix(".json").write_text(json.dumps(meta, indent=2), encoding="utf-8")
+        return stem
+
+    @classmethod
+    def load(cls, path: str | Path) -> "ParetoFront":
+        stem = Path(path).with_suffix("")
+        arrays = np.load(stem.with_suffix(".npz"))
+        meta = json.loads(stem.with_suffix(".json").read_text(encoding="utf-8"))
+        return cls(gains=arrays["gains"], zeta_max=arrays["zeta_max"], effort=arrays["effort"], settings=meta["settings"])
+
+    def plot(self, ax=None, zeta_limit: float = PAPER_ZETA_LIMIT, label: str | None = None):
+        """The paper's Fig. 3 view: effort against zeta_max, with the Eq. 13 design marked."""
+        import matplotlib.pyplot as plt
+
+        ax = ax if ax is not None else plt.subplots(figsize=(6, 4.5))[1]
+        ax.plot(self.zeta_max, self.effort, ".", markersize=4, label=label or "Pareto front")
+        chosen = self.select(zeta_limit)
+        ax.plot([chosen.zeta_max], [chosen.effort], "r*", markersize=12,
+                label=f"Eq. 13: zeta_max {chosen.zeta_max:.3f}")
+        ax.set_yscale("log")
+        ax.set_xlabel("zeta_max [-]")
+        ax.set_ylabel("K_c^T K_c [(N/m)^2, (N s/m)^2]")
+        ax.legend(fontsize=8)
+        return ax
+
+
+def optimize_gains(
+    params: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    population: int = PAPER_POPULATION,
+    generations: int = PAPER_GENERATIONS,
+    seed: int = 1,
+    progress: Progress | None = None,
+    checkpoint: str | Path | None = None,
+    checkpoint_every: int = 25,
+    threads: int = 0,
+) -> ParetoFront:
+    """Solve Eq. 12 by NSGA-II (pymoo defaults but population and generations, as the paper).
+
+    ``seed`` makes a run reproducible. With ``checkpoint``, the algorithm's whole state is written
+    there every ``checkpoint_every`` generations, and a run started with an existing checkpoint of
+    the same settings continues from it: an interrupted run loses at most that many generations and
+    ends with the same front as an uninterrupted one. The checkpoint is removed when the run ends.
+    """
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    if not (np.isfinite(speed_kmh) and speed_kmh > 0):
+        raise ValueError(f"speed_kmh = {speed_kmh} is outside the allowed range (0, inf)")
+    if int(population) != population or population < 4:
+        raise ValueError(f"population = {population} is not allowed: NSGA-II needs a whole number >= 4")
+    if int(generations) != generations or generations < 1:
+        raise ValueError(f"generations = {generations} is not allowed: a whole number >= 1")
+    low, high = gain_bounds(bounds)
+    settings = {
+        "speed_kmh": float(speed_kmh), "params": params.to_dict(), "lower": low.tolist(), "upper": high.tolist(),
+        "population": int(population), "generations": int(generations), "seed": int(seed),
+        "max_effort": float(np.sum(np.maximum(low**2, high**2))), "algorithm": "pymoo NSGA2 (defaults)",
+    }
+    problem = GainDesignProblem(params, speed_kmh, low, high, threads)
+    algorithm = _resume(checkpoint, settings)
+    if algorithm is None:
+        algorithm = NSGA2(pop_size=int(population))
+        algorithm.setup(problem, termination=("n_gen", int(generations)), seed=int(seed), verbose=False)
+    start = time.perf_counter()
+    while algorithm.has_next():
+        algorithm.next()
+        generation = algorithm.n_gen - 1 if algorithm.has_next() else int(generations)
+        if progress is not None:
+            progress(generation, int(generations), float(algorithm.opt.get("F")[:, 0].min()))
+        if checkpoint is not None and algorithm.has_next() and generation % checkpoint_every == 0:
+            _write_checkpoint(checkpoint, settings, algorithm)
+    result = algorithm.result()
+    if checkpoint is not None and Path(checkpoint).exists():
+        Path(checkpoint).unlink()
+    X, F = np.atleast_2d(result.X), np.atleast_2d(result.F)
+    order = np.argsort(F[:, 0], kind="stable")
+    settings.update(seconds=time.perf_counter() - start, evaluations=int(algorithm.evaluator.n_eval))
+    return ParetoFront(gains=X[order], zeta_max=F[order, 0], effort=F[order, 1], settings=settings)
+
+
+def _write_checkpoint(path: str | Path, settings: dict[str, Any], algorithm) -> None:
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    partial = path.with_name(path.name + ".partial")
+    with open(partial, "wb") as handle:
+        pickle.dump({"settings": settings, "algorithm": algorithm}, handle)
+    os.replace(partial, path)  # atomic: a crash mid-write leaves the previous checkpoint intact
+
+
+def _resume(path: str | Path | None, settings: dict[str, Any]):
+    if path is None or not Path(path).exists():
+        return None
+    with open(path, "rb") as handle:
+        saved = pickle.load(handle)
+    if saved["settings"] != settings:
+        raise ValueError(f"checkpoint {path} was written for other settings; remove it or use another path")
+    return saved["algorithm"]

@@ -1,0 +1,120 @@
+import numpy as np
+import pytest
+from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.core.problem import Problem
+from pymoo.optimize import minimize
+
+import bogie
+from bogie import PAPER_GAINS, BogieParameters, LinearModel, numpy_reference
+from bogie.optimize import ParetoFront, optimize_gains, select_design
+
+FAULT = BogieParameters().with_yaw_damper_fault()
+
+
+def test_selection_rule_of_eq_13():
+    gains = np.arange(20.0).reshape(5, 4)
+    zeta = np.array([-0.20, -0.16, -0.151, -0.149, -0.10])
+    effort = np.array([50.0, 40.0, 30.0, 20.0, 10.0])
+    chosen = select_design(gains, zeta, effort)
+    assert chosen.zeta_set == -0.15 and chosen.zeta_max == -0.151 and chosen.gains == (8.0, 9.0, 10.0, 11.0)
+    # A front that never reaches -0.15: zeta_set is its own minimum, and that point is chosen.
+    weak = select_design(gains, zeta + 0.1, effort)
+    assert weak.zeta_set == pytest.approx(-0.10) and weak.zeta_max == pytest.approx(-0.10)
+    with pytest.raises(ValueError, match="empty"):
+        select_design(np.zeros((0, 4)), np.zeros(0), np.zeros(0))
+
+
+def test_runs_are_reproducible_by_seed():
+    a = optimize_gains(FAULT, population=20, generations=10, seed=5)
+    b = optimize_gains(FAULT, population=20, generations=10, seed=5)
+    c = optimize_gains(FAULT, population=20, generations=10, seed=6)
+    assert np.array_equal(a.gains, b.gains) and not np.array_equal(a.gains, c.gains)
+    assert a.settings["evaluations"] == 200
+
+
+class NumpyGainProblem(Problem):
+    """The plain alternative: the same objectives with the closed loops and eigvals in NumPy."""
+
+    def __init__(self, model):
+        super().__init__(n_var=4, n_obj=2, xl=-1e5, xu=1e5)
+        self.model = model
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        out["F"] = np.column_stack([numpy_reference.zeta_max(self.model, X), np.sum(X**2, axis=1)])
+
+
+def test_front_quality_at_least_that_of_pymoo_over_a_numpy_model():
+    model = LinearModel(FAULT, 350.0)
+    ours, theirs = [], []
+    for seed in (1, 2, 3):
+        front = optimize_gains(FAULT, population=40, generations=40, seed=seed)
+        ours.append(front.hypervolume())
+        res = minimize(NumpyGainProblem(model), NSGA2(pop_size=40), ("n_gen", 40), seed=seed, verbose=False)
+        plain = ParetoFront(res.X, res.F[:, 0], res.F[:, 1], front.settings)
+        theirs.append(plain.hypervolume())
+    assert np.mean(ours) >= np.mean(theirs) - 1e-9 * abs(np.mean(theirs))
+    assert min(ours) > 0
+
+
+def test_selected_design_at_350_kmh_meets_the_limit_with_least_effort():
+    front = optimize_gains(FAULT, population=100, generations=100, seed=1)
+    chosen = front.select()
+    assert chosen.zeta_max <= -0.15
+    # Recomputed independently, the design keeps its index.
+    assert bogie.zeta_max(FAULT, 350.0, chosen.gains) == pytest.approx(chosen.zeta_max, abs=1e-12)
+    # The paper's gains also meet -0.15 here (zeta_max -0.158); the optimiser needs less effort.
+    assert bogie.zeta_max(FAULT, 350.0, PAPER_GAINS) <= -0.15
+    assert chosen.effort < float(np.sum(np.square(PAPER_GAINS)))
+    # The paper: minimum zeta_max on the 10 kg front about -0.16.
+    assert front.zeta_max.min() == pytest.approx(-0.16, abs=0.01)
+
+
+def test_interrupted_run_resumes_from_its_checkpoint_to_the_same_front(tmp_path):
+    checkpoint = tmp_path / "run.pkl"
+    reference = optimize_gains(FAULT, population=24, generations=30, seed=4)
+
+    def stop_at_17(generation, generations, best):
+        if generation == 17:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        optimize_gains(FAULT, population=24, generations=30, seed=4, progress=stop_at_17, checkpoint=checkpoint,
+                       checkpoint_every=5)
+    assert checkpoint.exists()
+    resumed = optimize_gains(FAULT, population=24, generations=30, seed=4, checkpoint=checkpoint, checkpoint_every=5)
+    assert np.array_equal(resumed.gains, reference.gains)
+    assert not checkpoint.exists()
+    with pytest.raises(KeyboardInterrupt):
+        optimize_gains(FAULT, population=24, generations=30, seed=4, progress=stop_at_17, checkpoint=checkpoint,
+                       checkpoint_every=5)
+    with pytest.raises(ValueError, match="other settings"):
+        optimize_gains(FAULT, population=24, generations=30, seed=9, checkpoint=checkpoint)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"bounds": (1e5, -1e5)}, "infeasible gain bounds"),
+        ({"bounds": ((0, 0, 0, 0), (1, 1, 0, 1))}, "infeasible gain bounds"),
+        ({"bounds": (-np.inf, 1e5)}, "finite"),
+        ({"population": 3}, "population = 3"),
+        ({"population": 10.5}, "population"),
+        ({"generations": 0}, "generations"),
+        ({"speed_kmh": 0.0}, "speed_kmh"),
+    ],
+)
+def test_bad_settings_fail_before_any_work(kwargs, message):
+    with pytest.raises(ValueError, match=message):
+        optimize_gains(FAULT, **kwargs)
+
+
+def test_front_saves_loads_and_plots(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    front = optimize_gains(FAULT, population=20, generations=5, seed=2)
+    stem = front.save(tmp_path / "front")
+    loaded = ParetoFront.load(stem)
+    assert np.array_equal(loaded.gains, front.gains) and loaded.settings["seed"] == 2
+    assert (tmp_path / "front.csv").read_text().startswith("k1_N_per_m,k2_Ns_per_m")
+    ax = front.plot()
+    assert ax.get_yscale() == "log" and len(ax.lines) == 2
