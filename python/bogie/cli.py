@@ -187,7 +187,7 @@ def cmd_optimize(args) -> None:
     bar = _ProgressBar("NSGA-II generations")
     try:
         front = optimize_gains(_params(args), args.speed_kmh, tuple(args.bounds), population, generations, args.seed,
-                               progress=bar, checkpoint=args.out / "checkpoint.pkl")
+                               progress=bar, checkpoint=args.out / "checkpoint.pkl", driver=args.driver)
     finally:
         bar.close()
     stem = front.save(args.out / "pareto_front")
@@ -314,6 +314,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--bounds", type=float, nargs=2, default=(-1e5, 1e5), metavar=("LOW", "HIGH"),
                    help="search box of every gain (default -1e5 1e5)")
     p.add_argument("--zeta-limit", type=float, default=-0.15, help="the -0.15 of Eq. 13")
+    p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
+                   help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
     p.add_argument("--out", type=Path, default=Path("optimize"), help="output folder (a checkpoint lives there "
                    "while running: rerun the same command to resume)")
     p.set_defaults(run=cmd_optimize)

@@ -1,8 +1,10 @@
 """Optimal feedback gains by NSGA-II (paper section 3, Eq. 12-13).
 
 The multi-objective problem ``min {zeta_max(K_c), K_c^T K_c}`` over the four gains
-``[k1, k2, k3, k4]`` is solved by pymoo's NSGA-II; every generation is evaluated by one batch call
-into the C++ core (a vectorised pymoo ``Problem``, no per-individual Python). The design of the
+``[k1, k2, k3, k4]`` is solved by NSGA-II; every generation is evaluated by one batch call into the
+C++ core (no per-individual Python). Two drivers: pymoo's NSGA-II (default; a vectorised pymoo
+``Problem``) and pygmo's (``driver="pygmo"``, extra ``bogie[pygmo]``; a batch fitness evaluator),
+whose own overhead per generation is far smaller than pymoo's. The design of the
 paper's Eq. 13 is then taken from the Pareto set: ``zeta_set = max(min zeta_max, -0.15)`` and the
 point of least effort with ``zeta_max <= zeta_set``.
 """
@@ -29,6 +31,7 @@ PAPER_POPULATION = 500
 PAPER_GENERATIONS = 1000
 #: Default search box of every gain [N/m or N s/m].
 DEFAULT_GAIN_BOUND = 1.0e5
+DRIVERS = ("pymoo", "pygmo")
 #: zeta_set of Eq. 13 before the front's own minimum is taken into account.
 PAPER_ZETA_LIMIT = -0.15
 
@@ -53,11 +56,13 @@ class GainDesignProblem(Problem):
                  threads: int = 0) -> None:
         super().__init__(n_var=4, n_obj=2, xl=low, xu=high)
         self.params, self.speed_kmh, self.threads = params, float(speed_kmh), threads
-        self.evaluations = 0
+        self.evaluations, self.seconds = 0, 0.0  # count and wall time of the evaluations
 
     def _evaluate(self, X, out, *args, **kwargs):
+        start = time.perf_counter()
         out["F"] = np.column_stack([zeta_max(self.params, self.speed_kmh, X, threads=self.threads), np.sum(X**2, axis=1)])
         self.evaluations += X.shape[0]
+        self.seconds += time.perf_counter() - start
 
 
 @dataclasses.dataclass(frozen=True)
@@ -156,9 +161,11 @@ def optimize_gains(
     checkpoint: str | Path | None = None,
     checkpoint_every: int = 25,
     threads: int = 0,
+    driver: str = "pymoo",
 ) -> ParetoFront:
-    """Solve Eq. 12 by NSGA-II (pymoo defaults but population and generations, as the paper).
+    """Solve Eq. 12 by NSGA-II (the library's defaults but population and generations, as the paper).
 
+    ``driver``: ``"pymoo"`` or ``"pygmo"`` (pygmo's population must be a multiple of 4).
     ``seed`` makes a run reproducible. With ``checkpoint``, the algorithm's whole state is written
     there every ``checkpoint_every`` generations, and a run started with an existing checkpoint of
     the same settings continues from it: an interrupted run loses at most that many generations and
@@ -171,40 +178,117 @@ def optimize_gains(
         raise ValueError(f"population = {population} is not allowed: NSGA-II needs a whole number >= 4")
     if int(generations) != generations or generations < 1:
         raise ValueError(f"generations = {generations} is not allowed: a whole number >= 1")
+    if driver not in DRIVERS:
+        raise ValueError(f"driver must be one of {DRIVERS}, got {driver!r}")
+    if driver == "pygmo" and population % 4:
+        raise ValueError(f"population = {population} is not allowed by pygmo's NSGA-II: a multiple of 4")
     low, high = gain_bounds(bounds)
     settings = {
         "speed_kmh": float(speed_kmh), "params": params.to_dict(), "lower": low.tolist(), "upper": high.tolist(),
         "population": int(population), "generations": int(generations), "seed": int(seed),
-        "max_effort": float(np.sum(np.maximum(low**2, high**2))), "algorithm": "pymoo NSGA2 (defaults)",
+        "max_effort": float(np.sum(np.maximum(low**2, high**2))), "algorithm": f"{driver} NSGA-II (defaults)",
+        "checkpoint_every": int(checkpoint_every),
     }
     problem = GainDesignProblem(params, speed_kmh, low, high, threads)
-    algorithm = _resume(checkpoint, settings)
-    if algorithm is None:
-        algorithm = NSGA2(pop_size=int(population))
-        algorithm.setup(problem, termination=("n_gen", int(generations)), seed=int(seed), verbose=False)
     start = time.perf_counter()
-    while algorithm.has_next():
-        algorithm.next()
-        generation = algorithm.n_gen - 1 if algorithm.has_next() else int(generations)
-        if progress is not None:
-            progress(generation, int(generations), float(algorithm.opt.get("F")[:, 0].min()))
-        if checkpoint is not None and algorithm.has_next() and generation % checkpoint_every == 0:
-            _write_checkpoint(checkpoint, settings, algorithm)
-    result = algorithm.result()
+    run = _run_pymoo if driver == "pymoo" else _run_pygmo
+    X, F = run(problem, settings, progress, checkpoint)
     if checkpoint is not None and Path(checkpoint).exists():
         Path(checkpoint).unlink()
-    X, F = np.atleast_2d(result.X), np.atleast_2d(result.F)
     order = np.argsort(F[:, 0], kind="stable")
-    settings.update(seconds=time.perf_counter() - start, evaluations=int(algorithm.evaluator.n_eval))
+    settings.update(seconds=time.perf_counter() - start, evaluations=problem.evaluations,
+                    evaluation_seconds=problem.seconds)
     return ParetoFront(gains=X[order], zeta_max=F[order, 0], effort=F[order, 1], settings=settings)
 
 
-def _write_checkpoint(path: str | Path, settings: dict[str, Any], algorithm) -> None:
+def _run_pymoo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None, checkpoint):
+    population, generations = settings["population"], settings["generations"]
+    state = _resume(checkpoint, settings)
+    algorithm = state["algorithm"] if state else None
+    if state:
+        problem.evaluations = state["evaluations"]
+    if algorithm is None:
+        algorithm = NSGA2(pop_size=population)
+        algorithm.setup(problem, termination=("n_gen", generations), seed=settings["seed"], verbose=False)
+    else:
+        algorithm.problem = problem
+    while algorithm.has_next():
+        algorithm.next()
+        generation = algorithm.n_gen - 1 if algorithm.has_next() else generations
+        if progress is not None:
+            progress(generation, generations, float(algorithm.opt.get("F")[:, 0].min()))
+        if checkpoint is not None and algorithm.has_next() and generation % settings["checkpoint_every"] == 0:
+            _write_checkpoint(checkpoint, settings, {"algorithm": algorithm, "evaluations": problem.evaluations})
+    result = algorithm.result()
+    return np.atleast_2d(result.X), np.atleast_2d(result.F)
+
+
+class _PygmoProblem:
+    """Eq. 12 for pygmo: ``batch_fitness`` evaluates a whole population in one C++ call."""
+
+    def __init__(self, problem: GainDesignProblem) -> None:
+        self.problem = problem
+
+    def fitness(self, x):
+        return self.batch_fitness(np.asarray(x))
+
+    def batch_fitness(self, dvs):
+        X = np.asarray(dvs, dtype=float).reshape(-1, 4)
+        out: dict[str, np.ndarray] = {}
+        self.problem._evaluate(X, out)
+        return out["F"].ravel()
+
+    def get_bounds(self):
+        return (self.problem.xl.tolist(), self.problem.xu.tolist())
+
+    def get_nobj(self) -> int:
+        return 2
+
+
+def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None, checkpoint):
+    try:
+        import pygmo as pg
+    except ImportError as error:  # pragma: no cover - depends on the environment
+        raise ImportError("driver='pygmo' needs pygmo: pip install 'bogie[pygmo]'") from error
+    generations, chunk = settings["generations"], settings["checkpoint_every"]
+    bfe = pg.bfe(pg.member_bfe())
+    state = _resume(checkpoint, settings)
+    if state:
+        algorithm, population, done = state["algorithm"], state["population"], state["generation"]
+        problem.evaluations = state["evaluations"]
+    else:
+        nsga2 = pg.nsga2(gen=chunk, seed=settings["seed"])
+        nsga2.set_bfe(bfe)
+        algorithm, done = pg.algorithm(nsga2), 0
+        population = pg.population(pg.problem(_PygmoProblem(problem)), size=settings["population"],
+                                   seed=settings["seed"], b=bfe)
+    # Every run evolves in chunks of the checkpoint interval, so a resumed run repeats the same steps.
+    while done < generations:
+        if generations - done < chunk:
+            nsga2 = pg.nsga2(gen=generations - done, seed=settings["seed"] + done)
+            nsga2.set_bfe(bfe)
+            algorithm = pg.algorithm(nsga2)
+        population = algorithm.evolve(population)
+        done = min(generations, done + chunk)
+        if progress is not None:
+            progress(done, generations, float(population.get_f()[:, 0].min()))
+        if checkpoint is not None and done < generations:
+            _write_checkpoint(checkpoint, settings, {"algorithm": algorithm, "population": population,
+                                                    "generation": done, "evaluations": problem.evaluations})
+    # pygmo evaluates a copy of the problem: take its counters back.
+    evaluated = population.problem.extract(_PygmoProblem).problem
+    problem.evaluations, problem.seconds = evaluated.evaluations, evaluated.seconds
+    F = population.get_f()
+    front = pg.non_dominated_front_2d(F)
+    return population.get_x()[front], F[front]
+
+
+def _write_checkpoint(path: str | Path, settings: dict[str, Any], state: dict[str, Any]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
     partial = path.with_name(path.name + ".partial")
     with open(partial, "wb") as handle:
-        pickle.dump({"settings": settings, "algorithm": algorithm}, handle)
+        pickle.dump({"settings": settings, **state}, handle)
     os.replace(partial, path)  # atomic: a crash mid-write leaves the previous checkpoint intact
 
 
@@ -213,6 +297,6 @@ def _resume(path: str | Path | None, settings: dict[str, Any]):
         return None
     with open(path, "rb") as handle:
         saved = pickle.load(handle)
-    if saved["settings"] != settings:
+    if saved.pop("settings") != settings:
         raise ValueError(f"checkpoint {path} was written for other settings; remove it or use another path")
-    return saved["algorithm"]
+    return saved

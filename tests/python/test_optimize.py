@@ -118,3 +118,27 @@ def test_front_saves_loads_and_plots(tmp_path):
     assert (tmp_path / "front.csv").read_text().startswith("k1_N_per_m,k2_Ns_per_m")
     ax = front.plot()
     assert ax.get_yscale() == "log" and len(ax.lines) == 2
+
+
+def test_pygmo_driver_reaches_the_same_front_quality_and_resumes(tmp_path):
+    pytest.importorskip("pygmo")
+    reference = optimize_gains(FAULT, population=40, generations=40, seed=3, driver="pygmo", checkpoint_every=10)
+    pymoo_front = optimize_gains(FAULT, population=40, generations=40, seed=3)
+    assert reference.settings["evaluations"] == 40 * 41
+    assert reference.hypervolume() == pytest.approx(pymoo_front.hypervolume(), rel=0.02)
+    checkpoint = tmp_path / "pygmo.pkl"
+
+    def stop_at_20(generation, generations, best):
+        if generation == 20:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        optimize_gains(FAULT, population=40, generations=40, seed=3, driver="pygmo", checkpoint_every=10,
+                       progress=stop_at_20, checkpoint=checkpoint)
+    resumed = optimize_gains(FAULT, population=40, generations=40, seed=3, driver="pygmo", checkpoint_every=10,
+                             checkpoint=checkpoint)
+    assert np.array_equal(resumed.gains, reference.gains)
+    with pytest.raises(ValueError, match="multiple of 4"):
+        optimize_gains(FAULT, population=42, driver="pygmo")
+    with pytest.raises(ValueError, match="driver"):
+        optimize_gains(FAULT, driver="scipy")
