@@ -183,26 +183,32 @@ def cmd_optimize(args) -> None:
     from bogie.optimize import optimize_gains
 
     population, generations = (100, 100) if args.quick else (args.population, args.generations)
+    base = _params(args)
+    masses = args.masses or [base.oscillator_mass]
     args.out.mkdir(parents=True, exist_ok=True)
-    bar = _ProgressBar("NSGA-II generations")
-    try:
-        front = optimize_gains(_params(args), args.speed_kmh, tuple(args.bounds), population, generations, args.seed,
-                               progress=bar, checkpoint=args.out / "checkpoint.pkl", driver=args.driver)
-    finally:
-        bar.close()
-    stem = front.save(args.out / "pareto_front")
-    chosen = front.select(args.zeta_limit)
-    fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    front.plot(ax=ax, zeta_limit=args.zeta_limit)
-    ax.set_title(f"Pareto front, {args.speed_kmh:g} km/h, m_o = {front.settings['params']['oscillator_mass']:g} kg")
+    fig, axes = plt.subplots(1, len(masses), figsize=(6.5 * len(masses), 4.5), squeeze=False)
+    for ax, mass in zip(axes[0], masses):
+        tag = f"m{mass:g}kg"
+        bar = _ProgressBar(f"NSGA-II, m_o = {mass:g} kg")
+        try:
+            front = optimize_gains(base.replace(oscillator_mass=mass), args.speed_kmh, tuple(args.bounds), population,
+                                   generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.pkl",
+                                   driver=args.driver)
+        finally:
+            bar.close()
+        stem = front.save(args.out / f"pareto_front_{tag}")
+        chosen = front.select(args.zeta_limit)
+        front.plot(ax=ax, zeta_limit=args.zeta_limit)
+        ax.set_title(f"Pareto front, {args.speed_kmh:g} km/h, m_o = {mass:g} kg")
+        print(f"m_o = {mass:g} kg: {args.driver} NSGA-II, population {population}, {generations} generations, "
+              f"seed {args.seed}: {len(front.zeta_max)} Pareto designs in {front.settings['seconds']:.1f} s")
+        print(f"  minimum zeta_max on the front: {front.zeta_max.min():.4f}")
+        print(f"  Eq. 13 design (zeta_set = {chosen.zeta_set:.4f}): gains k1..k4 = "
+              + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
+        print(f"  wrote {stem}.npz, .csv, .json")
     fig.tight_layout()
-    fig.savefig(args.out / "pareto_front.png", dpi=120)
-    print(f"NSGA-II population {population}, {generations} generations, seed {args.seed}: "
-          f"{len(front.zeta_max)} Pareto designs in {front.settings['seconds']:.1f} s")
-    print(f"minimum zeta_max on the front: {front.zeta_max.min():.4f}")
-    print(f"Eq. 13 design (zeta_set = {chosen.zeta_set:.4f}): gains k1..k4 = "
-          + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
-    print(f"wrote {stem}.npz, .csv, .json and {args.out / 'pareto_front.png'}")
+    fig.savefig(args.out / "pareto_fronts.png", dpi=120)
+    print(f"wrote {args.out / 'pareto_fronts.png'}")
 
 
 def cmd_design_map(args) -> None:
@@ -307,6 +313,8 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
     _common(p, fault_by_default=True)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
+    p.add_argument("--masses", type=float, nargs="+", metavar="KG",
+                   help="one front per oscillator mass [kg] (Fig. 3: --masses 10 850); default: the parameters' mass")
     p.add_argument("--population", type=int, default=500, help="NSGA-II population (paper: 500)")
     p.add_argument("--generations", type=int, default=1000, help="NSGA-II generations (paper: 1000)")
     p.add_argument("--quick", action="store_true", help="population 100, 100 generations")

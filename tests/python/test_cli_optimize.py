@@ -1,0 +1,35 @@
+import json
+
+import numpy as np
+
+from bogie.cli import main
+from bogie.optimize import ParetoFront
+
+
+def test_optimize_writes_fronts_selected_gains_and_figure(tmp_path, capsys):
+    assert main(["optimize", "--population", "24", "--generations", "5", "--masses", "10", "850",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "Eq. 13 design" in out and "m_o = 850 kg" in out
+    front = ParetoFront.load(tmp_path / "pareto_front_m850kg")
+    assert front.settings["params"]["oscillator_mass"] == 850.0 and front.settings["params"]["yaw_damper_fault"]
+    meta = json.loads((tmp_path / "pareto_front_m10kg.json").read_text())
+    assert np.isfinite(meta["selected"]["zeta_max"])
+    assert (tmp_path / "pareto_fronts.png").stat().st_size > 10_000
+    assert not list(tmp_path.glob("checkpoint_*"))
+
+
+def test_design_map_quick_writes_figures_and_resumes(tmp_path, capsys):
+    args = ["design-map", "--quick", "--masses", "10", "--out", str(tmp_path)]
+    assert main(args) == 0
+    data = json.loads((tmp_path / "fig2_design_map.json").read_text())
+    assert np.array(data["zeta_max"]).shape == (1, 6, 6) and data["method"] == "de"
+    assert (tmp_path / "fig4_mass_effect.png").stat().st_size > 10_000
+    capsys.readouterr()
+    assert main(args) == 0  # everything is in the stores: nothing is recomputed
+    assert json.loads((tmp_path / "fig2_design_map.json").read_text()) == data
+
+
+def test_optimize_bad_settings_exit_cleanly(tmp_path, capsys):
+    assert main(["optimize", "--bounds", "5", "-5", "--out", str(tmp_path)]) == 2
+    assert "infeasible gain bounds" in capsys.readouterr().err
