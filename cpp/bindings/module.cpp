@@ -5,4 +5,5 @@ PYBIND11_MODULE(_core, m) {
     bind_parameters(m);
     bind_model(m);
     bind_stability(m);
+    bind_delay(m);
 }

@@ -44,6 +44,18 @@ public:
         return closed_;
     }
 
+    // A, B and G = K_c D T_1 of case i (G empty without gains).
+    const StateSpace& open_loop(long long i) {
+        system_matrix(i);
+        return ss_;
+    }
+    Eigen::MatrixXd feedback(long long i) {
+        system_matrix(i);
+        const long long gi = cases_.gains.rows() == 1 ? 0 : i;
+        const Eigen::Vector4d k = cases_.gains.row(gi).transpose();
+        return gain_matrix(k) * full_output_;
+    }
+
 private:
     const CaseBatch& cases_;
     StateSpace ss_;
@@ -102,6 +114,71 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         for (long long i = begin; i < end; ++i) result[i] = modes(matrices.system_matrix(i));
+    });
+    return result;
+}
+
+namespace {
+void validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options) {
+    if (cases.gains.rows() == 0) throw std::invalid_argument("a delay acts in the feedback: give gains");
+    if (delays.size() == 0) throw std::invalid_argument("delays must hold at least one delay");
+    for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
+    validate_nodes(options.nodes);
+    validate_band(options.band);
+    validate_neutral_tolerance(options.neutral_tolerance);
+}
+
+long long delayed_case_count(const CaseBatch& cases, const Eigen::VectorXd& delays) {
+    const long long n = cases.size();
+    if (delays.size() == 1 || delays.size() == n) return n;
+    if (n == 1) return delays.size();
+    std::ostringstream msg;
+    msg << "delays has " << delays.size() << " entries, which does not broadcast against " << n << " cases";
+    throw std::invalid_argument(msg.str());
+}
+
+Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, const DelayOptions& options) {
+    if (tau == 0.0) return matrices.system_matrix(i);
+    const StateSpace& ss = matrices.open_loop(i);
+    const Eigen::MatrixXd G = matrices.feedback(i);
+    if (options.form == CtaForm::full) return cta_full(ss.A, -ss.B * G, tau, options.nodes);
+    return cta_reduced(ss.A, -ss.B, G, tau, options.nodes);
+}
+
+// A single-case view of a batch, for the per-case entry points.
+long long source_index(long long count, long long i) { return count == 1 ? 0 : i; }
+}  // namespace
+
+Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
+                                      const DelayOptions& options) {
+    validate_delays(cases, delays, options);
+    const long long n = delayed_case_count(cases, delays);
+    if (i < 0 || i >= n) throw std::invalid_argument("case index out of range");
+    CaseMatrices matrices(cases);
+    return delayed_matrix(matrices, source_index(cases.size(), i), delays(source_index(delays.size(), i)), options);
+}
+
+Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
+                                     const DelayOptions& options) {
+    return eigenvalues(delayed_system_matrix(cases, delays, i, options));
+}
+
+Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                    const DelayOptions& options, int threads) {
+    validate_delays(cases, delays, options);
+    const long long n = delayed_case_count(cases, delays);
+    const long long base = cases.size();
+    Eigen::MatrixXd result(n, 3);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        CaseMatrices matrices(cases);
+        EigenvalueSolver solver;
+        for (long long i = begin; i < end; ++i) {
+            const double tau = delays(source_index(delays.size(), i));
+            const DelayIndex index = band_limited_index(
+                solver.compute(delayed_matrix(matrices, source_index(base, i), tau, options)), options.band,
+                options.neutral_tolerance);
+            result.row(i) << index.zeta_max, index.spectral_abscissa, index.roots_in_band;
+        }
     });
     return result;
 }

@@ -6,6 +6,7 @@
 
 #include <Eigen/Dense>
 
+#include "bogie/delay.hpp"
 #include "bogie/model.hpp"
 #include "bogie/stability.hpp"
 
@@ -30,6 +31,26 @@ Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance 
 Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads = 0);
 // Eigenvalues and unit eigenvectors of every case.
 std::vector<Modes> modes_batch(const CaseBatch& cases, int threads = 0);
+
+// The delayed closed loop u(t) = -K_c z(t - tau): x' = A x(t) - B G x(t - tau), G = K_c D T_1.
+enum class CtaForm { reduced, full };
+struct DelayOptions {
+    int nodes = 20;                            // Chebyshev nodes N (the paper: 20 points)
+    double band = 2.0 * 3.14159265358979323846 * 60.0;  // |Im lambda| limit of the index [rad/s]
+    CtaForm form = CtaForm::reduced;
+    double neutral_tolerance = kDefaultNeutralTolerance;
+};
+
+// The system matrix whose eigenvalues approximate the delayed spectrum of case i (the undelayed
+// closed loop when tau = 0). delays has 1 or n entries [s]; cases need gains.
+Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
+                                      const DelayOptions& options);
+// Rows: cases; columns: zeta_max in the band, spectral abscissa in the band, roots in the band.
+Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                    const DelayOptions& options, int threads = 0);
+// Every eigenvalue of the approximation of case i (unsorted).
+Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
+                                     const DelayOptions& options);
 
 enum class CriticalSpeedStatus { found, stable_throughout, unstable_at_lowest_speed };
 

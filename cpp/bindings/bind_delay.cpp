@@ -1,0 +1,58 @@
+#include <pybind11/complex.h>
+#include <pybind11/eigen.h>
+#include <pybind11/stl.h>
+
+#include <vector>
+
+#include "bindings.hpp"
+#include "bogie/batch.hpp"
+#include "bogie/delay.hpp"
+
+namespace py = pybind11;
+using namespace bogie;
+
+namespace {
+CaseBatch make_cases(std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains) {
+    if (gains.size() == 0) gains.resize(0, 4);
+    return CaseBatch{std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators};
+}
+
+DelayOptions make_options(int nodes, double band, const std::string& form, double neutral_tolerance) {
+    if (form != "reduced" && form != "full")
+        throw std::invalid_argument("form must be 'reduced' or 'full', got '" + form + "'");
+    return DelayOptions{nodes, band, form == "full" ? CtaForm::full : CtaForm::reduced, neutral_tolerance};
+}
+}  // namespace
+
+void bind_delay(py::module_& m) {
+    m.attr("DEFAULT_DELAY_NODES") = DelayOptions{}.nodes;
+    m.attr("DEFAULT_DELAY_BAND") = DelayOptions{}.band;
+    m.def("chebyshev_differentiation", &chebyshev_differentiation, py::arg("N"));
+    m.def("cta_full", &cta_full, py::arg("A0"), py::arg("A1"), py::arg("tau"), py::arg("N"));
+    m.def("cta_reduced", &cta_reduced, py::arg("A0"), py::arg("Bd"), py::arg("Cd"), py::arg("tau"), py::arg("N"));
+    m.def("band_limited_index",
+          [](const Eigen::VectorXcd& values, double band, double tol) {
+              const DelayIndex index = band_limited_index(values, band, tol);
+              return py::make_tuple(index.zeta_max, index.spectral_abscissa, index.roots_in_band);
+          },
+          py::arg("eigenvalues"), py::arg("band"), py::arg("neutral_tolerance") = kDefaultNeutralTolerance);
+    m.def("delayed_index_batch",
+          [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
+             int nodes, double band, const std::string& form, double tol, int threads) {
+              const CaseBatch cases = make_cases(std::move(params), std::move(speeds), std::move(gains));
+              const DelayOptions options = make_options(nodes, band, form, tol);
+              py::gil_scoped_release release;
+              return delayed_index_batch(cases, delays, options, threads);
+          },
+          py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
+          py::arg("form"), py::arg("neutral_tolerance") = kDefaultNeutralTolerance, py::arg("threads") = 0,
+          "Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band.");
+    m.def("delayed_system_matrix",
+          [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
+             long long i, int nodes, double band, const std::string& form) {
+              return delayed_system_matrix(make_cases(std::move(params), std::move(speeds), std::move(gains)), delays, i,
+                                           make_options(nodes, band, form, kDefaultNeutralTolerance));
+          },
+          py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("index"), py::arg("nodes"),
+          py::arg("band"), py::arg("form"));
+}

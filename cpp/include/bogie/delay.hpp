@@ -1,0 +1,39 @@
+// Time delay in the control, u(t) = -K_c z(t - tau): the continuous time approximation (CTA) of
+// the delay system x'(t) = A0 x(t) + A1 x(t - tau) by Chebyshev collocation of its infinitesimal
+// generator (the Chebyshev form of J.-Q. Sun's CTA; Breda, Maset & Vermiglio), and the stability
+// index restricted to a physical frequency band.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace bogie {
+
+// Chebyshev differentiation matrix on the N + 1 nodes x_j = cos(j pi / N), j = 0..N (Trefethen).
+Eigen::MatrixXd chebyshev_differentiation(int N);
+
+// The paper's form: the whole state on the N + 1 nodes theta_j = (tau / 2)(cos(j pi / N) - 1).
+// Size n (N + 1). Block row 0: [A0, 0, ..., 0, A1]; rows 1..N: (2 / tau) D_N[1:, :] (x) I_n.
+Eigen::MatrixXd cta_full(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau, int N);
+
+// The reduced form for A1 = Bd Cd of rank r: only the delayed signal s = Cd x is meshed, on the
+// nodes 1..N (node 0 is s(t) = Cd x(t) itself). Size n + r N; the same rightmost roots.
+//   x'   = A0 x + Bd s_N
+//   s_j' = (2 / tau) (D_j0 Cd x + sum_k>=1 D_jk s_k),  j = 1..N
+Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
+                            double tau, int N);
+
+void validate_delay(double tau);
+void validate_nodes(int N);
+void validate_band(double band);
+
+// Stability index of a delay system from the roots of a discretisation: zeta_max over the roots
+// with |Im| <= band [rad/s] (neutral roots left out, as without delay), and the spectral abscissa
+// (largest real part) over the same roots.
+struct DelayIndex {
+    double zeta_max;
+    double spectral_abscissa;
+    int roots_in_band;
+};
+DelayIndex band_limited_index(const Eigen::Ref<const Eigen::VectorXcd>& values, double band, double neutral_tolerance);
+
+}  // namespace bogie

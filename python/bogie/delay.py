@@ -1,0 +1,183 @@
+"""Time delay in the control (paper section 4): u(t) = -K_c z(t - tau).
+
+The delay system ``x'(t) = A x(t) - B G x(t - tau)`` (``G = K_c D T_1``) has infinitely many
+roots. The continuous time approximation (CTA) replaces it by a finite matrix whose rightmost
+eigenvalues converge to them: the paper's form meshes the whole state on N + 1 Chebyshev nodes
+(size ``16 (N + 1)``); the reduced form meshes only the delayed signal ``G x`` (size ``16 + 2 N``),
+with the same rightmost roots at a small fraction of the cost (the default).
+
+The stability index with delay is ``zeta_max`` over the roots with ``|Im| <= band`` (default
+``2 pi * 60 Hz``): the exact spectrum has chains of roots whose ``Re/|lambda|`` tends to 0 from
+below at high frequency, and the discretisation adds roots whose ratio drifts towards 0 as N grows,
+so the unrestricted ``zeta_max`` is not a property of the bogie (see docs/delay.md). The spectral
+abscissa over the same band is reported beside it. ``refine_roots`` gives an independent reference:
+Newton's method on ``det(lambda I - A0 - A1 exp(-lambda tau)) = 0``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+import numpy as np
+
+from bogie import _core
+from bogie.model import LinearModel, gains_array
+from bogie.parameters import BogieParameters
+from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, _core_params, _speeds
+
+DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
+DEFAULT_BAND_HZ: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi)
+FORMS = ("reduced", "full")
+
+
+def _delays(delay_s) -> np.ndarray:
+    delays = np.atleast_1d(np.asarray(delay_s, dtype=float))
+    if delays.ndim != 1:
+        raise ValueError(f"delay_s must be a scalar or a 1-D array, got shape {np.shape(delay_s)}")
+    bad = ~(np.isfinite(delays) & (delays >= 0))
+    if bad.any():
+        raise ValueError(f"delay_s = {delays[bad][0]} is outside the allowed range [0, inf) s")
+    return delays
+
+
+def _band(band_hz: float) -> float:
+    if not band_hz > 0:
+        raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
+    return 2 * np.pi * float(band_hz)
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayIndex:
+    """Band-limited stability index of the delayed closed loop (scalars or arrays of cases)."""
+
+    zeta_max: float | np.ndarray  #: [-]
+    spectral_abscissa: float | np.ndarray  #: largest real part in the band [1/s]
+    roots_in_band: int | np.ndarray
+
+
+def delayed_index(
+    params: BogieParameters | Sequence[BogieParameters] | None = None,
+    speed_kmh: float | np.ndarray = 350.0,
+    gains: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float | np.ndarray = 0.015,
+    nodes: int = DEFAULT_NODES,
+    band_hz: float = DEFAULT_BAND_HZ,
+    form: str = "reduced",
+    neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
+    threads: int = 0,
+) -> DelayIndex:
+    """The band-limited index of one case or of a batch (params, speeds, gains, delays broadcast).
+
+    ``delay_s = 0`` gives the undelayed closed loop (same index definition). One C++ call, all cores.
+    """
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    table = _core.delayed_index_batch(_core_params(params), _speeds(speed_kmh), gains_array(gains), _delays(delay_s),
+                                      int(nodes), _band(band_hz), form, neutral_tolerance, threads)
+    scalar = (params is None or isinstance(params, BogieParameters)) and np.ndim(speed_kmh) == 0 \
+        and np.ndim(gains) == 1 and np.ndim(delay_s) == 0
+    if scalar:
+        return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]))
+    return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int))
+
+
+def delayed_zeta_max(*args, **kwargs) -> float | np.ndarray:
+    """``delayed_index(...).zeta_max``."""
+    return delayed_index(*args, **kwargs).zeta_max
+
+
+def delayed_eigenvalues(
+    params: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float = 0.015,
+    nodes: int = DEFAULT_NODES,
+    form: str = "reduced",
+) -> np.ndarray:
+    """Every eigenvalue [rad/s] of the CTA matrix of one case (only the rightmost approximate roots)."""
+    matrix = delay_matrix(params, speed_kmh, gains, delay_s, nodes, form)
+    return _core.eigenvalues(matrix)
+
+
+def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015, nodes=DEFAULT_NODES,
+                 form="reduced") -> np.ndarray:
+    """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    return _core.delayed_system_matrix(_core_params(params), _speeds(speed_kmh), gains_array(gains),
+                                       _delays(delay_s), 0, int(nodes), _core.DEFAULT_DELAY_BAND, form)
+
+
+def delay_system(params: BogieParameters | None, speed_kmh: float, gains: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
+    """``(A0, A1)`` of ``x' = A0 x(t) + A1 x(t - tau)`` for the bogie with delayed feedback."""
+    model = LinearModel(params, speed_kmh)
+    A1 = model.closed_loop(gains) - model.A  # -B K_c D T_1
+    return model.A, A1
+
+
+@dataclasses.dataclass(frozen=True)
+class RefinedRoots:
+    """Roots of the characteristic equation refined by Newton's method."""
+
+    roots: np.ndarray  #: [rad/s]
+    residuals: np.ndarray  #: smallest singular value of M(lambda) relative to |M(lambda)|
+    iterations: np.ndarray
+    converged: np.ndarray
+
+
+def refine_roots(A0: np.ndarray, A1: np.ndarray, tau: float, guesses: Sequence[complex],
+                 tolerance: float = 1e-12, max_iterations: int = 30) -> RefinedRoots:
+    """Newton's method on ``M(lambda) v = 0, c^H v = 1`` with ``M(lambda) = lambda I - A0 - A1 e^{-lambda tau}``.
+
+    Each guess (e.g. a CTA root) starts from the singular vector of ``M`` at the guess. The residual
+    is ``sigma_min(M(lambda)) / |M(lambda)|_2``: near machine precision at a true root.
+    """
+    n = A0.shape[0]
+    identity = np.eye(n)
+    roots, residuals, iterations, converged = [], [], [], []
+
+    def M(lam):
+        return lam * identity - A0 - A1 * np.exp(-lam * tau)
+
+    for guess in np.atleast_1d(np.asarray(guesses, dtype=complex)):
+        lam = complex(guess)
+        v = np.linalg.svd(M(lam))[2][-1].conj()
+        c = v / np.vdot(v, v)
+        done, k = False, 0
+        for k in range(1, max_iterations + 1):
+            Ml = M(lam)
+            dM = identity + tau * A1 * np.exp(-lam * tau)
+            J = np.zeros((n + 1, n + 1), dtype=complex)
+            J[:n, :n], J[:n, n], J[n, :n] = Ml, dM @ v, c.conj()
+            F = np.concatenate([Ml @ v, [np.vdot(c, v) - 1.0]])
+            step = np.linalg.solve(J, -F)
+            v, lam = v + step[:n], lam + step[n]
+            if abs(step[n]) <= tolerance * max(1.0, abs(lam)):
+                done = True
+                break
+        singular = np.linalg.svd(M(lam), compute_uv=False)
+        roots.append(lam)
+        residuals.append(singular[-1] / singular[0])
+        iterations.append(k)
+        converged.append(done)
+    return RefinedRoots(np.array(roots), np.array(residuals), np.array(iterations), np.array(converged))
+
+
+def scalar_delay_roots(a: float, b: float, tau: float, branches: Sequence[int] = range(-5, 6)) -> np.ndarray:
+    """Exact roots of ``x' = a x(t) + b x(t - tau)``: ``lambda = a + W_k(b tau e^{-a tau}) / tau``
+    on the Lambert W branches ``k`` (the closed-form reference for the CTA tests)."""
+    from scipy.special import lambertw
+
+    return np.array([a + lambertw(b * tau * np.exp(-a * tau), k) / tau for k in branches])
+
+
+def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015,
+                     nodes: Sequence[int] = (5, 10, 15, 20, 30, 40), band_hz: float = DEFAULT_BAND_HZ,
+                     form: str = "reduced") -> dict[str, np.ndarray]:
+    """The band-limited index and the unrestricted zeta_max against the number of nodes N."""
+    limited, unrestricted = [], []
+    for n in nodes:
+        limited.append(delayed_index(params, speed_kmh, gains, delay_s, n, band_hz, form).zeta_max)
+        unrestricted.append(delayed_index(params, speed_kmh, gains, delay_s, n, np.inf, form).zeta_max)
+    return {"nodes": np.asarray(nodes), "band_limited": np.asarray(limited), "unrestricted": np.asarray(unrestricted)}

@@ -1,0 +1,81 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "bogie/batch.hpp"
+#include "bogie/delay.hpp"
+#include "helpers.hpp"
+
+using namespace bogie;
+
+namespace {
+CaseBatch paper_case(double speed) {
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    Eigen::MatrixXd gains(1, 4);
+    gains << 1858.0, 40630.0, 1858.0, 40630.0;
+    return CaseBatch{{p}, Eigen::VectorXd::Constant(1, speed), gains, Configuration::with_oscillators};
+}
+}  // namespace
+
+TEST_CASE("the Chebyshev matrix differentiates polynomials of degree <= N exactly") {
+    const int N = 6;
+    const Eigen::MatrixXd D = chebyshev_differentiation(N);
+    Eigen::VectorXd x(N + 1), f(N + 1), df(N + 1);
+    for (int j = 0; j <= N; ++j) {
+        x(j) = std::cos(M_PI * j / N);
+        f(j) = std::pow(x(j), 5) - 2 * x(j) * x(j);
+        df(j) = 5 * std::pow(x(j), 4) - 4 * x(j);
+    }
+    CHECK((D * f - df).cwiseAbs().maxCoeff() <= 1e-12);
+}
+
+TEST_CASE("reduced and full CTA give the same roots in the band") {
+    const CaseBatch cases = paper_case(350.0 / 3.6);
+    const Eigen::VectorXd delays = Eigen::VectorXd::Constant(1, 0.015);
+    DelayOptions reduced, full;
+    full.form = CtaForm::full;
+    CHECK(delayed_system_matrix(cases, delays, 0, reduced).rows() == 16 + 2 * 20);
+    CHECK(delayed_system_matrix(cases, delays, 0, full).rows() == 16 * 21);
+    const Eigen::MatrixXd a = delayed_index_batch(cases, delays, reduced);
+    const Eigen::MatrixXd b = delayed_index_batch(cases, delays, full);
+    CHECK(a(0, 0) == doctest::Approx(b(0, 0)).epsilon(1e-9));
+    CHECK(a(0, 1) == doctest::Approx(b(0, 1)).epsilon(1e-9));
+    // The full form also meshes the states that are not delayed: their transport modes are extra,
+    // strongly damped roots, so it counts more roots in the band than the reduced form.
+    CHECK(b(0, 2) >= a(0, 2));
+}
+
+TEST_CASE("a vanishing delay recovers the undelayed index; zero delay is the undelayed loop") {
+    const CaseBatch cases = paper_case(300.0 / 3.6);
+    const double undelayed = zeta_max(eigenvalues(state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators).A -
+                                                  state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators).B *
+                                                      gain_matrix(cases.gains.row(0).transpose()) * output_matrix_full_state(cases.params[0])));
+    Eigen::VectorXd delays(2);
+    delays << 0.0, 1e-7;
+    const Eigen::MatrixXd index = delayed_index_batch(cases, delays, DelayOptions{});
+    CHECK(index(0, 0) == doctest::Approx(undelayed).epsilon(1e-12));
+    CHECK(index(1, 0) == doctest::Approx(undelayed).epsilon(1e-5));
+}
+
+TEST_CASE("delay inputs are checked") {
+    const CaseBatch cases = paper_case(80.0);
+    DelayOptions options;
+    CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, -0.01), options), std::invalid_argument);
+    CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, std::nan("")), options), std::invalid_argument);
+    options.nodes = 1;
+    CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 0.01), options), std::invalid_argument);
+    options = DelayOptions{};
+    options.band = 0.0;
+    CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 0.01), options), std::invalid_argument);
+    options.band = 1e-6;  // positive, but no root has |Im| that small except real ones: use the index check
+    Eigen::VectorXcd only_oscillatory(2);
+    only_oscillatory << std::complex<double>(-1.0, 5.0), std::complex<double>(-1.0, -5.0);
+    CHECK_THROWS_AS(band_limited_index(only_oscillatory, 1.0, 1e-3), std::invalid_argument);
+    CaseBatch no_gains = cases;
+    no_gains.gains.resize(0, 4);
+    CHECK_THROWS_AS(delayed_index_batch(no_gains, Eigen::VectorXd::Constant(1, 0.01), DelayOptions{}), std::invalid_argument);
+    CHECK_THROWS_AS(cta_full(Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2), 0.0, 10), std::invalid_argument);
+}
