@@ -47,6 +47,35 @@ void bind_delay(py::module_& m) {
           py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
           py::arg("form"), py::arg("neutral_tolerance") = kDefaultNeutralTolerance, py::arg("threads") = 0,
           "Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band.");
+    m.def("delayed_modes_batch",
+          [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
+             int nodes, double band, const std::string& form, int threads) {
+              const CaseBatch cases = make_cases(std::move(params), std::move(speeds), std::move(gains));
+              const DelayOptions options = make_options(nodes, band, form, kDefaultNeutralTolerance);
+              std::vector<Modes> result;
+              {
+                  py::gil_scoped_release release;
+                  result = delayed_modes_batch(cases, delays, options, threads);
+              }
+              py::list out;
+              for (const auto& m : result) out.append(py::make_tuple(m.values, m.vectors));
+              return out;
+          },
+          py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
+          py::arg("form"), py::arg("threads") = 0,
+          "Per case: (eigenvalues, state part of the eigenvectors as columns).");
+    m.def("critical_speed_delayed",
+          [](const BogieParameters& p, Eigen::MatrixXd gains, double delay, int nodes, double band,
+             const std::string& form, double lowest, double highest, int grid_points, double speed_tolerance,
+             int threads) {
+              const DelayOptions options = make_options(nodes, band, form, kDefaultNeutralTolerance);
+              py::gil_scoped_release release;
+              return critical_speed_delayed(p, gains, delay, options, lowest, highest, grid_points, speed_tolerance,
+                                            threads);
+          },
+          py::arg("params"), py::arg("gains"), py::arg("delay"), py::arg("nodes"), py::arg("band"), py::arg("form"),
+          py::arg("lowest"), py::arg("highest"), py::arg("grid_points"), py::arg("speed_tolerance"),
+          py::arg("threads") = 0);
     m.def("delayed_system_matrix",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              long long i, int nodes, double band, const std::string& form) {

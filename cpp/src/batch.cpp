@@ -163,6 +163,29 @@ Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::Vector
     return eigenvalues(delayed_system_matrix(cases, delays, i, options));
 }
 
+std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                       const DelayOptions& options, int threads) {
+    validate_delays(cases, delays, options);
+    const long long n = delayed_case_count(cases, delays);
+    const long long base = cases.size();
+    const Eigen::Index states = 2 * dof_count(cases.config);
+    std::vector<Modes> result(n);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        CaseMatrices matrices(cases);
+        for (long long i = begin; i < end; ++i) {
+            const double tau = delays(source_index(delays.size(), i));
+            Modes all = modes(delayed_matrix(matrices, source_index(base, i), tau, options));
+            Eigen::MatrixXcd top = all.vectors.topRows(states);
+            for (Eigen::Index j = 0; j < top.cols(); ++j) {
+                const double norm = top.col(j).norm();
+                if (norm > 0.0) top.col(j) /= norm;
+            }
+            result[i] = Modes{std::move(all.values), std::move(top)};
+        }
+    });
+    return result;
+}
+
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads) {
     validate_delays(cases, delays, options);
@@ -183,19 +206,23 @@ Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorX
     return result;
 }
 
-CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::MatrixXd& gains, Configuration config,
-                                   double lowest, double highest, int grid_points, double speed_tolerance,
-                                   double neutral_tolerance, int threads) {
+namespace {
+void validate_speed_search(double lowest, double highest, int grid_points, double speed_tolerance) {
     validate_speed(lowest, "lowest speed");
     validate_speed(highest, "highest speed");
     if (!(highest > lowest)) throw std::invalid_argument("highest speed must be greater than lowest speed");
     if (grid_points < 2) throw std::invalid_argument("grid_points must be at least 2");
     if (!std::isfinite(speed_tolerance) || speed_tolerance <= 0.0)
         throw std::invalid_argument("speed_tolerance must be in (0, inf) m/s");
-    if (gains.rows() > 1) throw std::invalid_argument("critical_speed takes one gain vector (gains of shape (1, 4))");
+}
 
-    CaseBatch cases{{p}, Eigen::VectorXd::LinSpaced(grid_points, lowest, highest), gains, config};
-    const Eigen::VectorXd grid_zeta = zeta_max_batch(cases, neutral_tolerance, threads);
+// index(speeds) -> the stability index at each speed. Grid first (one batch), then bisection of
+// the first stable-to-unstable bracket, which keeps [stable, unstable] whatever the shape inside.
+template <class Index>
+CriticalSpeedResult find_critical_speed(Index index, double lowest, double highest, int grid_points,
+                                        double speed_tolerance) {
+    const Eigen::VectorXd grid = Eigen::VectorXd::LinSpaced(grid_points, lowest, highest);
+    const Eigen::VectorXd grid_zeta = index(grid);
     CriticalSpeedResult result{CriticalSpeedStatus::stable_throughout, highest, lowest, highest, grid_points};
     if (grid_zeta(0) >= 0.0) {
         result.status = CriticalSpeedStatus::unstable_at_lowest_speed;
@@ -207,14 +234,10 @@ CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::Matrix
     for (Eigen::Index i = 1; i < grid_zeta.size() && first_unstable < 0; ++i)
         if (grid_zeta(i) >= 0.0) first_unstable = i;
     if (first_unstable < 0) return result;
-
-    // Bisection keeps the bracket [stable, unstable] whatever the shape of zeta_max(v) inside it.
-    double lo = cases.speeds(first_unstable - 1), hi = cases.speeds(first_unstable);
-    CaseBatch single{{p}, Eigen::VectorXd::Constant(1, lo), gains, config};
+    double lo = grid(first_unstable - 1), hi = grid(first_unstable);
     while (hi - lo > speed_tolerance) {
         const double mid = 0.5 * (lo + hi);
-        single.speeds(0) = mid;
-        (zeta_max_batch(single, neutral_tolerance, 1)(0) < 0.0 ? lo : hi) = mid;
+        (index(Eigen::VectorXd::Constant(1, mid))(0) < 0.0 ? lo : hi) = mid;
         ++result.evaluations;
     }
     result.status = CriticalSpeedStatus::found;
@@ -222,6 +245,33 @@ CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::Matrix
     result.upper_speed = hi;
     result.speed = 0.5 * (lo + hi);
     return result;
+}
+}  // namespace
+
+CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::MatrixXd& gains, Configuration config,
+                                   double lowest, double highest, int grid_points, double speed_tolerance,
+                                   double neutral_tolerance, int threads) {
+    validate_speed_search(lowest, highest, grid_points, speed_tolerance);
+    if (gains.rows() > 1) throw std::invalid_argument("critical_speed takes one gain vector (gains of shape (1, 4))");
+    return find_critical_speed(
+        [&](const Eigen::VectorXd& speeds) {
+            return zeta_max_batch({{p}, speeds, gains, config}, neutral_tolerance, speeds.size() > 1 ? threads : 1);
+        },
+        lowest, highest, grid_points, speed_tolerance);
+}
+
+CriticalSpeedResult critical_speed_delayed(const BogieParameters& p, const Eigen::MatrixXd& gains, double delay,
+                                           const DelayOptions& options, double lowest, double highest,
+                                           int grid_points, double speed_tolerance, int threads) {
+    validate_speed_search(lowest, highest, grid_points, speed_tolerance);
+    if (gains.rows() != 1) throw std::invalid_argument("critical_speed_delayed takes one gain vector (shape (1, 4))");
+    const Eigen::VectorXd delays = Eigen::VectorXd::Constant(1, delay);
+    return find_critical_speed(
+        [&](const Eigen::VectorXd& speeds) {
+            const CaseBatch cases{{p}, speeds, gains, Configuration::with_oscillators};
+            return Eigen::VectorXd(delayed_index_batch(cases, delays, options, speeds.size() > 1 ? threads : 1).col(0));
+        },
+        lowest, highest, grid_points, speed_tolerance);
 }
 
 }  // namespace bogie

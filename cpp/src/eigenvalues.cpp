@@ -35,16 +35,17 @@ bool make_householder(const double* x, double* v, double& tau, double& beta) {
 EigenvalueSolver::EigenvalueSolver(Eigen::Index size)
     : h_(size, size), householder_(size), householder_work_(size), values_(size) {}
 
-void EigenvalueSolver::balance() {
+Eigen::VectorXd balance(Eigen::Ref<Eigen::MatrixXd> h) {
     // Parlett-Reinsch: scale row i by 1/f and column i by f (f a power of 2, so exact) until row
-    // and column norms match. The bogie's A mixes entries of 1 and 1e4: balancing makes the QR
-    // iteration's deflation test relative to comparable magnitudes (as LAPACK's dgebal does).
-    const Eigen::Index n = h_.rows();
+    // and column norms match. The bogie's A mixes entries of 1 and 1e4, its CTA matrices 1 and 1e8:
+    // balancing makes the QR deflation test relative to comparable magnitudes (as LAPACK's dgebal).
+    const Eigen::Index n = h.rows();
+    Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
     for (bool converged = false; !converged;) {
         converged = true;
         for (Eigen::Index i = 0; i < n; ++i) {
-            const double c = h_.col(i).cwiseAbs().sum() - std::abs(h_(i, i));
-            const double r = h_.row(i).cwiseAbs().sum() - std::abs(h_(i, i));
+            const double c = h.col(i).cwiseAbs().sum() - std::abs(h(i, i));
+            const double r = h.row(i).cwiseAbs().sum() - std::abs(h(i, i));
             if (c == 0.0 || r == 0.0) continue;
             double f = 1.0, cs = c, g = r / 2.0;
             while (cs < g) {
@@ -60,11 +61,13 @@ void EigenvalueSolver::balance() {
             }
             if ((c * f + r / f) < 0.95 * (c + r)) {
                 converged = false;
-                h_.row(i) /= f;
-                h_.col(i) *= f;
+                h.row(i) /= f;
+                h.col(i) *= f;
+                scale(i) *= f;
             }
         }
     }
+    return scale;
 }
 
 void EigenvalueSolver::reduce_to_hessenberg() {
@@ -218,7 +221,7 @@ const Eigen::VectorXcd& EigenvalueSolver::compute(const Eigen::MatrixXd& A) {
     householder_work_.resize(n);
     values_.resize(n);
     if (n == 0) return values_;
-    balance();
+    balance(h_);
     reduce_to_hessenberg();
 
 

@@ -20,9 +20,12 @@ void validate_neutral_tolerance(double tolerance) {
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) { return EigenvalueSolver(A.rows()).compute(A); }
 
 Modes modes(const Eigen::MatrixXd& A) {
-    Eigen::EigenSolver<Eigen::MatrixXd> solver(A, /*computeEigenvectors=*/true);
+    // Balanced first: Eigen's solver does not balance, and the CTA matrices span 8 decades.
+    Eigen::MatrixXd balanced = A;
+    const Eigen::VectorXd scale = balance(balanced);
+    Eigen::EigenSolver<Eigen::MatrixXd> solver(balanced, /*computeEigenvectors=*/true);
     if (solver.info() != Eigen::Success) throw std::runtime_error("eigenvalue iteration did not converge");
-    Modes result{solver.eigenvalues(), solver.eigenvectors()};
+    Modes result{solver.eigenvalues(), scale.asDiagonal() * solver.eigenvectors()};
     result.vectors.colwise().normalize();
     return result;
 }

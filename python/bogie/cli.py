@@ -62,6 +62,11 @@ def _gains(args):
     return tuple(args.gains) if getattr(args, "gains", None) else None
 
 
+def _delays_s(args):
+    delays = getattr(args, "delay_ms", None)
+    return [d / 1000.0 for d in delays] if delays else None
+
+
 def _configuration(args, gains) -> str:
     if getattr(args, "passive", False):
         if gains is not None:
@@ -106,12 +111,17 @@ def cmd_critical_speed(args) -> None:
     rows = []
     configurations = [("passive bogie (no oscillators)", "passive", None),
                       ("oscillators, no control", "with_oscillators", None)]
+    delay_s = args.delay_ms / 1000.0 if args.delay_ms is not None else None
+    if delay_s is not None and gains is None:
+        raise ValueError("--delay-ms acts in the feedback: give --gains or --paper-gains")
     if gains is not None:
-        configurations.append((f"controlled, gains {list(gains)}", "with_oscillators", gains))
+        label = f"controlled, gains {list(gains)}" + (f", delay {args.delay_ms:g} ms" if delay_s is not None else "")
+        configurations.append((label, "with_oscillators", gains))
     states = [True] if args.fault else [False, True]
     for fault in states:
         for label, configuration, k in configurations:
-            result = critical_speed(base.with_yaw_damper_fault(fault), k, configuration, tuple(args.range_kmh))
+            result = critical_speed(base.with_yaw_damper_fault(fault), k, configuration, tuple(args.range_kmh),
+                                    delay_s=delay_s if k is not None else None)
             rows.append({"yaw_damper": "fault" if fault else "design", "case": label,
                          "status": result.status, "critical_speed_kmh": result.speed_kmh, "text": str(result)})
     width = max(len(r["case"]) for r in rows)
@@ -139,7 +149,16 @@ def cmd_root_locus(args) -> None:
     gains = _gains(args)
     lo, hi, n = args.speeds_kmh
     label = f"{'fault' if args.fault else 'design'}, {'gains ' + str(list(gains)) if gains else 'no control'}"
-    locus = root_locus(_params(args), np.linspace(lo, hi, int(n)), gains, _configuration(args, gains), label=label)
+    speeds = np.linspace(lo, hi, int(n))
+    if args.delay_ms is not None:
+        from bogie.delay import delayed_root_locus
+
+        if gains is None:
+            raise ValueError("--delay-ms acts in the feedback: give --gains or --paper-gains")
+        locus = delayed_root_locus(_params(args), speeds, gains, args.delay_ms / 1000.0,
+                                   label=f"{label}, delay {args.delay_ms:g} ms")
+    else:
+        locus = root_locus(_params(args), speeds, gains, _configuration(args, gains), label=label)
     args.out.mkdir(parents=True, exist_ok=True)
     locus.to_csv(args.out / "root_locus.csv")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -193,7 +212,7 @@ def cmd_optimize(args) -> None:
         try:
             front = optimize_gains(base.replace(oscillator_mass=mass), args.speed_kmh, tuple(args.bounds), population,
                                    generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.pkl",
-                                   driver=args.driver)
+                                   driver=args.driver, delays_s=_delays_s(args))
         finally:
             bar.close()
         stem = front.save(args.out / f"pareto_front_{tag}")
@@ -295,6 +314,7 @@ def build_parser() -> argparse.ArgumentParser:
     _gains_options(p)
     p.add_argument("--range-kmh", type=float, nargs=2, default=(20.0, 800.0), metavar=("LOW", "HIGH"),
                    help="speed range searched [km/h] (default 20 800)")
+    p.add_argument("--delay-ms", type=float, help="control delay [ms] for the controlled case (CTA, band-limited index)")
     p.add_argument("--json", type=Path, help="write the results to this JSON file")
     p.add_argument("--csv", type=Path, help="write the results to this CSV file")
     p.set_defaults(run=cmd_critical_speed)
@@ -305,6 +325,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--speeds-kmh", type=float, nargs=3, default=(20.0, 600.0, 30), metavar=("LOW", "HIGH", "N"),
                    help="N speeds from LOW to HIGH [km/h] (default: the paper's 20 600 30)")
     p.add_argument("--passive", action="store_true", help="the bogie without the oscillators")
+    p.add_argument("--delay-ms", type=float, help="control delay [ms] (Fig. 9 c-f): roots of the CTA in the band")
     p.add_argument("--max-frequency-hz", type=float, default=40.0, help="frequency axis limit of the full view")
     p.add_argument("--zoom-frequency-hz", type=float, default=10.0, help="frequency limit of the enlarged view")
     p.add_argument("--out", type=Path, default=Path("root-locus"), help="output folder")
@@ -322,6 +343,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--bounds", type=float, nargs=2, default=(-1e5, 1e5), metavar=("LOW", "HIGH"),
                    help="search box of every gain (default -1e5 1e5)")
     p.add_argument("--zeta-limit", type=float, default=-0.15, help="the -0.15 of Eq. 13")
+    p.add_argument("--delay-ms", type=float, nargs="+", metavar="MS",
+                   help="design for a control delay [ms]; several values: the worst case over them")
     p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
                    help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
     p.add_argument("--out", type=Path, default=Path("optimize"), help="output folder (a checkpoint lives there "

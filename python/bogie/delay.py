@@ -24,7 +24,7 @@ import numpy as np
 from bogie import _core
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
-from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, _core_params, _speeds
+from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, _core_params, _hunting_index, _speeds, plot_locus
 
 DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
 DEFAULT_BAND_HZ: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi)
@@ -107,6 +107,65 @@ def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay
         raise ValueError(f"form must be one of {FORMS}, got {form!r}")
     return _core.delayed_system_matrix(_core_params(params), _speeds(speed_kmh), gains_array(gains),
                                        _delays(delay_s), 0, int(nodes), _core.DEFAULT_DELAY_BAND, form)
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayedRootLocus:
+    """The CTA roots inside the band at each speed, and the hunting root (see :func:`delayed_root_locus`)."""
+
+    speeds_kmh: np.ndarray  #: (m,)
+    roots: list[np.ndarray]  #: per speed, the roots with |Im| <= band [rad/s]
+    hunting: np.ndarray  #: (m,) the hunting root at each speed (upper conjugate)
+    delay_s: float
+    label: str = ""
+
+    @property
+    def zeta_max(self) -> np.ndarray:
+        """The band-limited index at each speed."""
+        return np.array([np.max(r.real / np.abs(r)) for r in self.roots])
+
+    def plot(self, ax=None, max_frequency_hz: float | None = None, title: str | None = None):
+        """The paper's Fig. 9 (c)-(f) view; returns the axes."""
+        return plot_locus(self.speeds_kmh, self.roots, self.hunting, ax, max_frequency_hz,
+                          title if title is not None else self.label)
+
+    def to_csv(self, path) -> None:
+        """One row per root: speed, real, imaginary, damping ratio, frequency, hunting flag."""
+        from pathlib import Path
+
+        rows = ["speed_kmh,real_per_s,imag_rad_per_s,damping_ratio,frequency_hz,hunting"]
+        for speed, roots, h in zip(self.speeds_kmh, self.roots, self.hunting):
+            for lam in roots:
+                rows.append(f"{speed:.6g},{lam.real:.10g},{lam.imag:.10g},{lam.real / abs(lam):.10g},"
+                            f"{lam.imag / (2 * np.pi):.10g},{int(lam == h)}")
+        Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def delayed_root_locus(
+    params: BogieParameters | None = None,
+    speeds_kmh: Sequence[float] = np.linspace(20.0, 600.0, 30),
+    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float = 0.015,
+    nodes: int = DEFAULT_NODES,
+    band_hz: float = DEFAULT_BAND_HZ,
+    label: str = "",
+) -> DelayedRootLocus:
+    """Roots of the delayed closed loop inside the band over a speed sweep (one C++ batch). The
+    hunting root at each speed follows the rule of the undelayed analysis, applied to the state part
+    of the CTA eigenvectors. Branches are not tracked (the number of roots in the band changes)."""
+    params = params or BogieParameters()
+    speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
+    band = _band(band_hz)
+    cases = _core.delayed_modes_batch(_core_params(params), _speeds(speeds), gains_array(gains), _delays(delay_s),
+                                      int(nodes), band, "reduced", 0)
+    roots, hunting = [], []
+    for speed, (values, vectors) in zip(speeds, cases):
+        inside = (np.abs(values.imag) <= band) & (np.abs(values) > DEFAULT_NEUTRAL_TOLERANCE)
+        values, vectors = values[inside], vectors[:, inside]
+        lam = values[_hunting_index(params, speed, values, vectors, "with_oscillators")]
+        roots.append(values)
+        hunting.append(lam.conjugate() if lam.imag < 0 else lam)
+    return DelayedRootLocus(speeds, roots, np.array(hunting), float(delay_s), label)
 
 
 def delay_system(params: BogieParameters | None, speed_kmh: float, gains: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:

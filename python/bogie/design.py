@@ -20,9 +20,8 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
-from bogie.optimize import DEFAULT_GAIN_BOUND, gain_bounds, optimize_gains
+from bogie.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds, optimize_gains, stability_index
 from bogie.parameters import BogieParameters, field_names
-from bogie.stability import zeta_max
 from bogie.sweep import Grid, Progress, run_sweep
 
 METHODS = ("de", "nsga2")
@@ -45,17 +44,21 @@ def minimum_zeta_max(
     population: int = 60,
     generations: int = 300,
     threads: int = 0,
+    delays_s: float | Sequence[float] | None = None,
 ) -> dict[str, Any]:
     """The least zeta_max reachable with gains in ``bounds`` at one condition.
 
     ``population`` and ``generations`` are the optimiser's budget (DE: population is rounded to a
-    multiple of the 4 gains). Returns ``{"zeta_max", "gains", "method", "evaluations"}``.
+    multiple of the 4 gains). ``delays_s`` as in :func:`bogie.optimize.optimize_gains`.
+    Returns ``{"zeta_max", "gains", "method", "evaluations"}``.
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     low, high = gain_bounds(bounds)
+    delays = delays_tuple(delays_s)
     if method == "nsga2":
-        front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads)
+        front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads,
+                               delays_s=delays or None)
         best = int(np.argmin(front.zeta_max))
         return {"zeta_max": float(front.zeta_max[best]), "gains": front.gains[best].tolist(), "method": method,
                 "evaluations": int(front.settings["evaluations"])}
@@ -65,7 +68,7 @@ def minimum_zeta_max(
 
     def objective(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
         count["n"] += X.shape[1]
-        return zeta_max(params, speed_kmh, X.T, threads=threads)
+        return stability_index(params, speed_kmh, X.T, delays, threads)
 
     result = differential_evolution(
         objective, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,

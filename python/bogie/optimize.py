@@ -49,18 +49,44 @@ def gain_bounds(bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFA
     return low, high
 
 
+def delays_tuple(delays_s: float | Sequence[float] | None) -> tuple[float, ...]:
+    """Design delays as a tuple [s] (empty: no delay); ``ValueError`` for negative or non-finite ones."""
+    if delays_s is None:
+        return ()
+    values = tuple(float(d) for d in np.atleast_1d(np.asarray(delays_s, dtype=float)))
+    if not values or not all(np.isfinite(d) and d >= 0 for d in values):
+        raise ValueError(f"delays_s must be one or more delays in [0, inf) s, got {delays_s}")
+    return values
+
+
+def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray,
+                    delays_s: Sequence[float] = (), threads: int = 0) -> np.ndarray:
+    """The objective zeta_max of gains ``(n, 4)``: undelayed without ``delays_s``; with delays, the
+    band-limited index of the delayed loop, worst case over the given delays. One C++ call."""
+    if not delays_s:
+        return zeta_max(params, speed_kmh, gains, threads=threads)
+    from bogie.delay import delayed_index
+
+    m = len(delays_s)
+    tiled = np.repeat(np.asarray(gains, dtype=float), m, axis=0)
+    index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)), threads=threads)
+    return np.asarray(index.zeta_max).reshape(len(gains), m).max(axis=1)
+
+
 class GainDesignProblem(Problem):
-    """Eq. 12 as a vectorised pymoo problem: objectives ``[zeta_max, k1^2 + k2^2 + k3^2 + k4^2]``."""
+    """Eq. 12 as a vectorised pymoo problem: objectives ``[zeta_max, k1^2 + k2^2 + k3^2 + k4^2]``
+    (zeta_max of the delayed loop, worst case over ``delays_s``, when delays are given)."""
 
     def __init__(self, params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
-                 threads: int = 0) -> None:
+                 threads: int = 0, delays_s: Sequence[float] = ()) -> None:
         super().__init__(n_var=4, n_obj=2, xl=low, xu=high)
-        self.params, self.speed_kmh, self.threads = params, float(speed_kmh), threads
+        self.params, self.speed_kmh, self.threads, self.delays_s = params, float(speed_kmh), threads, tuple(delays_s)
         self.evaluations, self.seconds = 0, 0.0  # count and wall time of the evaluations
 
     def _evaluate(self, X, out, *args, **kwargs):
         start = time.perf_counter()
-        out["F"] = np.column_stack([zeta_max(self.params, self.speed_kmh, X, threads=self.threads), np.sum(X**2, axis=1)])
+        zeta = stability_index(self.params, self.speed_kmh, X, self.delays_s, self.threads)
+        out["F"] = np.column_stack([zeta, np.sum(X**2, axis=1)])
         self.evaluations += X.shape[0]
         self.seconds += time.perf_counter() - start
 
@@ -162,10 +188,13 @@ def optimize_gains(
     checkpoint_every: int = 25,
     threads: int = 0,
     driver: str = "pymoo",
+    delays_s: float | Sequence[float] | None = None,
 ) -> ParetoFront:
     """Solve Eq. 12 by NSGA-II (the library's defaults but population and generations, as the paper).
 
     ``driver``: ``"pymoo"`` or ``"pygmo"`` (pygmo's population must be a multiple of 4).
+    ``delays_s``: design for a delayed control: one delay [s], or several for the worst case over
+    them (e.g. ``np.linspace(0, 0.02, 5)``); zeta_max is then the band-limited index (bogie.delay).
     ``seed`` makes a run reproducible. With ``checkpoint``, the algorithm's whole state is written
     there every ``checkpoint_every`` generations, and a run started with an existing checkpoint of
     the same settings continues from it: an interrupted run loses at most that many generations and
@@ -183,13 +212,14 @@ def optimize_gains(
     if driver == "pygmo" and population % 4:
         raise ValueError(f"population = {population} is not allowed by pygmo's NSGA-II: a multiple of 4")
     low, high = gain_bounds(bounds)
+    delays = delays_tuple(delays_s)
     settings = {
         "speed_kmh": float(speed_kmh), "params": params.to_dict(), "lower": low.tolist(), "upper": high.tolist(),
         "population": int(population), "generations": int(generations), "seed": int(seed),
         "max_effort": float(np.sum(np.maximum(low**2, high**2))), "algorithm": f"{driver} NSGA-II (defaults)",
-        "checkpoint_every": int(checkpoint_every),
+        "checkpoint_every": int(checkpoint_every), "delays_s": list(delays),
     }
-    problem = GainDesignProblem(params, speed_kmh, low, high, threads)
+    problem = GainDesignProblem(params, speed_kmh, low, high, threads, delays)
     start = time.perf_counter()
     run = _run_pymoo if driver == "pymoo" else _run_pygmo
     X, F = run(problem, settings, progress, checkpoint)

@@ -227,23 +227,37 @@ def critical_speed(
     grid_points: int = 80,
     tolerance_kmh: float = 0.01,
     neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
+    delay_s: float | None = None,
+    nodes: int = _core.DEFAULT_DELAY_NODES,
+    band_hz: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi),
 ) -> CriticalSpeed:
     """Linear critical speed: the lowest speed in ``speed_range_kmh`` at which any mode reaches zeta = 0.
 
     ``zeta_max`` on ``grid_points`` speeds (one batch), then bisection of the first bracket to
     ``tolerance_kmh``. A crossing and recrossing inside one grid interval would be missed: the grid
     spacing (10 km/h by default) is far below the width of any stability window of this model.
+    With ``delay_s`` [s] (needs gains), the index is the band-limited one of the delayed loop's CTA
+    (``nodes``, ``band_hz``; see :mod:`bogie.delay`).
     """
     lo, hi = (float(v) for v in speed_range_kmh)
     if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
         raise ValueError(f"speed_range_kmh must satisfy 0 < lowest < highest, got {speed_range_kmh}")
     if not (np.isfinite(tolerance_kmh) and tolerance_kmh > 0):
         raise ValueError(f"tolerance_kmh = {tolerance_kmh} is outside the allowed range (0, inf)")
-    result = _core.critical_speed(
-        (params or BogieParameters())._core, gains_array(gains), core_configuration(configuration),
-        float(kmh_to_ms(lo)), float(kmh_to_ms(hi)), int(grid_points), float(kmh_to_ms(tolerance_kmh)),
-        neutral_tolerance, 0,
-    )
+    core_params = (params or BogieParameters())._core
+    search = (float(kmh_to_ms(lo)), float(kmh_to_ms(hi)), int(grid_points), float(kmh_to_ms(tolerance_kmh)))
+    if delay_s is None:
+        result = _core.critical_speed(core_params, gains_array(gains), core_configuration(configuration), *search,
+                                      neutral_tolerance, 0)
+    else:
+        if gains is None or configuration != "with_oscillators":
+            raise ValueError("delay_s acts in the feedback: give gains (configuration 'with_oscillators')")
+        if not (np.isfinite(delay_s) and delay_s >= 0):
+            raise ValueError(f"delay_s = {delay_s} is outside the allowed range [0, inf) s")
+        if not band_hz > 0:
+            raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
+        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(delay_s), int(nodes),
+                                              2 * np.pi * float(band_hz), "reduced", *search, 0)
     status = result.status.name
     return CriticalSpeed(
         status=status, speed_kmh=float(ms_to_kmh(result.speed)) if status == "found" else None,
@@ -295,26 +309,8 @@ class RootLocus:
 
         Only the upper conjugates are drawn; the hunting branch is highlighted. Returns the axes.
         """
-        import matplotlib.pyplot as plt
-
-        ax = ax if ax is not None else plt.subplots(figsize=(6, 4.5))[1]
-        zeta, freq = self.damping_ratio, self.frequency_hz
-        sizes = np.interp(self.speeds_kmh, (self.speeds_kmh.min(), self.speeds_kmh.max() + 1e-9), (8, 80))
-        upper = freq >= 0
-        if max_frequency_hz is not None:
-            upper &= freq <= max_frequency_hz
-        size = np.broadcast_to(sizes[:, np.newaxis], zeta.shape)
-        ax.scatter(zeta[upper], freq[upper], s=size[upper], marker="+", color="0.35", linewidths=0.8, label="modes")
-        h = self.hunting
-        hz, hf = h.real / np.abs(h), h.imag / (2 * np.pi)
-        keep = hf <= (max_frequency_hz if max_frequency_hz is not None else np.inf)
-        ax.scatter(hz[keep], hf[keep], s=sizes[keep], marker="+", color="tab:red", linewidths=1.2, label="hunting")
-        ax.axvline(0.0, color="k", linewidth=0.8)
-        ax.set_xlabel("damping ratio Re/|lambda| [-]")
-        ax.set_ylabel("damped frequency [Hz]")
-        ax.set_title(title if title is not None else self.label)
-        ax.legend(loc="best", fontsize=8)
-        return ax
+        return plot_locus(self.speeds_kmh, list(self.eigenvalues), self.hunting, ax, max_frequency_hz,
+                          title if title is not None else self.label)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -325,6 +321,38 @@ class RootLocus:
 
     def to_json(self, path: str | Path) -> None:
         Path(path).write_text(json.dumps(self.to_dict()), encoding="utf-8")
+
+
+def plot_locus(speeds_kmh: np.ndarray, roots: Sequence[np.ndarray], hunting: np.ndarray, ax=None,
+               max_frequency_hz: float | None = None, title: str = ""):
+    """Scatter ``roots`` (one array per speed) as damping ratio against damped frequency [Hz], the
+    '+' growing with speed, the ``hunting`` roots (one per speed) in red. Returns the axes."""
+    import matplotlib.pyplot as plt
+
+    ax = ax if ax is not None else plt.subplots(figsize=(6, 4.5))[1]
+    speeds_kmh = np.asarray(speeds_kmh, dtype=float)
+    sizes = np.interp(speeds_kmh, (speeds_kmh.min(), speeds_kmh.max() + 1e-9), (8, 80))
+    limit = max_frequency_hz if max_frequency_hz is not None else np.inf
+    zeta, freq, size = [], [], []
+    for lam, s in zip(roots, sizes):
+        lam = np.asarray(lam)
+        keep = (lam.imag >= 0) & (lam.imag / (2 * np.pi) <= limit)
+        modulus = np.abs(lam[keep])
+        zeta.append(np.divide(lam[keep].real, modulus, out=np.zeros_like(modulus), where=modulus > 0))
+        freq.append(lam[keep].imag / (2 * np.pi))
+        size.append(np.full(keep.sum(), s))
+    ax.scatter(np.concatenate(zeta), np.concatenate(freq), s=np.concatenate(size), marker="+", color="0.35",
+               linewidths=0.8, label="modes")
+    h = np.asarray(hunting)
+    hz, hf = h.real / np.abs(h), h.imag / (2 * np.pi)
+    keep = hf <= limit
+    ax.scatter(hz[keep], hf[keep], s=sizes[keep], marker="+", color="tab:red", linewidths=1.2, label="hunting")
+    ax.axvline(0.0, color="k", linewidth=0.8)
+    ax.set_xlabel("damping ratio Re/|lambda| [-]")
+    ax.set_ylabel("damped frequency [Hz]")
+    ax.set_title(title)
+    ax.legend(loc="best", fontsize=8)
+    return ax
 
 
 def root_locus(

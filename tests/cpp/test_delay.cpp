@@ -79,3 +79,22 @@ TEST_CASE("delay inputs are checked") {
     CHECK_THROWS_AS(delayed_index_batch(no_gains, Eigen::VectorXd::Constant(1, 0.01), DelayOptions{}), std::invalid_argument);
     CHECK_THROWS_AS(cta_full(Eigen::MatrixXd::Identity(2, 2), Eigen::MatrixXd::Identity(2, 2), 0.0, 10), std::invalid_argument);
 }
+
+TEST_CASE("modes of a badly scaled CTA matrix agree with the eigenvalues-only solver") {
+    // Norm 3e8: without balancing, Eigen's solver is off by 3e-5 in the index at 20 km/h.
+    const CaseBatch cases = paper_case(20.0 / 3.6);
+    const Eigen::VectorXd delays = Eigen::VectorXd::Constant(1, 0.015);
+    const DelayOptions options;
+    const Eigen::MatrixXd M = delayed_system_matrix(cases, delays, 0, options);
+    const Modes m = modes(M);
+    const Eigen::VectorXcd values = eigenvalues(M);
+    CHECK(band_limited_index(m.values, options.band, 1e-3).zeta_max ==
+          doctest::Approx(band_limited_index(values, options.band, 1e-3).zeta_max).epsilon(1e-10));
+    for (Eigen::Index j = 0; j < M.rows(); ++j) {
+        if (std::abs(m.values(j).imag()) > options.band) continue;
+        const Eigen::VectorXcd residual = M * m.vectors.col(j) - m.values(j) * m.vectors.col(j);
+        CHECK(residual.norm() <= 1e-8 * std::max(1.0, std::abs(m.values(j))));
+    }
+    const std::vector<Modes> state_parts = delayed_modes_batch(cases, delays, options);
+    CHECK(state_parts[0].vectors.rows() == 16);
+}

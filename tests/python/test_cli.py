@@ -58,3 +58,17 @@ def test_bad_input_exits_with_a_message(capsys):
     assert main(["critical-speed", "--set", "no_such=1"]) == 2
     with pytest.raises(SystemExit):
         main(["stability", "--set", "frame_mass"])
+
+
+def test_delay_options_of_critical_speed_and_root_locus(tmp_path, capsys):
+    out = tmp_path / "crit.json"
+    assert main(["critical-speed", "--fault", "--paper-gains", "--delay-ms", "15", "--json", str(out)]) == 0
+    rows = json.loads(out.read_text())
+    expected = critical_speed(BogieParameters(yaw_damper_fault=True), (1858.0, 40630.0, 1858.0, 40630.0),
+                              delay_s=0.015)
+    assert rows[-1]["critical_speed_kmh"] == pytest.approx(expected.speed_kmh) and "15 ms" in rows[-1]["case"]
+    assert main(["root-locus", "--fault", "--paper-gains", "--delay-ms", "15", "--speeds-kmh", "20", "600", "8",
+                 "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "root_locus.png").stat().st_size > 10_000
+    assert main(["critical-speed", "--delay-ms", "15"]) == 2
+    assert "give --gains" in capsys.readouterr().err

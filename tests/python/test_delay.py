@@ -92,3 +92,30 @@ def test_bad_delay_inputs():
         delay.delayed_index(FAULT, 350.0, PAPER_GAINS, 0.01, form="half")
     with pytest.raises(ValueError, match="excludes every root"):
         _core.band_limited_index(np.array([-1 + 5j, -1 - 5j]), 1.0)
+
+
+def test_critical_speed_with_delay_is_where_the_delayed_index_crosses_zero():
+    crit = bogie.critical_speed(FAULT, PAPER_GAINS, delay_s=0.015)
+    assert crit.status == "found"
+    lo, hi = crit.bracket_kmh
+    assert delay.delayed_zeta_max(FAULT, lo, PAPER_GAINS, 0.015) < 0 <= delay.delayed_zeta_max(FAULT, hi, PAPER_GAINS, 0.015)
+    # Zero delay is the undelayed critical speed; the 15 ms delay lowers it (paper: 520 -> 460 km/h).
+    assert bogie.critical_speed(FAULT, PAPER_GAINS, delay_s=0.0).speed_kmh == pytest.approx(
+        bogie.critical_speed(FAULT, PAPER_GAINS).speed_kmh, abs=0.02)
+    assert crit.speed_kmh < bogie.critical_speed(FAULT, PAPER_GAINS).speed_kmh - 50
+    with pytest.raises(ValueError, match="give gains"):
+        bogie.critical_speed(FAULT, None, delay_s=0.01)
+
+
+def test_delayed_root_locus_roots_and_hunting(tmp_path):
+    matplotlib = pytest.importorskip("matplotlib")
+    matplotlib.use("Agg")
+    speeds = np.linspace(20, 600, 12)
+    locus = delay.delayed_root_locus(FAULT, speeds, PAPER_GAINS, 0.015, label="15 ms")
+    assert len(locus.roots) == 12 and locus.hunting.shape == (12,)
+    assert np.allclose(locus.zeta_max, delay.delayed_index(FAULT, speeds, PAPER_GAINS, 0.015).zeta_max, atol=1e-9)
+    assert all(np.any(np.isclose(r, h)) for r, h in zip(locus.roots, locus.hunting))
+    assert np.all(locus.hunting.imag > 0)
+    locus.to_csv(tmp_path / "locus.csv")
+    assert sum(len(r) for r in locus.roots) + 1 == len((tmp_path / "locus.csv").read_text().splitlines())
+    assert locus.plot(max_frequency_hz=40).get_title() == "15 ms"

@@ -142,3 +142,21 @@ def test_pygmo_driver_reaches_the_same_front_quality_and_resumes(tmp_path):
         optimize_gains(FAULT, population=42, driver="pygmo")
     with pytest.raises(ValueError, match="driver"):
         optimize_gains(FAULT, driver="scipy")
+
+
+def test_delay_aware_design_tolerates_the_delay_it_was_designed_for():
+    from bogie import delay
+    from bogie.optimize import stability_index
+
+    tau = 0.015
+    aware = optimize_gains(FAULT, population=60, generations=60, seed=1, delays_s=tau).select()
+    blind = optimize_gains(FAULT, population=60, generations=60, seed=1).select()
+    assert aware.zeta_max == pytest.approx(delay.delayed_zeta_max(FAULT, 350.0, aware.gains, tau), abs=1e-12)
+    # Designed without the delay, the gains lose most of their margin at 15 ms; designed with it, not.
+    assert aware.zeta_max < delay.delayed_zeta_max(FAULT, 350.0, blind.gains, tau) - 0.03
+    gains = np.array([blind.gains, aware.gains])
+    worst = stability_index(FAULT, 350.0, gains, (0.0, 0.01, 0.02))
+    each = [[delay.delayed_zeta_max(FAULT, 350.0, g, d) for d in (0.0, 0.01, 0.02)] for g in gains]
+    assert np.allclose(worst, np.max(each, axis=1), atol=1e-12)
+    with pytest.raises(ValueError, match="delays_s"):
+        optimize_gains(FAULT, delays_s=-0.01)

@@ -48,6 +48,10 @@ Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::Vecto
 // Rows: cases; columns: zeta_max in the band, spectral abscissa in the band, roots in the band.
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads = 0);
+// Eigenvalues of every case's approximation with the state part (first 2 * DOF rows, the state at
+// theta = 0) of each unit eigenvector.
+std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                       const DelayOptions& options, int threads = 0);
 // Every eigenvalue of the approximation of case i (unsorted).
 Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
                                      const DelayOptions& options);
@@ -67,5 +71,9 @@ struct CriticalSpeedResult {
 CriticalSpeedResult critical_speed(const BogieParameters& p, const Eigen::MatrixXd& gains, Configuration config,
                                    double lowest, double highest, int grid_points, double speed_tolerance,
                                    double neutral_tolerance = kDefaultNeutralTolerance, int threads = 0);
+// The same with the delayed control: the band-limited index of the CTA (options) at each speed.
+CriticalSpeedResult critical_speed_delayed(const BogieParameters& p, const Eigen::MatrixXd& gains, double delay,
+                                           const DelayOptions& options, double lowest, double highest,
+                                           int grid_points, double speed_tolerance, int threads = 0);
 
 }  // namespace bogie

@@ -8,6 +8,10 @@
 
 namespace bogie {
 
+// Balances h in place, h <- S^-1 h S with S = diag(returned scale), powers of 2 (exact): the
+// eigenvalues are unchanged and an eigenvector v of the balanced matrix is S v for the original.
+Eigen::VectorXd balance(Eigen::Ref<Eigen::MatrixXd> h);
+
 class EigenvalueSolver {
 public:
     explicit EigenvalueSolver(Eigen::Index size = 0);
@@ -17,7 +21,6 @@ public:
     const Eigen::VectorXcd& compute(const Eigen::MatrixXd& A);
 
 private:
-    void balance();
     void reduce_to_hessenberg();
     Eigen::Index find_small_subdiagonal(Eigen::Index iu, double considered_zero) const;
     void two_by_two(Eigen::Index iu, double exshift);
