@@ -7,21 +7,12 @@ Run:  python bench/bench_delay.py [--nodes 20] [--repeat 5]
 from __future__ import annotations
 
 import argparse
-import time
 
 import numpy as np
+from _timing import best_time
 
 from bogie import PAPER_GAINS, BogieParameters
 from bogie import delay
-
-
-def best_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:

@@ -9,23 +9,14 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
 import numpy as np
+from _timing import best_time
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
 from bogie.numpy_reference import closed_loops as numpy_closed_loops
 from bogie.numpy_reference import zeta_max_of_matrices as numpy_zeta_max
-
-
-def best_time(function, repeat: int) -> float:
-    times = []
-    for _ in range(repeat):
-        start = time.perf_counter()
-        function()
-        times.append(time.perf_counter() - start)
-    return min(times)
 
 
 def main() -> None:

@@ -120,14 +120,36 @@ def design_sweep(
 
 
 @dataclasses.dataclass(frozen=True)
-class DesignMap:
-    """Fig. 2: minimum zeta_max over oscillator frequency and damping ratio, per oscillator mass."""
+class OscillatorStudy:
+    """Minimum zeta_max on a grid of oscillator mass, frequency and damping ratio."""
 
     masses_kg: np.ndarray  #: (m,)
     frequencies_hz: np.ndarray  #: (f,)
     damping_ratios: np.ndarray  #: (d,)
     zeta_max: np.ndarray  #: (m, f, d)
     method: str
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
+                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
+                "method": self.method}
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+
+    @classmethod
+    def run(cls, store: str | Path, masses_kg: Sequence[float], frequencies_hz: Sequence[float],
+            damping_ratios: Sequence[float], **options: Any):
+        """The study on the sweep engine (options as :func:`design_sweep`)."""
+        grid = Grid({"oscillator_mass": masses_kg, "oscillator_frequency": frequencies_hz,
+                     "oscillator_damping_ratio": damping_ratios})
+        result = design_sweep(grid, store, **options)
+        return cls(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
+                   np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))
+
+
+class DesignMap(OscillatorStudy):
+    """Fig. 2: minimum zeta_max over oscillator frequency and damping ratio, per oscillator mass."""
 
     def plot(self, axes=None):
         """One contour plot per mass (x: f_o, y: xi_o); returns the axes."""
@@ -146,39 +168,9 @@ class DesignMap:
             ax.figure.colorbar(contour, ax=ax, label="minimum zeta_max [-]")
         return axes
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
-                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
-                "method": self.method}
 
-    def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
-
-
-def design_map(
-    store: str | Path,
-    masses_kg: Sequence[float] = PAPER_MASSES_KG,
-    frequencies_hz: Sequence[float] = PAPER_FREQUENCIES_HZ,
-    damping_ratios: Sequence[float] = PAPER_DAMPING_RATIOS,
-    **options: Any,
-) -> DesignMap:
-    """Fig. 2 on the sweep engine (options as :func:`design_sweep`)."""
-    grid = Grid({"oscillator_mass": masses_kg, "oscillator_frequency": frequencies_hz,
-                 "oscillator_damping_ratio": damping_ratios})
-    result = design_sweep(grid, store, **options)
-    return DesignMap(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
-                     np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))
-
-
-@dataclasses.dataclass(frozen=True)
-class MassEffect:
+class MassEffect(OscillatorStudy):
     """Fig. 4: minimum zeta_max against oscillator mass for several suspension settings."""
-
-    masses_kg: np.ndarray  #: (m,)
-    frequencies_hz: np.ndarray  #: (f,)
-    damping_ratios: np.ndarray  #: (d,)
-    zeta_max: np.ndarray  #: (m, f, d)
-    method: str
 
     def plot(self, ax=None):
         import matplotlib.pyplot as plt
@@ -193,25 +185,16 @@ class MassEffect:
         ax.legend(fontsize=8)
         return ax
 
-    def to_dict(self) -> dict[str, Any]:
-        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
-                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
-                "method": self.method}
 
-    def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+def design_map(store: str | Path, masses_kg: Sequence[float] = PAPER_MASSES_KG,
+               frequencies_hz: Sequence[float] = PAPER_FREQUENCIES_HZ,
+               damping_ratios: Sequence[float] = PAPER_DAMPING_RATIOS, **options: Any) -> DesignMap:
+    """Fig. 2 on the sweep engine (options as :func:`design_sweep`)."""
+    return DesignMap.run(store, masses_kg, frequencies_hz, damping_ratios, **options)
 
 
-def mass_effect(
-    store: str | Path,
-    masses_kg: Sequence[float] = MASS_EFFECT_MASSES_KG,
-    frequencies_hz: Sequence[float] = MASS_EFFECT_FREQUENCIES_HZ,
-    damping_ratios: Sequence[float] = MASS_EFFECT_DAMPING_RATIOS,
-    **options: Any,
-) -> MassEffect:
+def mass_effect(store: str | Path, masses_kg: Sequence[float] = MASS_EFFECT_MASSES_KG,
+                frequencies_hz: Sequence[float] = MASS_EFFECT_FREQUENCIES_HZ,
+                damping_ratios: Sequence[float] = MASS_EFFECT_DAMPING_RATIOS, **options: Any) -> MassEffect:
     """Fig. 4 on the sweep engine (options as :func:`design_sweep`)."""
-    grid = Grid({"oscillator_mass": masses_kg, "oscillator_frequency": frequencies_hz,
-                 "oscillator_damping_ratio": damping_ratios})
-    result = design_sweep(grid, store, **options)
-    return MassEffect(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
-                      np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))
+    return MassEffect.run(store, masses_kg, frequencies_hz, damping_ratios, **options)
