@@ -78,6 +78,54 @@ def minimum_zeta_max(
             "evaluations": count["n"]}
 
 
+def select_gains(
+    params: BogieParameters,
+    speed_kmh: float = 350.0,
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    zeta_limit: float = -0.15,
+    seed: int = 1,
+    population: int = 60,
+    generations: int = 300,
+    threads: int = 0,
+    delays_s: float | Sequence[float] | None = None,
+) -> dict[str, Any]:
+    """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
+
+    Two differential-evolution solves over the gain box: the least reachable zeta_max gives
+    ``zeta_set = max(min zeta_max, zeta_limit)``; then the least effort with ``zeta_max <= zeta_set``
+    (a penalty of 10 per unit of zeta above it, on effort normalised by the box's largest). Validated
+    against the Eq. 13 choice from the NSGA-II front in the tests. Returns ``{"gains", "zeta_max",
+    "effort", "zeta_set", "zeta_min", "evaluations"}``.
+    """
+    from scipy.optimize import differential_evolution
+
+    low, high = gain_bounds(bounds)
+    delays = delays_tuple(delays_s)
+    best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None)
+    zeta_set = max(best["zeta_max"], float(zeta_limit))
+    gains, evaluations = np.asarray(best["gains"]), best["evaluations"]
+    if zeta_set > best["zeta_max"]:
+        max_effort = float(np.sum(np.maximum(low**2, high**2)))
+        count = {"n": 0}
+
+        def penalised_effort(X: np.ndarray) -> np.ndarray:
+            count["n"] += X.shape[1]
+            zeta = stability_index(params, speed_kmh, X.T, delays, threads)
+            return np.sum(X.T**2, axis=1) / max_effort + 10.0 * np.maximum(0.0, zeta - zeta_set)
+
+        result = differential_evolution(
+            penalised_effort, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations,
+            tol=1e-10, seed=seed, vectorized=True, updating="deferred", polish=False,
+        )
+        candidate = np.asarray(result.x)
+        if stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0] <= zeta_set + 1e-9:
+            gains = candidate  # else keep the minimum-zeta design, which meets zeta_set by construction
+        evaluations += count["n"]
+    zeta = float(stability_index(params, speed_kmh, gains[np.newaxis], delays, threads)[0])
+    return {"gains": gains.tolist(), "zeta_max": zeta, "effort": float(np.sum(gains**2)), "zeta_set": zeta_set,
+            "zeta_min": best["zeta_max"], "evaluations": int(evaluations)}
+
+
 def _design_point(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
     """Sweep task: the minimum zeta_max at one grid point (module level, so it pickles)."""
     values = dict(point)

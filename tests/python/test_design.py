@@ -44,3 +44,21 @@ def test_bad_grids_fail_before_any_work(tmp_path):
     with pytest.raises(ValueError, match="no points"):
         Grid({"oscillator_mass": []})
     assert not any(tmp_path.iterdir())
+
+
+@pytest.mark.parametrize("speed, delays", [(350.0, None), (500.0, None), (350.0, 0.015)])
+def test_fast_selection_matches_the_eq_13_choice_from_the_nsga2_front(speed, delays):
+    from bogie.design import select_gains
+    from bogie.optimize import optimize_gains, stability_index
+
+    budget = {"population": 40, "generations": 150} if delays else {}
+    fast = select_gains(FAULT, speed, delays_s=delays, **budget)
+    front = optimize_gains(FAULT, speed, population=100, generations=150, seed=1, delays_s=delays).select()
+    # Both meet their own zeta_set; the fast one may set it lower (it finds a lower minimum).
+    assert fast["zeta_max"] <= fast["zeta_set"] + 1e-9
+    assert fast["zeta_set"] <= front.zeta_set + 5e-4
+    assert stability_index(FAULT, speed, np.array([fast["gains"]]), (delays,) if delays else ())[0] == pytest.approx(
+        fast["zeta_max"], abs=1e-12)
+    if fast["zeta_set"] == pytest.approx(front.zeta_set, abs=1e-9):
+        # Same constraint: the least effort agrees within 3 %.
+        assert fast["effort"] <= front.effort * 1.03
