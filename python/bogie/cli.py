@@ -275,6 +275,42 @@ def cmd_design_map(args) -> None:
     print(f"method: {args.method}; wrote {args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
 
 
+def cmd_delay_study(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+    from bogie.delay_study import delay_study
+
+    options: dict = {}
+    if args.quick:
+        options = {"delays_s": np.linspace(0.0, 0.1, 11)}
+        options.update({"masses_kg": (10.0, 850.0)} if args.figure == "5"
+                       else {"frequencies_hz": (3.0, 5.0, 9.0), "damping_ratios": (0.5,)})
+    if args.delays_ms:
+        options["delays_s"] = np.asarray(args.delays_ms) / 1000.0
+    if args.speeds_kmh:
+        options["speeds_kmh"] = tuple(args.speeds_kmh)
+    args.out.mkdir(parents=True, exist_ok=True)
+    with _executor(args) as executor:
+        bar = _ProgressBar(f"Fig. {args.figure} conditions")
+        try:
+            study = delay_study(args.out / f"fig{args.figure}_store.jsonl", args.figure, params=_params(args),
+                                gains=args.gains, executor=executor, progress=bar, **options)
+        finally:
+            bar.close()
+    study.save(args.out / f"fig{args.figure}_delay.json")
+    fig = study.plot()
+    fig.savefig(args.out / f"fig{args.figure}_delay.png", dpi=110)
+    names = list(study.axes)
+    for index in np.ndindex(study.zeta_max.shape[:-1]):
+        label = ", ".join(f"{n} {study.axes[n][i]:g}" for n, i in zip(names, index))
+        row = study.zeta_max[index]
+        worst = int(np.argmax(row))
+        print(f"{label}: zeta_max {row[0]:.4f} at 0 ms, worst {row[worst]:.4f} at {study.delays_s[worst] * 1e3:g} ms")
+    print(f"gains: {args.gains}; wrote {args.out}/fig{args.figure}_delay.(png|json)")
+
+
 def _executor(args):
     import contextlib
 
@@ -362,6 +398,19 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("design-map"),
                    help="output folder; its stores make an interrupted run resume")
     p.set_defaults(run=cmd_design_map)
+
+    p = sub.add_parser("delay-study", help="Figs. 5 and 6: zeta_max against the control delay, gains by Eq. 13")
+    _common(p, fault_by_default=True)
+    p.add_argument("--figure", choices=("5", "6"), default="5", help="5: oscillator masses; 6: suspension settings")
+    p.add_argument("--gains", choices=("per-delay", "undelayed"), default="per-delay",
+                   help="Eq. 13 design for each delay (default) or once without delay")
+    p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
+    p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500)")
+    p.add_argument("--delays-ms", type=float, nargs="+", help="delays [ms] (default 0 to 100 in steps of 5)")
+    p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
+    p.add_argument("--out", type=Path, default=Path("delay-study"),
+                   help="output folder; its store makes an interrupted run resume")
+    p.set_defaults(run=cmd_delay_study)
 
     p = sub.add_parser("report", help="the main job: linear analyses of the bogie, figures and summary")
     _common(p)

@@ -45,11 +45,14 @@ def minimum_zeta_max(
     generations: int = 300,
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
+    warm_start: Sequence[float] | None = None,
 ) -> dict[str, Any]:
     """The least zeta_max reachable with gains in ``bounds`` at one condition.
 
     ``population`` and ``generations`` are the optimiser's budget (DE: population is rounded to a
     multiple of the 4 gains). ``delays_s`` as in :func:`bogie.optimize.optimize_gains`.
+    ``warm_start`` (DE only): gains of a neighbouring condition; the initial population is then
+    spread around them (see :func:`warm_population`) instead of over the whole box.
     Returns ``{"zeta_max", "gains", "method", "evaluations"}``.
     """
     if method not in METHODS:
@@ -70,12 +73,28 @@ def minimum_zeta_max(
         count["n"] += X.shape[1]
         return stability_index(params, speed_kmh, X.T, delays, threads)
 
+    init = "latinhypercube" if warm_start is None else warm_population(warm_start, low, high, population, seed)
     result = differential_evolution(
         objective, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
-        seed=seed, vectorized=True, updating="deferred", polish=False,
+        seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
     )
     return {"zeta_max": float(result.fun), "gains": [float(x) for x in result.x], "method": method,
             "evaluations": count["n"]}
+
+
+def warm_population(center: Sequence[float], low: np.ndarray, high: np.ndarray, population: int,
+                    seed: int, spread: float = 0.1) -> np.ndarray:
+    """An initial DE population: half around ``center`` (the centre itself, then Gaussian steps of
+    ``spread`` times the box width, clipped to the box), half uniform over the box, so that a
+    minimum that moved away from the neighbour's is still found (at least 5 members, as DE needs)."""
+    rng = np.random.default_rng(seed)
+    size = max(5, population)
+    near = size // 2
+    points = rng.uniform(low, high, (size, 4))
+    points[:near] = np.clip(np.asarray(center, dtype=float) + rng.normal(0.0, spread, (near, 4)) * (high - low),
+                            low, high)
+    points[0] = center
+    return points
 
 
 def select_gains(
@@ -88,20 +107,24 @@ def select_gains(
     generations: int = 300,
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
+    warm_start: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
     """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
 
     Two differential-evolution solves over the gain box: the least reachable zeta_max gives
     ``zeta_set = max(min zeta_max, zeta_limit)``; then the least effort with ``zeta_max <= zeta_set``
-    (a penalty of 10 per unit of zeta above it, on effort normalised by the box's largest). Validated
-    against the Eq. 13 choice from the NSGA-II front in the tests. Returns ``{"gains", "zeta_max",
-    "effort", "zeta_set", "zeta_min", "evaluations"}``.
+    (a penalty of 1000 per unit of zeta above it, on effort normalised by the box's largest; a
+    design may exceed zeta_set by at most 1e-6). Validated
+    against the Eq. 13 choice from the NSGA-II front in the tests. ``warm_start``: the result at a
+    neighbouring condition; both solves then start around its designs (a smaller budget suffices).
+    Returns ``{"gains", "zeta_max", "effort", "zeta_set", "zeta_min", "gains_min", "evaluations"}``.
     """
     from scipy.optimize import differential_evolution
 
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
-    best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None)
+    best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None,
+                            warm_start=warm_start["gains_min"] if warm_start else None)
     zeta_set = max(best["zeta_max"], float(zeta_limit))
     gains, evaluations = np.asarray(best["gains"]), best["evaluations"]
     if zeta_set > best["zeta_max"]:
@@ -111,19 +134,21 @@ def select_gains(
         def penalised_effort(X: np.ndarray) -> np.ndarray:
             count["n"] += X.shape[1]
             zeta = stability_index(params, speed_kmh, X.T, delays, threads)
-            return np.sum(X.T**2, axis=1) / max_effort + 10.0 * np.maximum(0.0, zeta - zeta_set)
+            return np.sum(X.T**2, axis=1) / max_effort + 1e3 * np.maximum(0.0, zeta - zeta_set)
 
+        init = ("latinhypercube" if warm_start is None
+                else warm_population(warm_start["gains"], low, high, population, seed))
         result = differential_evolution(
             penalised_effort, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations,
-            tol=1e-10, seed=seed, vectorized=True, updating="deferred", polish=False,
+            tol=1e-10, seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
         )
         candidate = np.asarray(result.x)
-        if stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0] <= zeta_set + 1e-9:
+        if stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0] <= zeta_set + 1e-6:
             gains = candidate  # else keep the minimum-zeta design, which meets zeta_set by construction
         evaluations += count["n"]
     zeta = float(stability_index(params, speed_kmh, gains[np.newaxis], delays, threads)[0])
     return {"gains": gains.tolist(), "zeta_max": zeta, "effort": float(np.sum(gains**2)), "zeta_set": zeta_set,
-            "zeta_min": best["zeta_max"], "evaluations": int(evaluations)}
+            "zeta_min": best["zeta_max"], "gains_min": best["gains"], "evaluations": int(evaluations)}
 
 
 def _design_point(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:

@@ -77,8 +77,10 @@ class SweepResult:
     computed: int  #: points computed by this call (the others came from the store)
 
     def array(self, name: str) -> np.ndarray:
-        """Result ``name`` of every point as an array of the grid's shape."""
-        return np.array([r[name] for r in self.results], dtype=float).reshape(self.grid.shape)
+        """Result ``name`` of every point as an array of the grid's shape (followed by the result's
+        own shape when it is a list)."""
+        values = np.array([r[name] for r in self.results], dtype=float)
+        return values.reshape(self.grid.shape + values.shape[1:])
 
 
 class _Store:
@@ -93,15 +95,18 @@ class _Store:
             if lines[0] != header_line:
                 raise ValueError(f"store {self.path} belongs to another sweep ({lines[0][:200]}); "
                                  "use another path or remove it")
+            cut = False
             for line in lines[1:]:
                 try:
                     entry = json.loads(line)
                 except json.JSONDecodeError:  # a line cut by a crash mid-write: that point is redone
+                    cut = True
                     continue
                 self.done[_key(entry["point"])] = entry["result"]
-            # Rewrite without a cut last line so appends start on a fresh line.
-            self.path.write_text("\n".join([header_line] + [json.dumps({"point": json.loads(k), "result": r})
-                                                           for k, r in self.done.items()]) + "\n", encoding="utf-8")
+            if cut:  # rewrite without the cut line, so that appends start on a fresh line
+                self.path.write_text("\n".join([header_line] + [json.dumps({"point": json.loads(k), "result": r})
+                                                               for k, r in self.done.items()]) + "\n",
+                                     encoding="utf-8")
         else:
             self.path.parent.mkdir(parents=True, exist_ok=True)
             self.path.write_text(header_line + "\n", encoding="utf-8")

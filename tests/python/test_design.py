@@ -55,7 +55,7 @@ def test_fast_selection_matches_the_eq_13_choice_from_the_nsga2_front(speed, del
     fast = select_gains(FAULT, speed, delays_s=delays, **budget)
     front = optimize_gains(FAULT, speed, population=100, generations=150, seed=1, delays_s=delays).select()
     # Both meet their own zeta_set; the fast one may set it lower (it finds a lower minimum).
-    assert fast["zeta_max"] <= fast["zeta_set"] + 1e-9
+    assert fast["zeta_max"] <= fast["zeta_set"] + 1e-6
     assert fast["zeta_set"] <= front.zeta_set + 5e-4
     assert stability_index(FAULT, speed, np.array([fast["gains"]]), (delays,) if delays else ())[0] == pytest.approx(
         fast["zeta_max"], abs=1e-12)

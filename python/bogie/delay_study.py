@@ -1,0 +1,138 @@
+"""The delay studies of the paper's section 4.1 (Figs. 5 and 6): zeta_max against the control delay
+at 200, 350 and 500 km/h, for several oscillator masses (Fig. 5) and suspension settings (Fig. 6).
+
+At every condition the gains follow Eq. 13. The paper leaves open whether they are chosen for each
+delay ("zeta_max calculated by MOOP versus time delay") or once without delay; both are offered:
+
+- ``gains="per-delay"`` (default): the Eq. 13 design of the delayed loop at each delay, by the
+  validated fast path (:func:`bogie.design.select_gains`), warm-started from the previous delay;
+- ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
+
+Each (speed, oscillator) row of delays is one task of the sweep engine: parallel, saved as it
+goes, resumable.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import json
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from bogie.delay import delayed_index
+from bogie.design import select_gains
+from bogie.parameters import BogieParameters
+from bogie.sweep import Grid, Progress, run_sweep
+
+GAIN_CHOICES = ("per-delay", "undelayed")
+PAPER_SPEEDS_KMH = (200.0, 350.0, 500.0)
+PAPER_DELAYS_S = tuple(np.round(np.linspace(0.0, 0.1, 21), 6))
+FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
+FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
+FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
+
+
+def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: zeta_max and the gains at every delay of one condition."""
+    values = dict(point)
+    speed = values.pop("speed_kmh")
+    params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    delays = settings["delays_s"]
+    design = select_gains(params, speed, threads=1)
+    if settings["gains"] == "undelayed":
+        zeta = delayed_index(params, speed, design["gains"], np.asarray(delays), threads=1).zeta_max
+        return {"zeta_max": [float(z) for z in zeta], "gains": [design["gains"]] * len(delays)}
+    zetas, gains, previous = [], [], design
+    for tau in delays:
+        if tau > 0:
+            previous = select_gains(params, speed, delays_s=tau, population=32, generations=100,
+                                    warm_start=previous, threads=1)
+        zetas.append(previous["zeta_max"])
+        gains.append(previous["gains"])
+    return {"zeta_max": zetas, "gains": gains}
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayStudy:
+    """zeta_max against delay: ``zeta_max`` has the grid's shape followed by the delays."""
+
+    axes: dict[str, list[float]]  #: speed_kmh first, then the oscillator axes
+    delays_s: np.ndarray
+    zeta_max: np.ndarray
+    gains: str
+    figure: str
+
+    def plot(self):
+        """One panel per speed (and per varied axis); lines per value of the other axes."""
+        import matplotlib.pyplot as plt
+
+        speeds = self.axes["speed_kmh"]
+        varied = [name for name, values in self.axes.items() if name != "speed_kmh" and len(values) > 1]
+        panels = varied or ["speed_kmh"]
+        fig, axes = plt.subplots(len(panels), len(speeds), figsize=(5 * len(speeds), 3.8 * len(panels)), squeeze=False)
+        names = list(self.axes)
+        for row, name in enumerate(panels):
+            for col, speed in enumerate(speeds):
+                ax = axes[row, col]
+                zeta = self.zeta_max[col]
+                for index in np.ndindex(zeta.shape[:-1]):
+                    labels = {n: self.axes[n][i] for n, i in zip(names[1:], index)}
+                    if any(labels[n] != self.axes[n][len(self.axes[n]) // 2] for n in varied if n != name):
+                        continue  # a panel varies one axis, the others at their middle value
+                    text = ", ".join(f"{n.replace('oscillator_', '')} {v:g}" for n, v in labels.items())
+                    ax.plot(self.delays_s * 1e3, zeta[index], "o-", markersize=3, label=text)
+                ax.set_title(f"{speed:g} km/h")
+                ax.set_xlabel("delay [ms]")
+                ax.set_ylabel("zeta_max [-]")
+                ax.legend(fontsize=7)
+        fig.suptitle(f"Fig. {self.figure}: zeta_max against delay, gains {self.gains}")
+        fig.tight_layout()
+        return fig
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps({"axes": self.axes, "delays_s": self.delays_s.tolist(),
+                                          "zeta_max": self.zeta_max.tolist(), "gains": self.gains,
+                                          "figure": self.figure}, indent=1), encoding="utf-8")
+
+
+def delay_study(
+    store: str | Path,
+    figure: str = "5",
+    speeds_kmh: Sequence[float] = PAPER_SPEEDS_KMH,
+    delays_s: Sequence[float] = PAPER_DELAYS_S,
+    masses_kg: Sequence[float] | None = None,
+    frequencies_hz: Sequence[float] | None = None,
+    damping_ratios: Sequence[float] | None = None,
+    params: BogieParameters | None = None,
+    gains: str = "per-delay",
+    executor=None,
+    progress: Progress | None = None,
+) -> DelayStudy:
+    """Fig. 5 (masses; 5 Hz, 0.5) or Fig. 6 (frequencies and damping ratios; 10 kg) on the sweep engine."""
+    if figure not in ("5", "6"):
+        raise ValueError(f"figure must be '5' or '6', got {figure!r}")
+    if gains not in GAIN_CHOICES:
+        raise ValueError(f"gains must be one of {GAIN_CHOICES}, got {gains!r}")
+    delays = [float(d) for d in delays_s]
+    if not delays or any(not np.isfinite(d) or d < 0 for d in delays):
+        raise ValueError(f"delays_s must be delays in [0, inf) s, got {delays_s}")
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    if figure == "5":
+        axes = {"speed_kmh": list(speeds_kmh), "oscillator_mass": list(masses_kg or FIG5_MASSES_KG)}
+    else:
+        axes = {"speed_kmh": list(speeds_kmh), "oscillator_frequency": list(frequencies_hz or FIG6_FREQUENCIES_HZ),
+                "oscillator_damping_ratio": list(damping_ratios or FIG6_DAMPING_RATIOS)}
+    grid = Grid(axes)
+    for point in grid.points():  # every condition is valid before any work starts
+        params.replace(**{k: v for k, v in point.items() if k != "speed_kmh"})
+        if point["speed_kmh"] <= 0:
+            raise ValueError(f"speed_kmh = {point['speed_kmh']} is outside the allowed range (0, inf)")
+    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains}
+    result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.delay_row", **settings}, executor=executor,
+                       progress=progress)
+    return DelayStudy({k: [float(v) for v in vals] for k, vals in grid.axes.items()}, np.asarray(delays),
+                      result.array("zeta_max"), gains, figure)

@@ -1,0 +1,56 @@
+import json
+
+import numpy as np
+import pytest
+
+from bogie import BogieParameters
+from bogie.cli import main
+from bogie.delay import delayed_zeta_max
+from bogie.delay_study import delay_study
+from bogie.design import select_gains
+
+FAULT = BogieParameters().with_yaw_damper_fault()
+
+
+def test_warm_started_delay_row_matches_cold_selection(tmp_path):
+    delays = (0.0, 0.01, 0.02)
+    study = delay_study(tmp_path / "s.jsonl", "5", speeds_kmh=(350.0,), delays_s=delays, masses_kg=(10.0,))
+    assert study.zeta_max.shape == (1, 1, 3)
+    cold = [select_gains(FAULT, 350.0, delays_s=d or None)["zeta_max"] for d in delays]
+    assert np.allclose(study.zeta_max[0, 0], cold, atol=1e-3)
+    # The paper: with gains chosen for the delay, delays up to 20 ms hardly change zeta_max at 350 km/h.
+    assert np.ptp(study.zeta_max[0, 0]) < 0.01
+
+
+def test_undelayed_gains_lose_their_margin_with_delay(tmp_path):
+    study = delay_study(tmp_path / "u.jsonl", "5", speeds_kmh=(350.0,), delays_s=(0.0, 0.015), masses_kg=(10.0,),
+                        gains="undelayed")
+    design = select_gains(FAULT, 350.0)
+    assert study.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design["gains"], 0.015), abs=1e-9)
+    assert study.zeta_max[0, 0, 1] > study.zeta_max[0, 0, 0] + 0.03
+
+
+def test_delay_study_bad_input(tmp_path):
+    with pytest.raises(ValueError, match="figure"):
+        delay_study(tmp_path / "a.jsonl", "7")
+    with pytest.raises(ValueError, match="gains"):
+        delay_study(tmp_path / "a.jsonl", gains="random")
+    with pytest.raises(ValueError, match="delays_s"):
+        delay_study(tmp_path / "a.jsonl", delays_s=(-0.01,))
+    with pytest.raises(ValueError, match="oscillator_mass"):
+        delay_study(tmp_path / "a.jsonl", masses_kg=(-1.0,))
+    assert not any(tmp_path.iterdir())
+
+
+def test_delay_study_command_writes_figure_and_resumes(tmp_path, capsys):
+    args = ["delay-study", "--figure", "6", "--quick", "--speeds-kmh", "350", "--delays-ms", "0", "10",
+            "--out", str(tmp_path)]
+    store = tmp_path / "fig6_store.jsonl"
+    assert main(args) == 0
+    data = json.loads((tmp_path / "fig6_delay.json").read_text())
+    assert np.array(data["zeta_max"]).shape == (1, 3, 1, 2)
+    saved = store.read_text()
+    assert main(args) == 0  # everything is in the store: nothing is computed again
+    assert store.read_text() == saved
+    assert json.loads((tmp_path / "fig6_delay.json").read_text()) == data
+    assert (tmp_path / "fig6_delay.png").stat().st_size > 10_000
