@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 import csv
+import functools
 import json
 import sys
 from pathlib import Path
@@ -280,35 +281,47 @@ def cmd_delay_study(args) -> None:
 
     matplotlib.use("Agg")
 
-    from bogie.delay_study import delay_study
+    from bogie import delay_study as studies
 
     options: dict = {}
-    if args.quick:
-        options = {"delays_s": np.linspace(0.0, 0.1, 11)}
-        options.update({"masses_kg": (10.0, 850.0)} if args.figure == "5"
-                       else {"frequencies_hz": (3.0, 5.0, 9.0), "damping_ratios": (0.5,)})
-    if args.delays_ms:
-        options["delays_s"] = np.asarray(args.delays_ms) / 1000.0
     if args.speeds_kmh:
         options["speeds_kmh"] = tuple(args.speeds_kmh)
+    if args.figure in ("5", "6"):
+        if args.quick:
+            options["delays_s"] = np.linspace(0.0, 0.1, 11)
+            options.update({"masses_kg": (10.0, 850.0)} if args.figure == "5"
+                           else {"frequencies_hz": (3.0, 5.0, 9.0), "damping_ratios": (0.5,)})
+        if args.delays_ms:
+            options["delays_s"] = np.asarray(args.delays_ms) / 1000.0
+        run = functools.partial(studies.delay_study, figure=args.figure, gains=args.gains)
+    elif args.figure == "7":
+        if args.quick:
+            options.update(frequencies_hz=np.linspace(1.0, 10.0, 6), damping_ratios=(0.2, 0.5, 0.8))
+        if args.delays_ms:
+            options["delays_s"] = tuple(np.asarray(args.delays_ms) / 1000.0)
+        run = studies.delay_map
+    else:
+        options.pop("speeds_kmh", None)
+        if args.delays_ms:
+            options["delays_s"] = tuple(np.asarray(args.delays_ms) / 1000.0)
+        if args.quick:
+            options["frequencies_hz"] = (3.0, 5.0, 9.0)
+            options["values"] = studies.ROBUSTNESS_PARAMETERS[args.vary][::2]
+        run = functools.partial(studies.robustness, parameter=args.vary)
+    tag = f"fig{args.figure}" + (f"_{args.vary}" if args.figure == "8" else "")
     args.out.mkdir(parents=True, exist_ok=True)
     with _executor(args) as executor:
-        bar = _ProgressBar(f"Fig. {args.figure} conditions")
+        bar = _ProgressBar(f"Fig. {args.figure} rows")
         try:
-            study = delay_study(args.out / f"fig{args.figure}_store.jsonl", args.figure, params=_params(args),
-                                gains=args.gains, executor=executor, progress=bar, **options)
+            study = run(args.out / f"{tag}_store.jsonl", params=_params(args), executor=executor, progress=bar,
+                        **options)
         finally:
             bar.close()
-    study.save(args.out / f"fig{args.figure}_delay.json")
-    fig = study.plot()
-    fig.savefig(args.out / f"fig{args.figure}_delay.png", dpi=110)
-    names = list(study.axes)
-    for index in np.ndindex(study.zeta_max.shape[:-1]):
-        label = ", ".join(f"{n} {study.axes[n][i]:g}" for n, i in zip(names, index))
-        row = study.zeta_max[index]
-        worst = int(np.argmax(row))
-        print(f"{label}: zeta_max {row[0]:.4f} at 0 ms, worst {row[worst]:.4f} at {study.delays_s[worst] * 1e3:g} ms")
-    print(f"gains: {args.gains}; wrote {args.out}/fig{args.figure}_delay.(png|json)")
+    study.save(args.out / f"{tag}.json")
+    study.plot().savefig(args.out / f"{tag}.png", dpi=110)
+    zeta = study.zeta_max
+    print(f"Fig. {args.figure}: zeta_max from {np.nanmin(zeta):.4f} to {np.nanmax(zeta):.4f} over {zeta.size} points")
+    print(f"wrote {args.out}/{tag}.(png|json)")
 
 
 def _executor(args):
@@ -401,9 +414,13 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("delay-study", help="Figs. 5 and 6: zeta_max against the control delay, gains by Eq. 13")
     _common(p, fault_by_default=True)
-    p.add_argument("--figure", choices=("5", "6"), default="5", help="5: oscillator masses; 6: suspension settings")
+    p.add_argument("--figure", choices=("5", "6", "7", "8"), default="5",
+                   help="5: delays x masses; 6: delays x suspension; 7: f_o x xi_o maps at 0 and 15 ms; "
+                        "8: robustness of a 350 km/h design (see --vary)")
+    p.add_argument("--vary", choices=("speed_kmh", "equivalent_conicity", "yaw_damping"), default="speed_kmh",
+                   help="Fig. 8: the parameter varied around the design")
     p.add_argument("--gains", choices=("per-delay", "undelayed"), default="per-delay",
-                   help="Eq. 13 design for each delay (default) or once without delay")
+                   help="Figs. 5, 6: Eq. 13 design for each delay (default) or once without delay")
     p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
     p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500)")
     p.add_argument("--delays-ms", type=float, nargs="+", help="delays [ms] (default 0 to 100 in steps of 5)")

@@ -1,5 +1,9 @@
-"""The delay studies of the paper's section 4.1 (Figs. 5 and 6): zeta_max against the control delay
-at 200, 350 and 500 km/h, for several oscillator masses (Fig. 5) and suspension settings (Fig. 6).
+"""The delay studies of the paper's section 4 (Figs. 5-8).
+
+Figs. 5 and 6: zeta_max against the control delay at 200, 350 and 500 km/h, for several oscillator
+masses (Fig. 5) and suspension settings (Fig. 6). Fig. 7: maps of zeta_max over oscillator frequency
+and damping ratio at 0 and 15 ms. Fig. 8: robustness of a design (made at 350 km/h) against speed,
+equivalent conicity and yaw damping, at 0 and 10 ms.
 
 At every condition the gains follow Eq. 13. The paper leaves open whether they are chosen for each
 delay ("zeta_max calculated by MOOP versus time delay") or once without delay; both are offered:
@@ -53,6 +57,174 @@ def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[st
         zetas.append(previous["zeta_max"])
         gains.append(previous["gains"])
     return {"zeta_max": zetas, "gains": gains}
+
+
+def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: zeta_max along the frequency axis of Fig. 7 at one (speed, delay, damping ratio),
+    each design warm-started from its neighbour at the next lower frequency."""
+    values = dict(point)
+    speed, tau = values.pop("speed_kmh"), values.pop("delay_s")
+    base = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    zetas, previous = [], None
+    for frequency in settings["frequencies_hz"]:
+        params = base.replace(oscillator_frequency=frequency)
+        if previous is None:
+            previous = select_gains(params, speed, delays_s=tau or None, threads=1)
+        else:
+            previous = select_gains(params, speed, delays_s=tau or None, population=24, generations=80,
+                                    warm_start=previous, threads=1)
+        zetas.append(previous["zeta_max"])
+    return {"zeta_max": zetas}
+
+
+def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: one Eq. 13 design at the nominal condition, then its index as one parameter varies."""
+    values = dict(point)
+    tau = values.pop("delay_s")
+    params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    nominal = settings["nominal_speed_kmh"]
+    design = select_gains(params, nominal, delays_s=tau or None, threads=1)
+    name, grid = settings["parameter"], np.asarray(settings["values"], dtype=float)
+    if name == "speed_kmh":
+        index = delayed_index(params, grid, design["gains"], tau, threads=1)
+    else:
+        index = delayed_index([params.replace(**{name: v}) for v in grid], nominal, design["gains"], tau, threads=1)
+    return {"zeta_max": [float(z) for z in index.zeta_max], "gains": design["gains"]}
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayMap:
+    """Fig. 7: zeta_max (speeds, delays, damping ratios, frequencies) with gains by Eq. 13 at each point."""
+
+    speeds_kmh: np.ndarray
+    delays_s: np.ndarray
+    damping_ratios: np.ndarray
+    frequencies_hz: np.ndarray
+    zeta_max: np.ndarray
+
+    def plot(self):
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(len(self.speeds_kmh), len(self.delays_s),
+                                 figsize=(5 * len(self.delays_s), 3.8 * len(self.speeds_kmh)), squeeze=False)
+        for i, speed in enumerate(self.speeds_kmh):
+            for j, tau in enumerate(self.delays_s):
+                ax = axes[i, j]
+                contour = ax.contourf(self.frequencies_hz, self.damping_ratios, self.zeta_max[i, j], levels=15,
+                                      cmap="viridis_r")
+                fig.colorbar(contour, ax=ax, label="zeta_max [-]")
+                ax.set_title(f"{speed:g} km/h, {tau * 1e3:g} ms")
+                ax.set_xlabel("f_o [Hz]")
+                ax.set_ylabel("xi_o [-]")
+        fig.suptitle("Fig. 7: zeta_max with Eq. 13 gains at every point")
+        fig.tight_layout()
+        return fig
+
+    def save(self, path: str | Path) -> None:
+        Path(path).write_text(json.dumps({k: v.tolist() for k, v in dataclasses.asdict(self).items()}, indent=1),
+                              encoding="utf-8")
+
+
+def delay_map(
+    store: str | Path,
+    speeds_kmh: Sequence[float] = PAPER_SPEEDS_KMH,
+    delays_s: Sequence[float] = (0.0, 0.015),
+    frequencies_hz: Sequence[float] = np.linspace(0.5, 10.0, 20),
+    damping_ratios: Sequence[float] = np.linspace(0.05, 1.0, 20),
+    params: BogieParameters | None = None,
+    executor=None,
+    progress: Progress | None = None,
+) -> DelayMap:
+    """Fig. 7 on the sweep engine; one task per (speed, delay, damping ratio) row of frequencies."""
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    frequencies = [float(f) for f in frequencies_hz]
+    for f in frequencies:
+        params.replace(oscillator_frequency=f)
+    grid = Grid({"speed_kmh": list(speeds_kmh), "delay_s": list(delays_s),
+                 "oscillator_damping_ratio": list(damping_ratios)})
+    for point in grid.points():
+        params.replace(oscillator_damping_ratio=point["oscillator_damping_ratio"])
+        if point["delay_s"] < 0 or point["speed_kmh"] <= 0:
+            raise ValueError(f"bad grid point {point}: delay_s in [0, inf) s, speed_kmh in (0, inf)")
+    settings = {"params": params.to_dict(), "frequencies_hz": frequencies}
+    result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.map_row", **settings}, executor=executor, progress=progress)
+    return DelayMap(np.asarray(speeds_kmh, float), np.asarray(delays_s, float), np.asarray(damping_ratios, float),
+                    np.asarray(frequencies), result.array("zeta_max"))
+
+
+#: Fig. 8: the varied parameter and its values (the design is made at the nominal condition).
+ROBUSTNESS_PARAMETERS = {
+    "speed_kmh": tuple(np.linspace(100.0, 600.0, 21)),
+    "equivalent_conicity": tuple(np.linspace(0.05, 0.4, 15)),
+    "yaw_damping": tuple(np.linspace(100e3, 1000e3, 19)),
+}
+
+
+def robustness(
+    store: str | Path,
+    parameter: str,
+    values: Sequence[float] | None = None,
+    frequencies_hz: Sequence[float] = (3.0, 5.0, 7.0, 9.0),
+    delays_s: Sequence[float] = (0.0, 0.010),
+    nominal_speed_kmh: float = 350.0,
+    params: BogieParameters | None = None,
+    executor=None,
+    progress: Progress | None = None,
+) -> Robustness:
+    """Fig. 8: a design by Eq. 13 at the nominal condition for each (f_o, delay), then zeta_max as
+    ``parameter`` (speed_kmh, equivalent_conicity or yaw_damping) varies over ``values``."""
+    if parameter not in ROBUSTNESS_PARAMETERS:
+        raise ValueError(f"parameter must be one of {sorted(ROBUSTNESS_PARAMETERS)}, got {parameter!r}")
+    values = [float(v) for v in (values if values is not None else ROBUSTNESS_PARAMETERS[parameter])]
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    for v in values:
+        if parameter == "speed_kmh":
+            if not v > 0:
+                raise ValueError(f"speed_kmh = {v} is outside the allowed range (0, inf)")
+        else:
+            params.replace(**{parameter: v})
+    grid = Grid({"delay_s": list(delays_s), "oscillator_frequency": list(frequencies_hz)})
+    for point in grid.points():
+        params.replace(oscillator_frequency=point["oscillator_frequency"])
+    settings = {"params": params.to_dict(), "parameter": parameter, "values": values,
+                "nominal_speed_kmh": float(nominal_speed_kmh)}
+    result = run_sweep(functools.partial(_robustness_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.robustness_row", **settings}, executor=executor,
+                       progress=progress)
+    return Robustness(parameter, np.asarray(values), np.asarray(delays_s, float), np.asarray(frequencies_hz, float),
+                      result.array("zeta_max"), float(nominal_speed_kmh))
+
+
+@dataclasses.dataclass(frozen=True)
+class Robustness:
+    """Fig. 8: zeta_max (delays, frequencies, values of the varied parameter) of fixed designs."""
+
+    parameter: str
+    values: np.ndarray
+    delays_s: np.ndarray
+    frequencies_hz: np.ndarray
+    zeta_max: np.ndarray
+    nominal_speed_kmh: float
+
+    def plot(self):
+        import matplotlib.pyplot as plt
+
+        fig, axes = plt.subplots(1, len(self.delays_s), figsize=(5.5 * len(self.delays_s), 4), squeeze=False)
+        for ax, tau, zeta in zip(axes[0], self.delays_s, self.zeta_max):
+            for f, row in zip(self.frequencies_hz, zeta):
+                ax.plot(self.values, row, "o-", markersize=3, label=f"f_o = {f:g} Hz")
+            ax.set_title(f"{tau * 1e3:g} ms (designed at {self.nominal_speed_kmh:g} km/h)")
+            ax.set_xlabel(self.parameter)
+            ax.set_ylabel("zeta_max [-]")
+            ax.legend(fontsize=7)
+        fig.suptitle(f"Fig. 8: robustness against {self.parameter}")
+        fig.tight_layout()
+        return fig
+
+    def save(self, path: str | Path) -> None:
+        data = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in dataclasses.asdict(self).items()}
+        Path(path).write_text(json.dumps(data, indent=1), encoding="utf-8")
 
 
 @dataclasses.dataclass(frozen=True)

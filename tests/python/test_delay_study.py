@@ -47,10 +47,43 @@ def test_delay_study_command_writes_figure_and_resumes(tmp_path, capsys):
             "--out", str(tmp_path)]
     store = tmp_path / "fig6_store.jsonl"
     assert main(args) == 0
-    data = json.loads((tmp_path / "fig6_delay.json").read_text())
+    data = json.loads((tmp_path / "fig6.json").read_text())
     assert np.array(data["zeta_max"]).shape == (1, 3, 1, 2)
     saved = store.read_text()
     assert main(args) == 0  # everything is in the store: nothing is computed again
     assert store.read_text() == saved
-    assert json.loads((tmp_path / "fig6_delay.json").read_text()) == data
-    assert (tmp_path / "fig6_delay.png").stat().st_size > 10_000
+    assert json.loads((tmp_path / "fig6.json").read_text()) == data
+    assert (tmp_path / "fig6.png").stat().st_size > 10_000
+
+
+def test_fig_7_map_rows_and_trend(tmp_path):
+    from bogie.delay_study import delay_map
+
+    result = delay_map(tmp_path / "m.jsonl", speeds_kmh=(350.0,), delays_s=(0.0, 0.015),
+                       frequencies_hz=(2.0, 9.0), damping_ratios=(0.9,))
+    assert result.zeta_max.shape == (1, 2, 1, 2)
+    # Section 4.2: without delay a hard suspension is better; with 15 ms it is harmful.
+    assert result.zeta_max[0, 0, 0, 1] <= result.zeta_max[0, 0, 0, 0]
+    assert result.zeta_max[0, 1, 0, 1] > result.zeta_max[0, 0, 0, 1] + 0.01
+
+
+def test_fig_8_robustness_evaluates_one_design(tmp_path):
+    from bogie.delay import delayed_zeta_max
+    from bogie.delay_study import robustness
+
+    result = robustness(tmp_path / "r.jsonl", "equivalent_conicity", values=(0.1, 0.15, 0.3), frequencies_hz=(5.0,),
+                        delays_s=(0.0,))
+    assert result.zeta_max.shape == (1, 1, 3)
+    design = select_gains(FAULT, 350.0)
+    assert result.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design["gains"], 0.0), abs=1e-9)
+    with pytest.raises(ValueError, match="parameter must be one of"):
+        robustness(tmp_path / "x.jsonl", "frame_mass")
+    with pytest.raises(ValueError, match="equivalent_conicity"):
+        robustness(tmp_path / "x.jsonl", "equivalent_conicity", values=(-0.1,))
+
+
+def test_delay_study_command_figure_8(tmp_path):
+    assert main(["delay-study", "--figure", "8", "--vary", "yaw_damping", "--quick", "--delays-ms", "0",
+                 "--out", str(tmp_path)]) == 0
+    data = json.loads((tmp_path / "fig8_yaw_damping.json").read_text())
+    assert np.array(data["zeta_max"]).shape == (1, 3, 10)
