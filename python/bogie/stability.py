@@ -25,8 +25,6 @@ from bogie.tracking import describe, find_hunting, klingel_frequency_hz, partici
 DEFAULT_NEUTRAL_TOLERANCE: float = _core.DEFAULT_NEUTRAL_TOLERANCE
 #: The paper's root-locus speeds (Fig. 9): 30 speeds from 20 to 600 km/h.
 PAPER_ROOT_LOCUS_SPEEDS_KMH = np.linspace(20.0, 600.0, 30)
-#: Speed of the sweep from which the hunting mode is followed up to the speed asked for [km/h].
-HUNTING_START_SPEED_KMH = 20.0
 
 
 def _core_params(params) -> list:
