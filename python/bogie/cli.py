@@ -324,6 +324,26 @@ def cmd_delay_study(args) -> None:
     print(f"wrote {args.out}/{tag}.(png|json)")
 
 
+def cmd_delay_accuracy(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+    from bogie.delay import cta_accuracy
+
+    result = cta_accuracy(_params(args), args.speed_kmh, _gains(args) or PAPER_GAINS, args.delay_ms / 1000.0)
+    args.out.mkdir(parents=True, exist_ok=True)
+    result.to_csv(args.out / "cta_accuracy.csv")
+    ax = result.plot()
+    ax.figure.tight_layout()
+    ax.figure.savefig(args.out / "cta_accuracy.png", dpi=120)
+    print(f"{'N':>4}" + "".join(f"{form + ' error':>16}" for form in result.errors))
+    for i, n in enumerate(result.nodes):
+        print(f"{n:>4}" + "".join(f"{result.errors[form][i]:>16.2e}" for form in result.errors))
+    print(f"reference: {result.reference.size} Newton-refined roots, residuals <= {result.residuals.max():.1e}")
+    print(f"wrote {args.out / 'cta_accuracy.csv'} and {args.out / 'cta_accuracy.png'}")
+
+
 def _executor(args):
     import contextlib
 
@@ -428,6 +448,14 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("delay-study"),
                    help="output folder; its store makes an interrupted run resume")
     p.set_defaults(run=cmd_delay_study)
+
+    p = sub.add_parser("delay-accuracy", help="CTA root error against Newton-refined roots, by number of nodes")
+    _common(p, fault_by_default=True)
+    _gains_options(p)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
+    p.add_argument("--delay-ms", type=float, default=15.0, help="delay [ms] (default 15)")
+    p.add_argument("--out", type=Path, default=Path("delay-accuracy"), help="output folder")
+    p.set_defaults(run=cmd_delay_accuracy)
 
     p = sub.add_parser("report", help="the main job: linear analyses of the bogie, figures and summary")
     _common(p)

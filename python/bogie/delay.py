@@ -240,3 +240,58 @@ def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), d
         limited.append(delayed_index(params, speed_kmh, gains, delay_s, n, band_hz, form).zeta_max)
         unrestricted.append(delayed_index(params, speed_kmh, gains, delay_s, n, np.inf, form).zeta_max)
     return {"nodes": np.asarray(nodes), "band_limited": np.asarray(limited), "unrestricted": np.asarray(unrestricted)}
+
+
+@dataclasses.dataclass(frozen=True)
+class CtaAccuracy:
+    """Error of the CTA roots against Newton-refined roots, by number of nodes N."""
+
+    nodes: np.ndarray  #: (k,)
+    reference: np.ndarray  #: the refined roots (upper conjugates) [rad/s]
+    residuals: np.ndarray  #: their residuals sigma_min(M) / |M|
+    errors: dict[str, np.ndarray]  #: form -> (k,) largest relative error over the reference roots
+
+    def plot(self, ax=None):
+        import matplotlib.pyplot as plt
+
+        ax = ax if ax is not None else plt.subplots(figsize=(6, 4.2))[1]
+        for form, error in self.errors.items():
+            ax.semilogy(self.nodes, np.maximum(error, 1e-17), "o-", label=f"{form} form")
+        ax.set_xlabel("Chebyshev nodes N")
+        ax.set_ylabel("largest relative root error [-]")
+        ax.set_title(f"CTA against Newton-refined roots ({self.reference.size} least-damped)")
+        ax.grid(True, which="both", alpha=0.3)
+        ax.legend()
+        return ax
+
+    def to_csv(self, path) -> None:
+        from pathlib import Path
+
+        forms = list(self.errors)
+        rows = ["nodes," + ",".join(f"{f}_relative_error" for f in forms)]
+        rows += [f"{n}," + ",".join(f"{self.errors[f][i]:.6e}" for f in forms) for i, n in enumerate(self.nodes)]
+        Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")
+
+
+def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0,
+                 gains: Sequence[float] = (1858.0, 40630.0, 1858.0, 40630.0), delay_s: float = 0.015,
+                 nodes: Sequence[int] = (2, 4, 6, 8, 10, 14, 20, 30, 40), roots: int = 6,
+                 band_hz: float = DEFAULT_BAND_HZ) -> CtaAccuracy:
+    """The CTA's convergence in N: the ``roots`` least-damped roots in the band are refined by
+    Newton's method from the N = 60 approximation, then each form's largest error is measured."""
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    if not delay_s > 0:
+        raise ValueError(f"delay_s = {delay_s} must be > 0 s for an accuracy study")
+    band = _band(band_hz)
+    A0, A1 = delay_system(params, speed_kmh, gains)
+    start = delayed_eigenvalues(params, speed_kmh, gains, delay_s, nodes=60)
+    start = start[(np.abs(start.imag) <= band) & (start.imag >= 0)]
+    start = start[np.argsort(-start.real / np.abs(start))][:roots]
+    refined = refine_roots(A0, A1, delay_s, start)
+    errors = {}
+    for form in FORMS:
+        errors[form] = np.array([
+            np.max([np.min(np.abs(delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form) - r)) / abs(r)
+                    for r in refined.roots])
+            for n in nodes])
+    return CtaAccuracy(np.asarray(nodes), refined.roots, refined.residuals, errors)

@@ -119,3 +119,16 @@ def test_delayed_root_locus_roots_and_hunting(tmp_path):
     locus.to_csv(tmp_path / "locus.csv")
     assert sum(len(r) for r in locus.roots) + 1 == len((tmp_path / "locus.csv").read_text().splitlines())
     assert locus.plot(max_frequency_hz=40).get_title() == "15 ms"
+
+
+def test_cta_accuracy_figure_data_converges_spectrally(tmp_path):
+    from bogie.cli import main
+
+    result = delay.cta_accuracy(FAULT, nodes=(4, 8, 16, 24))
+    assert result.residuals.max() < 1e-13
+    for form, error in result.errors.items():
+        assert error[0] > 1e-4, form  # N = 4 is far too coarse for 15 ms at these frequencies (2e-3)
+        assert error[-1] < 1e-10, form
+    assert main(["delay-accuracy", "--out", str(tmp_path)]) == 0
+    assert (tmp_path / "cta_accuracy.png").stat().st_size > 10_000
+    assert len((tmp_path / "cta_accuracy.csv").read_text().splitlines()) == 10
