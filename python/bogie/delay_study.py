@@ -39,6 +39,12 @@ FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
 
 
+def _save_json(study, path: str | Path) -> None:
+    """Write a study's fields as JSON (arrays as nested lists)."""
+    data = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in dataclasses.asdict(study).items()}
+    Path(path).write_text(json.dumps(data, indent=1), encoding="utf-8")
+
+
 def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
     """Sweep task: zeta_max and the gains at every delay of one condition."""
     values = dict(point)
@@ -121,8 +127,7 @@ class DelayMap:
         return fig
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps({k: v.tolist() for k, v in dataclasses.asdict(self).items()}, indent=1),
-                              encoding="utf-8")
+        _save_json(self, path)
 
 
 def delay_map(
@@ -223,8 +228,7 @@ class Robustness:
         return fig
 
     def save(self, path: str | Path) -> None:
-        data = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in dataclasses.asdict(self).items()}
-        Path(path).write_text(json.dumps(data, indent=1), encoding="utf-8")
+        _save_json(self, path)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -265,9 +269,7 @@ class DelayStudy:
         return fig
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps({"axes": self.axes, "delays_s": self.delays_s.tolist(),
-                                          "zeta_max": self.zeta_max.tolist(), "gains": self.gains,
-                                          "figure": self.figure}, indent=1), encoding="utf-8")
+        _save_json(self, path)
 
 
 def delay_study(
