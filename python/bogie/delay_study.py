@@ -77,7 +77,7 @@ def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str,
         if previous is None:
             previous = select_gains(params, speed, delays_s=tau or None, threads=1)
         else:
-            previous = select_gains(params, speed, delays_s=tau or None, population=24, generations=80,
+            previous = select_gains(params, speed, delays_s=tau or None, population=20, generations=60,
                                     warm_start=previous, threads=1)
         zetas.append(previous["zeta_max"])
     return {"zeta_max": zetas}

@@ -87,3 +87,14 @@ def test_delay_study_command_figure_8(tmp_path):
                  "--out", str(tmp_path)]) == 0
     data = json.loads((tmp_path / "fig8_yaw_damping.json").read_text())
     assert np.array(data["zeta_max"]).shape == (1, 3, 10)
+
+
+def test_warm_started_fig_7_row_matches_cold_selection(tmp_path):
+    from bogie.delay_study import delay_map
+
+    frequencies = (3.0, 5.0, 7.0, 9.0)
+    result = delay_map(tmp_path / "row.jsonl", speeds_kmh=(350.0,), delays_s=(0.015,), frequencies_hz=frequencies,
+                       damping_ratios=(0.5,))
+    cold = [select_gains(FAULT.replace(oscillator_frequency=f), 350.0, delays_s=0.015)["zeta_max"] for f in frequencies]
+    # The warm start keeps the fast path's quality along the row (2e-3: a tenth of Fig. 7's contour step).
+    assert np.allclose(result.zeta_max[0, 0, 0], cold, atol=2e-3)
