@@ -63,6 +63,13 @@ def _gains(args):
     return tuple(args.gains) if getattr(args, "gains", None) else None
 
 
+def _sweep_options(parser: argparse.ArgumentParser, default_out: str) -> None:
+    """The options of every command that runs on the sweep engine."""
+    parser.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
+    parser.add_argument("--out", type=Path, default=Path(default_out),
+                        help="output folder; its stores make an interrupted run resume")
+
+
 def _delays_s(args):
     delays = getattr(args, "delay_ms", None)
     return [d / 1000.0 for d in delays] if delays else None
@@ -427,9 +434,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--method", choices=("de", "nsga2"), default="de",
                    help="de: differential evolution on zeta_max (fast, validated); nsga2: the front's minimum")
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
-    p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
-    p.add_argument("--out", type=Path, default=Path("design-map"),
-                   help="output folder; its stores make an interrupted run resume")
+    _sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map)
 
     p = sub.add_parser("delay-study", help="Figs. 5 and 6: zeta_max against the control delay, gains by Eq. 13")
@@ -444,9 +449,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
     p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500)")
     p.add_argument("--delays-ms", type=float, nargs="+", help="delays [ms] (default 0 to 100 in steps of 5)")
-    p.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
-    p.add_argument("--out", type=Path, default=Path("delay-study"),
-                   help="output folder; its store makes an interrupted run resume")
+    _sweep_options(p, "delay-study")
     p.set_defaults(run=cmd_delay_study)
 
     p = sub.add_parser("delay-accuracy", help="CTA root error against Newton-refined roots, by number of nodes")

@@ -288,10 +288,10 @@ def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0
     start = start[(np.abs(start.imag) <= band) & (start.imag >= 0)]
     start = start[np.argsort(-start.real / np.abs(start))][:roots]
     refined = refine_roots(A0, A1, delay_s, start)
-    errors = {}
+    errors = {form: np.empty(len(nodes)) for form in FORMS}
     for form in FORMS:
-        errors[form] = np.array([
-            np.max([np.min(np.abs(delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form) - r)) / abs(r)
-                    for r in refined.roots])
-            for n in nodes])
+        for i, n in enumerate(nodes):  # one eigen-solve per (form, N); its size changes with N
+            values = delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form)
+            distance = np.abs(values[np.newaxis, :] - refined.roots[:, np.newaxis]).min(axis=1)
+            errors[form][i] = np.max(distance / np.abs(refined.roots))
     return CtaAccuracy(np.asarray(nodes), refined.roots, refined.residuals, errors)

@@ -26,7 +26,10 @@ def test_design_map_quick_writes_figures_and_resumes(tmp_path, capsys):
     assert np.array(data["zeta_max"]).shape == (1, 6, 6) and data["method"] == "de"
     assert (tmp_path / "fig4_mass_effect.png").stat().st_size > 10_000
     capsys.readouterr()
-    assert main(args) == 0  # everything is in the stores: nothing is recomputed
+    stores = {p.name: p.read_text() for p in tmp_path.glob("*_store.jsonl")}
+    assert len(stores) == 2
+    assert main(args) == 0  # everything is in the stores: nothing is recomputed or appended
+    assert {p.name: p.read_text() for p in tmp_path.glob("*_store.jsonl")} == stores
     assert json.loads((tmp_path / "fig2_design_map.json").read_text()) == data
 
 

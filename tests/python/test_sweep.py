@@ -42,7 +42,6 @@ def test_sweep_runs_in_parallel_processes_and_keeps_grid_order(tmp_path):
     result = run_sweep(task, GRID, tmp_path / "store.jsonl", max_workers=2)
     assert result.computed == 12
     assert result.array("value").tolist() == [[0, 1, 2, 3], [10, 11, 12, 13], [20, 21, 22, 23]]
-    assert len({r["pid"] for r in result.results}) >= 1
     again = run_sweep(task, GRID, tmp_path / "store.jsonl", max_workers=2)
     assert again.computed == 0 and again.results == result.results
     assert set(calls_per_point(tmp_path).values()) == {1}
