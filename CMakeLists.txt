@@ -47,7 +47,9 @@ add_library(bogie_core STATIC
   cpp/src/stability.cpp
   cpp/src/batch.cpp
   cpp/src/eigenvalues.cpp
-  cpp/src/delay.cpp)
+  cpp/src/delay.cpp
+  cpp/src/contact.cpp
+  cpp/src/nonlinear.cpp)
 target_include_directories(bogie_core PUBLIC cpp/include)
 target_link_libraries(bogie_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(bogie_core PRIVATE -Wall -Wextra -Wpedantic)
@@ -59,7 +61,8 @@ if(BOGIE_BUILD_PYTHON)
     cpp/bindings/bind_parameters.cpp
     cpp/bindings/bind_model.cpp
     cpp/bindings/bind_stability.cpp
-    cpp/bindings/bind_delay.cpp)
+    cpp/bindings/bind_delay.cpp
+    cpp/bindings/bind_nonlinear.cpp)
   target_link_libraries(_core PRIVATE bogie_core)
   target_compile_options(_core PRIVATE -Wall -Wextra)
   install(TARGETS _core DESTINATION bogie)

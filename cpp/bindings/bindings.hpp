@@ -7,3 +7,4 @@ void bind_parameters(pybind11::module_& m);
 void bind_model(pybind11::module_& m);
 void bind_stability(pybind11::module_& m);
 void bind_delay(pybind11::module_& m);
+void bind_nonlinear(pybind11::module_& m);

@@ -6,4 +6,5 @@ PYBIND11_MODULE(_core, m) {
     bind_model(m);
     bind_stability(m);
     bind_delay(m);
+    bind_nonlinear(m);
 }

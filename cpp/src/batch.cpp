@@ -8,8 +8,6 @@
 #include "bogie/parallel.hpp"
 
 namespace bogie {
-namespace {
-
 long long broadcast_size(long long current, long long n, const char* name) {
     if (n == 1 || n == current) return current;
     if (current == 1) return n;
@@ -18,6 +16,8 @@ long long broadcast_size(long long current, long long n, const char* name) {
         << " cases (give 1 or " << current << ")";
     throw std::invalid_argument(msg.str());
 }
+
+namespace {
 
 // The system matrix of one case, reusing the state space while parameters and speed repeat.
 class CaseMatrices {

@@ -42,6 +42,11 @@ const std::vector<ParameterSpec> kSpecs = {
     {"kalker_lateral", "f_22", "N", "Kalker lateral creep coefficient, per wheel", &P::kalker_lateral, 0, kInf, false, false},
     {"gravitational_lateral_stiffness", "k_gy", "N/m", "gravitational lateral stiffness per wheelset (0: neglected)", &P::gravitational_lateral_stiffness, -kInf, kInf, false, false},
     {"gravitational_yaw_stiffness", "k_gpsi", "N m/rad", "gravitational yaw stiffness per wheelset (0: neglected)", &P::gravitational_yaw_stiffness, -kInf, kInf, false, false},
+    {"axle_load", "W", "N", "axle load (nonlinear model); each wheel carries W / 2 in the saturation law", &P::axle_load, 0, kInf, false, false},
+    {"friction_coefficient", "mu", "-", "wheel-rail friction coefficient (nonlinear model)", &P::friction_coefficient, 0, kInf, false, false},
+    {"conicity_quadratic", "lambda_2", "1/m^2", "conicity growth (nonlinear model): lambda(y) = lambda_e + lambda_2 y^2, half rolling-radius difference lambda(y) y", &P::conicity_quadratic, -kInf, kInf, false, false},
+    {"flange_clearance", "delta", "m", "wheelset lateral dead band before flange contact (nonlinear model)", &P::flange_clearance, 0, kInf, false, false},
+    {"flange_stiffness", "k_fl", "N/m", "lateral flange contact stiffness beyond the clearance (nonlinear model; 0: no flange)", &P::flange_stiffness, 0, kInf, true, false},
 };
 
 std::string format_number(double x) {

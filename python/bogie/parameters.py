@@ -67,6 +67,11 @@ class BogieParameters:
     kalker_lateral: float = _default("kalker_lateral")
     gravitational_lateral_stiffness: float = _default("gravitational_lateral_stiffness")
     gravitational_yaw_stiffness: float = _default("gravitational_yaw_stiffness")
+    axle_load: float = _default("axle_load")
+    friction_coefficient: float = _default("friction_coefficient")
+    conicity_quadratic: float = _default("conicity_quadratic")
+    flange_clearance: float = _default("flange_clearance")
+    flange_stiffness: float = _default("flange_stiffness")
     yaw_damper_fault: bool = False
 
     def __post_init__(self) -> None:

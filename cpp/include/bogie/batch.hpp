@@ -24,6 +24,10 @@ struct CaseBatch {
     long long size() const;  // validates the shapes; throws std::invalid_argument naming the input
 };
 
+// The case count after broadcasting an input of n entries against `current` cases (1 broadcasts);
+// throws std::invalid_argument naming the input otherwise.
+long long broadcast_size(long long current, long long n, const char* name);
+
 // threads <= 0: all hardware threads.
 Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance = kDefaultNeutralTolerance,
                                int threads = 0);

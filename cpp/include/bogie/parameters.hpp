@@ -34,6 +34,12 @@ struct BogieParameters {
     double kalker_lateral = 9.0e6;                     // f_22 [N], per wheel
     double gravitational_lateral_stiffness = 0.0;      // k_gy [N/m]
     double gravitational_yaw_stiffness = 0.0;          // k_gpsi [N m/rad]
+    // Nonlinear model only (paper section 6; representative values, see docs/parameters.md).
+    double axle_load = 137.3e3;                        // W [N], each wheel carries W / 2
+    double friction_coefficient = 0.3;                 // mu [-]
+    double conicity_quadratic = 1000.0;                // lambda_2 [1/m^2]: lambda(y) = lambda_e + lambda_2 y^2
+    double flange_clearance = 9.1e-3;                  // delta [m]
+    double flange_stiffness = 14.6e6;                  // k_fl [N/m]
     bool yaw_damper_fault = false;                     // the paper's faulty state
 };
 

@@ -1,0 +1,103 @@
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/stl.h>
+
+#include <optional>
+#include <vector>
+
+#include "bindings.hpp"
+#include "bogie/nonlinear.hpp"
+
+namespace py = pybind11;
+using namespace bogie;
+
+namespace {
+const char* status_name(SimulationStatus s) {
+    switch (s) {
+        case SimulationStatus::diverged: return "diverged";
+        case SimulationStatus::flange_exceeded: return "flange_exceeded";
+        default: return "completed";
+    }
+}
+}  // namespace
+
+void bind_nonlinear(py::module_& m) {
+    py::class_<ContactGeometry>(m, "ContactGeometry", "Half rolling-radius difference rho(y) of a wheelset [m].")
+        .def_static("from_parameters", &ContactGeometry::from_parameters, py::arg("params"))
+        .def_static("polynomial", &ContactGeometry::polynomial, py::arg("conicity_coefficients"))
+        .def_static("table", &ContactGeometry::table, py::arg("y"), py::arg("radius_difference"))
+        .def("half_radius_difference", py::vectorize(&ContactGeometry::half_radius_difference), py::arg("y"))
+        .def("conicity_at_centre", &ContactGeometry::conicity_at_centre);
+    m.def("saturation_factor", py::vectorize(&saturation_factor), py::arg("force"), py::arg("limit"));
+    m.def("flange_force", py::vectorize(&flange_force), py::arg("y"), py::arg("clearance"), py::arg("stiffness"));
+
+    py::enum_<DisturbanceKind>(m, "DisturbanceKind")
+        .value("none", DisturbanceKind::none)
+        .value("impulse", DisturbanceKind::impulse)
+        .value("sine", DisturbanceKind::sine)
+        .value("sampled", DisturbanceKind::sampled);
+    py::class_<Disturbance>(m, "Disturbance")
+        .def(py::init<>())
+        .def_readwrite("kind", &Disturbance::kind)
+        .def_readwrite("amplitude", &Disturbance::amplitude)
+        .def_readwrite("start", &Disturbance::start)
+        .def_readwrite("duration", &Disturbance::duration)
+        .def_readwrite("frequency", &Disturbance::frequency)
+        .def_readwrite("samples", &Disturbance::samples)
+        .def_readwrite("sample_interval", &Disturbance::sample_interval)
+        .def("value", py::vectorize(&Disturbance::value), py::arg("t"));
+
+    py::class_<SimulationOptions>(m, "SimulationOptions")
+        .def(py::init<>())
+        .def_readwrite("step", &SimulationOptions::step)
+        .def_readwrite("duration", &SimulationOptions::duration)
+        .def_readwrite("decimation", &SimulationOptions::decimation)
+        .def_readwrite("speed_rate", &SimulationOptions::speed_rate)
+        .def_readwrite("flange_margin", &SimulationOptions::flange_margin)
+        .def_readwrite("divergence_limit", &SimulationOptions::divergence_limit)
+        .def_readwrite("window", &SimulationOptions::window);
+
+    m.def("simulate_batch",
+          [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Configuration config,
+             Eigen::VectorXd delays, Eigen::MatrixXd initial_states, std::optional<ContactGeometry> geometry,
+             const Disturbance& disturbance, const SimulationOptions& options, int threads) {
+              if (gains.size() == 0) gains.resize(0, 4);
+              const CaseBatch cases{std::move(params), std::move(speeds), std::move(gains), config};
+              std::vector<SimulationResult> results;
+              {
+                  py::gil_scoped_release release;
+                  results = simulate_batch(cases, delays, initial_states, geometry, disturbance, options, threads);
+              }
+              py::list out;
+              for (auto& r : results) {
+                  py::dict d;
+                  d["status"] = status_name(r.status);
+                  d["end_time"] = r.end_time;
+                  d["times"] = std::move(r.times);
+                  d["states"] = std::move(r.states);
+                  d["final_state"] = std::move(r.final_state);
+                  d["amplitude"] = r.amplitude;
+                  d["previous_amplitude"] = r.previous_amplitude;
+                  out.append(d);
+              }
+              return out;
+          },
+          py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("config"), py::arg("delays"),
+          py::arg("initial_states"), py::arg("geometry"), py::arg("disturbance"), py::arg("options"),
+          py::arg("threads") = 0, "RK4 runs of the nonlinear model, one per case; GIL released.");
+
+    m.def("nonlinear_derivative",
+          [](const BogieParameters& p, Configuration config, const ContactGeometry& geometry, Eigen::VectorXd gains,
+             double delay, const Eigen::VectorXd& x, double speed, const Eigen::Vector2d& u_delayed, double d) {
+              const NonlinearModel model(p, config, geometry, gains, delay);
+              validate_speed(speed);
+              if (x.size() != model.state_count())
+                  throw std::invalid_argument("state has " + std::to_string(x.size()) + " entries, the model has " +
+                                              std::to_string(model.state_count()));
+              State dx(x.size());
+              model.derivative(x, speed, u_delayed, d, dx);
+              return Eigen::VectorXd(dx);
+          },
+          py::arg("params"), py::arg("config"), py::arg("geometry"), py::arg("gains"), py::arg("delay"), py::arg("x"),
+          py::arg("speed"), py::arg("u_delayed"), py::arg("d"), "x' of the nonlinear model at one state.");
+}

@@ -1,0 +1,105 @@
+// The nonlinear bogie (paper section 6): the linear suspension and oscillators of Eq. 1 with
+// saturated wheel-rail creep forces, nonlinear contact geometry and flange contact, the active
+// control u(t) = -K_c z(t - tau), and a fixed-step RK4 integrator.
+#pragma once
+
+#include <limits>
+#include <optional>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "bogie/batch.hpp"
+#include "bogie/contact.hpp"
+#include "bogie/model.hpp"
+
+namespace bogie {
+
+// States are those of the linear model, [y; y'] with y the DOF of `Configuration`: at most 16, so
+// they live on the stack.
+using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
+using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
+
+// d(t) of Eq. 1, entering through w (a lateral track displacement [m] acting through k_py).
+enum class DisturbanceKind { none, impulse, sine, sampled };
+struct Disturbance {
+    DisturbanceKind kind = DisturbanceKind::none;
+    double amplitude = 0.0;  // [m]: pulse height, or sine amplitude
+    double start = 0.0;      // [s]
+    double duration = std::numeric_limits<double>::infinity();  // [s]: pulse length, or how long the sine lasts
+    double frequency = 0.0;  // [Hz], sine
+    Eigen::VectorXd samples;        // sampled: d(start + k sample_interval) [m], linear in between, 0 outside
+    double sample_interval = 0.0;   // [s]
+
+    double value(double t) const;
+};
+void validate(const Disturbance& d);
+
+struct SimulationOptions {
+    double step = 5e-4;             // RK4 step h [s]
+    double duration = 10.0;         // [s]
+    int decimation = 10;            // keep every decimation-th step; 0 keeps none (statistics only)
+    double speed_rate = 0.0;        // dv/dt [m/s^2]; negative for the ramp test
+    double flange_margin = 0.01;    // stop when |y_w| exceeds flange_clearance by more than this [m]
+    double divergence_limit = 10.0; // stop when any state leaves [-limit, limit] (m, rad, m/s, rad/s)
+    double window = 2.0;            // length of the amplitude windows at the end of the run [s]
+};
+void validate(const SimulationOptions& o);
+
+enum class SimulationStatus { completed, diverged, flange_exceeded };
+
+struct SimulationResult {
+    SimulationStatus status = SimulationStatus::completed;
+    double end_time = 0.0;        // time of the event, or the duration when completed [s]
+    Eigen::VectorXd times;        // kept samples [s]
+    Eigen::MatrixXd states;       // kept samples, one row each
+    Eigen::VectorXd final_state;  // the state at end_time
+    double amplitude = 0.0;           // max |y_w1| over the last window [m]
+    double previous_amplitude = 0.0;  // max |y_w1| over the window before it [m]
+};
+
+// One case's equations of motion: x' = A_s x + M^-1 [Q(x, v) + E u + w d], A_s the suspension's
+// (and, without delay, the control's) linear part, Q the wheel-rail forces.
+class NonlinearModel {
+public:
+    // gains: 0 entries (open loop) or 4 [k1, k2, k3, k4]; delay tau >= 0 [s].
+    NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
+                   const Eigen::VectorXd& gains, double delay);
+
+    int state_count() const { return static_cast<int>(linear_.rows()); }
+    bool delayed_control() const { return delayed_; }
+    double delay() const { return delay_; }
+    const BogieParameters& parameters() const { return params_; }
+
+    // Wheel-rail forces of wheelset k (0 front, 1 rear): lateral force [N] and yaw moment [N m].
+    Eigen::Vector2d wheel_rail_forces(int wheelset, const State& x, double speed) const;
+    // x' with the delayed actuator forces u_delayed [N] (ignored without delay) and d [m].
+    void derivative(const State& x, double speed, const Eigen::Vector2d& u_delayed, double d, State& dx) const;
+    // The actuator forces -K_c z of the state x [N] (0 in open loop).
+    Eigen::Vector2d control_force(const State& x) const;
+
+private:
+    BogieParameters params_;
+    ContactGeometry geometry_;
+    StateMatrix linear_;                          // A_s
+    Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 16> feedback_;  // K_c D T_1 (zero in open loop)
+    Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 8, 2> input_;      // M^-1 E
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> inverse_mass_;
+    double delay_ = 0.0;
+    bool delayed_ = false;
+};
+
+// Integrates one case from x0 (the history before t = 0 is x0) at speed v(t) = speed + rate t.
+SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen::VectorXd& x0,
+                          const Disturbance& disturbance, const SimulationOptions& options);
+
+// Many cases in one call over threads: the cases of `cases` (params, speeds, gains broadcast) with
+// delays (1 or n entries [s]) and initial states (1 or n rows). Without a geometry each case uses
+// the conicity polynomial of its parameters.
+std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                             const Eigen::MatrixXd& initial_states,
+                                             const std::optional<ContactGeometry>& geometry,
+                                             const Disturbance& disturbance, const SimulationOptions& options,
+                                             int threads = 0);
+
+}  // namespace bogie

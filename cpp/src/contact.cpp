@@ -1,0 +1,114 @@
+#include "bogie/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+namespace bogie {
+
+ContactGeometry ContactGeometry::from_parameters(const BogieParameters& p) {
+    validate(p);
+    return polynomial({p.equivalent_conicity, 0.0, p.conicity_quadratic});
+}
+
+ContactGeometry ContactGeometry::polynomial(std::vector<double> conicity_coefficients) {
+    if (conicity_coefficients.empty())
+        throw std::invalid_argument("conicity polynomial needs at least one coefficient (lambda(y) = c_0 + c_1 y + ...)");
+    for (std::size_t k = 0; k < conicity_coefficients.size(); ++k) {
+        if (!std::isfinite(conicity_coefficients[k])) {
+            std::ostringstream msg;
+            msg << "conicity polynomial coefficient c_" << k << " = " << conicity_coefficients[k]
+                << " is outside the allowed range (-inf, inf)";
+            throw std::invalid_argument(msg.str());
+        }
+    }
+    ContactGeometry g;
+    g.coefficients_ = std::move(conicity_coefficients);
+    return g;
+}
+
+ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::VectorXd& radius_difference) {
+    const Eigen::Index n = y.size();
+    if (n < 3 || radius_difference.size() != n) {
+        std::ostringstream msg;
+        msg << "rolling-radius difference table needs at least 3 points and as many values as positions, got "
+            << n << " positions and " << radius_difference.size() << " values";
+        throw std::invalid_argument(msg.str());
+    }
+    for (Eigen::Index i = 0; i < n; ++i) {
+        if (!std::isfinite(y(i)) || !std::isfinite(radius_difference(i))) {
+            std::ostringstream msg;
+            msg << "rolling-radius difference table entry " << i << " (y = " << y(i) << " m, dr = "
+                << radius_difference(i) << " m) is not finite";
+            throw std::invalid_argument(msg.str());
+        }
+        if (i > 0 && !(y(i) > y(i - 1))) {
+            std::ostringstream msg;
+            msg << "rolling-radius difference table: y must be strictly increasing, but y[" << i << "] = " << y(i)
+                << " m follows y[" << i - 1 << "] = " << y(i - 1) << " m";
+            throw std::invalid_argument(msg.str());
+        }
+    }
+    ContactGeometry g;
+    g.knots_ = y;
+    g.values_ = radius_difference / 2.0;
+    // Natural cubic spline: solve the tridiagonal system for the second derivatives (Thomas).
+    Eigen::VectorXd m = Eigen::VectorXd::Zero(n), c_prime = Eigen::VectorXd::Zero(n);
+    for (Eigen::Index i = 1; i + 1 < n; ++i) {
+        const double h0 = y(i) - y(i - 1), h1 = y(i + 1) - y(i);
+        const double rhs = 6.0 * ((g.values_(i + 1) - g.values_(i)) / h1 - (g.values_(i) - g.values_(i - 1)) / h0);
+        const double diag = 2.0 * (h0 + h1) - h0 * c_prime(i - 1);
+        c_prime(i) = h1 / diag;
+        m(i) = (rhs - h0 * m(i - 1)) / diag;
+    }
+    for (Eigen::Index i = n - 2; i >= 1; --i) m(i) -= c_prime(i) * m(i + 1);
+    g.second_derivatives_ = m;
+    return g;
+}
+
+double ContactGeometry::half_radius_difference(double y) const {
+    if (!coefficients_.empty()) {
+        double lambda = 0.0;
+        for (auto c = coefficients_.rbegin(); c != coefficients_.rend(); ++c) lambda = lambda * y + *c;
+        return lambda * y;
+    }
+    const Eigen::Index n = knots_.size();
+    // Beyond the table: the end tangent (the natural spline's second derivative is 0 there, so the
+    // extension keeps the curve C2).
+    if (y <= knots_(0) || y >= knots_(n - 1)) {
+        const bool low = y <= knots_(0);
+        const Eigen::Index i = low ? 0 : n - 2;
+        const double h = knots_(i + 1) - knots_(i);
+        const double slope = (values_(i + 1) - values_(i)) / h +
+                             (low ? -h * (2.0 * second_derivatives_(i) + second_derivatives_(i + 1))
+                                  : h * (second_derivatives_(i) + 2.0 * second_derivatives_(i + 1))) / 6.0;
+        return low ? values_(0) + slope * (y - knots_(0)) : values_(n - 1) + slope * (y - knots_(n - 1));
+    }
+    const auto* begin = knots_.data();
+    const Eigen::Index i = std::upper_bound(begin, begin + n, y) - begin - 1;
+    const double h = knots_(i + 1) - knots_(i);
+    const double a = (knots_(i + 1) - y) / h, b = (y - knots_(i)) / h;
+    return a * values_(i) + b * values_(i + 1) +
+           ((a * a * a - a) * second_derivatives_(i) + (b * b * b - b) * second_derivatives_(i + 1)) * h * h / 6.0;
+}
+
+double ContactGeometry::conicity_at_centre() const {
+    if (!coefficients_.empty()) return coefficients_[0];
+    const double h = 1e-7;  // central difference; the spline is smooth
+    return (half_radius_difference(h) - half_radius_difference(-h)) / (2.0 * h);
+}
+
+double saturation_factor(double force, double limit) {
+    const double beta = force / limit;
+    if (beta <= 3.0) return 1.0 - beta / 3.0 + beta * beta / 27.0;
+    return 1.0 / beta;
+}
+
+double flange_force(double y, double clearance, double stiffness) {
+    if (y > clearance) return -stiffness * (y - clearance);
+    if (y < -clearance) return -stiffness * (y + clearance);
+    return 0.0;
+}
+
+}  // namespace bogie

@@ -1,0 +1,285 @@
+#include "bogie/nonlinear.hpp"
+
+#include <cmath>
+#include <sstream>
+#include <stdexcept>
+
+#include "bogie/delay_line.hpp"
+#include "bogie/parallel.hpp"
+
+namespace bogie {
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+[[noreturn]] void bad(const char* name, double value, const char* range, const char* why = "") {
+    std::ostringstream msg;
+    msg << name << " = " << value << " is outside the allowed range " << range << why;
+    throw std::invalid_argument(msg.str());
+}
+
+}  // namespace
+
+double Disturbance::value(double t) const {
+    const double local = t - start;
+    if (kind == DisturbanceKind::none || local < 0.0 || local >= duration) return 0.0;
+    switch (kind) {
+        case DisturbanceKind::impulse: return amplitude;
+        case DisturbanceKind::sine: return amplitude * std::sin(2.0 * kPi * frequency * local);
+        case DisturbanceKind::sampled: {
+            const double position = local / sample_interval;
+            const auto k = static_cast<Eigen::Index>(std::floor(position));
+            if (k + 1 >= samples.size()) return k + 1 == samples.size() && position == k ? samples(k) : 0.0;
+            const double f = position - static_cast<double>(k);
+            return (1.0 - f) * samples(k) + f * samples(k + 1);
+        }
+        default: return 0.0;
+    }
+}
+
+void validate(const Disturbance& d) {
+    if (!std::isfinite(d.amplitude)) bad("disturbance amplitude", d.amplitude, "(-inf, inf) m");
+    if (!std::isfinite(d.start) || d.start < 0.0) bad("disturbance start", d.start, "[0, inf) s");
+    if (std::isnan(d.duration) || d.duration <= 0.0) bad("disturbance duration", d.duration, "(0, inf] s");
+    if (d.kind == DisturbanceKind::sine && (!std::isfinite(d.frequency) || d.frequency <= 0.0))
+        bad("disturbance frequency", d.frequency, "(0, inf) Hz");
+    if (d.kind == DisturbanceKind::sampled) {
+        if (!std::isfinite(d.sample_interval) || d.sample_interval <= 0.0)
+            bad("disturbance sample_interval", d.sample_interval, "(0, inf) s");
+        if (d.samples.size() < 2)
+            bad("disturbance sample count", static_cast<double>(d.samples.size()), "[2, inf)");
+        if (!d.samples.allFinite()) throw std::invalid_argument("disturbance samples must be finite");
+    }
+}
+
+void validate(const SimulationOptions& o) {
+    if (!std::isfinite(o.step) || o.step <= 0.0) bad("step", o.step, "(0, inf) s");
+    if (!std::isfinite(o.duration) || o.duration <= 0.0) bad("duration", o.duration, "(0, inf) s");
+    if (o.duration / o.step > 2e9) bad("duration / step", o.duration / o.step, "(0, 2e9]", ": too many steps");
+    if (o.decimation < 0) bad("decimation", o.decimation, "[0, inf)", " (0 keeps no samples)");
+    if (!std::isfinite(o.speed_rate)) bad("speed_rate", o.speed_rate, "(-inf, inf) m/s^2");
+    if (std::isnan(o.flange_margin) || o.flange_margin < 0.0) bad("flange_margin", o.flange_margin, "[0, inf] m");
+    if (std::isnan(o.divergence_limit) || o.divergence_limit <= 0.0)
+        bad("divergence_limit", o.divergence_limit, "(0, inf]");
+    if (!std::isfinite(o.window) || o.window <= 0.0) bad("window", o.window, "(0, inf) s");
+}
+
+NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
+                               const Eigen::VectorXd& gains, double delay)
+    : params_(p), geometry_(std::move(geometry)) {
+    validate(p);
+    if (!std::isfinite(delay) || delay < 0.0) bad("delay", delay, "[0, inf) s");
+    if (gains.size() != 0) validate_gains(gains);
+    if (gains.size() != 0 && config == Configuration::passive)
+        throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
+    // The suspension alone: assemble at any speed and drop the wheel-rail part, which is recomputed
+    // nonlinearly at every evaluation.
+    SecondOrderModel m = assemble(p, 1.0, config);
+    m.wheel_rail_stiffness.setZero();
+    m.wheel_rail_damping.setZero();
+    const StateSpace ss = state_space(m);
+    const int n = dof_count(config);
+    linear_ = ss.A;
+    inverse_mass_ = m.mass.diagonal().cwiseInverse();
+    input_ = ss.B.bottomRows(n);
+    feedback_ = Eigen::MatrixXd::Zero(2, 2 * n);
+    if (gains.size() != 0) feedback_ = gain_matrix(gains) * output_matrix_full_state(p);
+    delay_ = delay;
+    delayed_ = gains.size() != 0 && delay > 0.0;
+    if (gains.size() != 0 && !delayed_) linear_ -= ss.B * feedback_;
+}
+
+Eigen::Vector2d NonlinearModel::control_force(const State& x) const { return -(feedback_ * x); }
+
+Eigen::Vector2d NonlinearModel::wheel_rail_forces(int wheelset, const State& x, double speed) const {
+    const int n = state_count() / 2;
+    const int iy = 2 * wheelset, ipsi = iy + 1;
+    const double y = x(iy), psi = x(ipsi), dy = x(n + iy), dpsi = x(n + ipsi);
+    const BogieParameters& p = params_;
+    const double l0 = p.contact_semispacing;
+    // Creepages, the same magnitudes on both wheels (left +, right - in the longitudinal one).
+    const double longitudinal = l0 * dpsi / speed + geometry_.half_radius_difference(y) / p.wheel_radius;
+    const double lateral = dy / speed - psi;
+    const double limit = p.friction_coefficient * p.axle_load / 2.0;
+    double force_y = 0.0, moment = 0.0;
+    for (const double side : {+1.0, -1.0}) {
+        const double fx = -p.kalker_longitudinal * side * longitudinal;
+        const double fy = -p.kalker_lateral * lateral;
+        const double eps = saturation_factor(std::hypot(fx, fy), limit);
+        force_y += eps * fy;
+        moment += side * l0 * eps * fx;
+    }
+    force_y += flange_force(y, p.flange_clearance, p.flange_stiffness) - p.gravitational_lateral_stiffness * y;
+    moment -= p.gravitational_yaw_stiffness * psi;
+    return {force_y, moment};
+}
+
+void NonlinearModel::derivative(const State& x, double speed, const Eigen::Vector2d& u_delayed, double d,
+                                State& dx) const {
+    const int n = state_count() / 2;
+    dx.noalias() = linear_ * x;
+    for (int k = 0; k < 2; ++k) {
+        const Eigen::Vector2d q = wheel_rail_forces(k, x, speed);
+        // w d(t) acts through the primary lateral springs (Eq. 1).
+        dx(n + 2 * k) += inverse_mass_(2 * k) * (q(0) + params_.primary_lateral_stiffness * d);
+        dx(n + 2 * k + 1) += inverse_mass_(2 * k + 1) * q(1);
+    }
+    if (delayed_) dx.tail(n).noalias() += input_ * u_delayed;
+}
+
+}  // namespace bogie
+
+namespace bogie {
+namespace {
+
+// max |y_w1| over the last two windows [T - 2w, T - w) and [T - w, T].
+struct AmplitudeWindows {
+    double last_start, previous_start;
+    double last = 0.0, previous = 0.0;
+    void record(double t, double y) {
+        const double a = std::abs(y);
+        if (t >= last_start) last = std::max(last, a);
+        else if (t >= previous_start) previous = std::max(previous, a);
+    }
+};
+
+void check_speed_range(double speed, const SimulationOptions& o) {
+    validate_speed(speed);
+    const double final_speed = speed + o.speed_rate * o.duration;
+    if (!(final_speed > 0.0)) {
+        std::ostringstream msg;
+        msg << "speed_rate = " << o.speed_rate << " m/s^2 brings the speed from " << speed << " m/s to "
+            << final_speed << " m/s by the end of the run: the speed must stay in (0, inf)";
+        throw std::invalid_argument(msg.str());
+    }
+}
+
+}  // namespace
+
+SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen::VectorXd& x0,
+                          const Disturbance& disturbance, const SimulationOptions& options) {
+    validate(options);
+    validate(disturbance);
+    check_speed_range(speed, options);
+    const int ns = model.state_count();
+    if (x0.size() != ns) {
+        std::ostringstream msg;
+        msg << "initial state has " << x0.size() << " entries, the model has " << ns << " states";
+        throw std::invalid_argument(msg.str());
+    }
+    if (!x0.allFinite()) throw std::invalid_argument("initial state must be finite");
+
+    const double h = options.step;
+    const long long steps = static_cast<long long>(std::llround(options.duration / h));
+    const double duration = static_cast<double>(steps) * h;
+    const int keep = options.decimation;
+    const long long kept = keep > 0 ? steps / keep + 1 : 0;
+    const BogieParameters& p = model.parameters();
+    const double flange_limit = p.flange_clearance + options.flange_margin;
+
+    SimulationResult result;
+    result.times.resize(kept);
+    result.states.resize(kept, ns);
+    AmplitudeWindows windows{duration - options.window, duration - 2.0 * options.window};
+
+    State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
+    DelayLine history(h, model.delay(), model.control_force(x));
+    const Eigen::Vector2d none = Eigen::Vector2d::Zero();
+    long long row = 0;
+    const double tau = model.delay();
+    auto speed_at = [&](double t) { return speed + options.speed_rate * t; };
+    // One RK4 step of length dt from time t; the delayed force is read at the stage times - tau.
+    auto advance = [&](double t, double dt) {
+        const bool delayed = model.delayed_control();
+        const Eigen::Vector2d u0 = delayed ? history.at(t - tau) : none;
+        const Eigen::Vector2d u_half = delayed ? history.at(t + dt / 2 - tau) : none;
+        const Eigen::Vector2d u1 = delayed ? history.at(t + dt - tau) : none;
+        model.derivative(x, speed_at(t), u0, disturbance.value(t), k1);
+        stage = x + (dt / 2) * k1;
+        model.derivative(stage, speed_at(t + dt / 2), u_half, disturbance.value(t + dt / 2), k2);
+        stage = x + (dt / 2) * k2;
+        model.derivative(stage, speed_at(t + dt / 2), u_half, disturbance.value(t + dt / 2), k3);
+        stage = x + dt * k3;
+        model.derivative(stage, speed_at(t + dt), u1, disturbance.value(t + dt), k4);
+        x += (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
+    };
+    auto finish = [&](SimulationStatus status, double t) {
+        result.status = status;
+        result.end_time = t;
+        result.final_state = x;
+        if (keep > 0 && (row == 0 || result.times(row - 1) < t)) {
+            result.times.conservativeResize(row + 1);
+            result.states.conservativeResize(row + 1, ns);
+            result.times(row) = t;
+            result.states.row(row) = x.transpose();
+            ++row;
+        }
+        result.times.conservativeResize(row);
+        result.states.conservativeResize(row, ns);
+        result.amplitude = windows.last;
+        result.previous_amplitude = windows.previous;
+        return result;
+    };
+
+    for (long long step = 0;; ++step) {
+        const double t = static_cast<double>(step) * h;
+        // Outcome checks on every step, so an event is dated to within h and nothing non-finite
+        // is ever integrated further.
+        const double largest = x.cwiseAbs().maxCoeff();
+        if (!(largest <= options.divergence_limit)) return finish(SimulationStatus::diverged, t);
+        if (std::abs(x(0)) > flange_limit || std::abs(x(2)) > flange_limit)
+            return finish(SimulationStatus::flange_exceeded, t);
+        windows.record(t, x(0));
+        if (keep > 0 && step % keep == 0) {
+            result.times(row) = t;
+            result.states.row(row) = x.transpose();
+            ++row;
+        }
+        if (step == steps) break;
+        if (model.delayed_control()) history.push(model.control_force(x));
+        // The delayed force has a kink at t = tau, where the constant history hands over to the
+        // motion; a step across it would drop RK4 to second order, so it is split there.
+        if (model.delayed_control() && t < tau && tau < t + h && tau - t > 1e-9 * h && t + h - tau > 1e-9 * h) {
+            advance(t, tau - t);
+            advance(tau, t + h - tau);
+        } else {
+            advance(t, h);
+        }
+    }
+    return finish(SimulationStatus::completed, duration);
+}
+
+std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                             const Eigen::MatrixXd& initial_states,
+                                             const std::optional<ContactGeometry>& geometry,
+                                             const Disturbance& disturbance, const SimulationOptions& options,
+                                             int threads) {
+    long long n = cases.size();
+    n = broadcast_size(n, delays.size(), "delays");
+    n = broadcast_size(n, initial_states.rows(), "initial_states");
+    validate(options);
+    validate(disturbance);
+    for (Eigen::Index i = 0; i < delays.size(); ++i)
+        if (!std::isfinite(delays(i)) || delays(i) < 0.0) bad("delay", delays(i), "[0, inf) s");
+    if (cases.gains.rows() == 0)
+        for (Eigen::Index i = 0; i < delays.size(); ++i)
+            if (delays(i) != 0.0) bad("delay", delays(i), "{0} s", " without gains (open loop)");
+
+    std::vector<SimulationResult> results(static_cast<std::size_t>(n));
+    auto pick = [](long long count, long long i) { return count == 1 ? 0 : i; };
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        for (long long i = begin; i < end; ++i) {
+            const BogieParameters& p = cases.params[pick(static_cast<long long>(cases.params.size()), i)];
+            Eigen::VectorXd gains;
+            if (cases.gains.rows() > 0) gains = cases.gains.row(pick(cases.gains.rows(), i)).transpose();
+            const NonlinearModel model(p, cases.config, geometry ? *geometry : ContactGeometry::from_parameters(p),
+                                       gains, delays(pick(delays.size(), i)));
+            results[static_cast<std::size_t>(i)] =
+                simulate(model, cases.speeds(pick(cases.speeds.size(), i)),
+                         initial_states.row(pick(initial_states.rows(), i)).transpose(), disturbance, options);
+        }
+    });
+    return results;
+}
+
+}  // namespace bogie

@@ -1,0 +1,261 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <complex>
+#include <limits>
+#include <stdexcept>
+
+#include "bogie/delay_line.hpp"
+#include "bogie/nonlinear.hpp"
+#include "bogie/stability.hpp"
+
+using namespace bogie;
+
+namespace {
+
+// The linear limit of the contact: friction so large that nothing saturates, constant conicity,
+// no flange.
+BogieParameters linear_limit(bool fault) {
+    BogieParameters p;
+    p.yaw_damper_fault = fault;
+    p.friction_coefficient = 1e9;
+    p.conicity_quadratic = 0.0;
+    p.flange_stiffness = 0.0;
+    return p;
+}
+
+Eigen::VectorXd paper_gains() {
+    Eigen::VectorXd k(4);
+    k << 1858.0, 40630.0, 1858.0, 40630.0;
+    return k;
+}
+
+SimulationOptions options(double duration, double step = 5e-4, int decimation = 10) {
+    SimulationOptions o;
+    o.duration = duration;
+    o.step = step;
+    o.decimation = decimation;
+    return o;
+}
+
+// The least-damped oscillatory eigenvalue of A and its eigenvector.
+std::pair<std::complex<double>, Eigen::VectorXcd> least_damped(const Eigen::MatrixXd& A) {
+    const Modes m = modes(A);
+    Eigen::Index best = -1;
+    for (Eigen::Index i = 0; i < m.values.size(); ++i)
+        if (m.values(i).imag() > 1.0 && (best < 0 || m.values(i).real() > m.values(best).real())) best = i;
+    return {m.values(best), m.vectors.col(best)};
+}
+
+}  // namespace
+
+TEST_CASE("in the linear limit the nonlinear right-hand side is the linear model's A x") {
+    const double speed = 350.0 / 3.6;
+    Eigen::VectorXd x = Eigen::VectorXd::Random(16) * 1e-3;
+    const BogieParameters p = linear_limit(true);
+    const StateSpace ss = state_space(p, speed, Configuration::with_oscillators);
+    for (const bool controlled : {false, true}) {
+        const Eigen::VectorXd gains = controlled ? paper_gains() : Eigen::VectorXd();
+        const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), gains, 0.0);
+        State dx(16);
+        model.derivative(x, speed, Eigen::Vector2d::Zero(), 0.0, dx);
+        const Eigen::VectorXd expected = controlled ? Eigen::VectorXd(closed_loop(ss, p, paper_gains()) * x)
+                                                    : Eigen::VectorXd(ss.A * x);
+        CHECK((Eigen::VectorXd(dx) - expected).cwiseAbs().maxCoeff() <= 1e-9 * expected.cwiseAbs().maxCoeff());
+    }
+    // The delayed force enters through B: u_delayed = -K_c z reproduces the undelayed closed loop.
+    const NonlinearModel delayed(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                                 0.01);
+    State x_state = x, dx(16);
+    delayed.derivative(x_state, speed, delayed.control_force(x_state), 0.0, dx);
+    const Eigen::VectorXd expected = closed_loop(ss, p, paper_gains()) * x;
+    CHECK((Eigen::VectorXd(dx) - expected).cwiseAbs().maxCoeff() <= 1e-9 * expected.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("small motions along a linear mode follow it: growth rate and frequency of the eigen-analysis") {
+    struct Case { bool controlled; bool fault; double speed_kmh; };
+    for (const Case c : {Case{false, true, 350.0}, Case{false, false, 400.0}, Case{true, true, 500.0}}) {
+        CAPTURE(c.speed_kmh);
+        const double speed = c.speed_kmh / 3.6;
+        const BogieParameters p = linear_limit(c.fault);
+        const Configuration config = c.controlled ? Configuration::with_oscillators : Configuration::passive;
+        const StateSpace ss = state_space(p, speed, config);
+        const Eigen::MatrixXd A = c.controlled ? closed_loop(ss, p, paper_gains()) : ss.A;
+        const auto [lambda, v] = least_damped(A);
+        // x(t) = eps Re(v e^{lambda t}) / v_0 solves the linear model exactly.
+        const double eps = 1e-6, T = 2.0;
+        const Eigen::VectorXcd mode = v / v(0);
+        const Eigen::VectorXd x0 = eps * mode.real();
+        const NonlinearModel model(p, config, ContactGeometry::from_parameters(p),
+                                   c.controlled ? paper_gains() : Eigen::VectorXd(), 0.0);
+        const SimulationResult r = simulate(model, speed, x0, Disturbance{}, options(T));
+        REQUIRE(r.status == SimulationStatus::completed);
+        const Eigen::VectorXd expected = eps * (mode * std::exp(lambda * T)).real();
+        // RK4 at h = 5e-4 s: (h |lambda|)^4 / 120 per unit time, about 1e-9 for the hunting mode.
+        CHECK((r.final_state - expected).cwiseAbs().maxCoeff() <= 1e-6 * expected.cwiseAbs().maxCoeff());
+    }
+}
+
+TEST_CASE("mirrored initial conditions give mirrored motion") {
+    const BogieParameters p = [] { BogieParameters q; q.yaw_damper_fault = true; return q; }();
+    const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                               0.015);
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);
+    x0(0) = 0.008;
+    x0(5) = 0.002;
+    // 450 km/h is beyond this delayed loop's critical speed: the motion grows into flange contact.
+    const SimulationResult a = simulate(model, 450.0 / 3.6, x0, Disturbance{}, options(3.0));
+    const SimulationResult b = simulate(model, 450.0 / 3.6, -x0, Disturbance{}, options(3.0));
+    REQUIRE(a.states.rows() == b.states.rows());
+    CHECK((a.states + b.states).cwiseAbs().maxCoeff() <= 1e-12 * a.states.cwiseAbs().maxCoeff());
+    CHECK(a.states.col(0).cwiseAbs().maxCoeff() > p.flange_clearance);
+}
+
+TEST_CASE("the delay line interpolates to fourth order and holds the initial history") {
+    const double h = 0.01;
+    auto u = [](double t) { return Eigen::Vector2d(1.0 + 2.0 * t - t * t + 0.5 * t * t * t, -t * t * t); };
+    DelayLine line(h, 0.05, u(0.0));
+    for (int k = 0; k <= 40; ++k) line.push(u(k * h));
+    // The line keeps a little more than the delay's worth of samples.
+    for (const double s : {0.353, 0.37, 0.3333, 0.399, 0.4}) {
+        CHECK((line.at(s) - u(s)).norm() <= 1e-12);
+    }
+    CHECK(line.at(-0.1) == u(0.0));
+    // Past the newest sample (delays below one step): extrapolation by the same cubic.
+    CHECK((line.at(0.405) - u(0.405)).norm() <= 1e-12);
+}
+
+TEST_CASE("a delay far below the step reproduces the undelayed run") {
+    const BogieParameters p = [] { BogieParameters q; q.yaw_damper_fault = true; return q; }();
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);
+    x0(0) = 0.005;
+    const auto geometry = ContactGeometry::from_parameters(p);
+    const NonlinearModel undelayed(p, Configuration::with_oscillators, geometry, paper_gains(), 0.0);
+    const NonlinearModel tiny(p, Configuration::with_oscillators, geometry, paper_gains(), 1e-9);
+    CHECK(tiny.delayed_control());
+    const SimulationResult a = simulate(undelayed, 350.0 / 3.6, x0, Disturbance{}, options(2.0));
+    const SimulationResult b = simulate(tiny, 350.0 / 3.6, x0, Disturbance{}, options(2.0));
+    // The extrapolation over one step is cubic once four samples exist (lower degree over the first
+    // three steps, an O(h^2) start): 1.5e-5 of the motion measured; a hold of the last sample
+    // would lag by h / 2 throughout, an O(h) error.
+    CHECK((a.states - b.states).cwiseAbs().maxCoeff() <= 5e-5 * a.states.cwiseAbs().maxCoeff());
+}
+
+TEST_CASE("a delay that is not a multiple of the step converges with the step") {
+    // tau = 15 ms on steps of 4e-4 (37.5 steps) and 2e-4 s, against 1e-4 s: fourth order means the
+    // error falls by about 16 per halving; interpolation of lower order would show 4 or 2.
+    const BogieParameters p = [] { BogieParameters q; q.yaw_damper_fault = true; return q; }();
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);
+    x0(0) = 0.004;
+    const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                               0.015);
+    auto final_state = [&](double h) { return simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(1.0, h, 0)).final_state; };
+    const Eigen::VectorXd fine = final_state(1e-4);
+    const double e1 = (final_state(4e-4) - fine).cwiseAbs().maxCoeff();
+    const double e2 = (final_state(2e-4) - fine).cwiseAbs().maxCoeff();
+    CAPTURE(e1);
+    CAPTURE(e2);
+    CHECK(e1 / e2 > 8.0);
+}
+
+TEST_CASE("runs end with a named outcome and its time, never with NaN") {
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
+    x0(0) = 0.002;
+    SUBCASE("hunting beyond the flange when the flange is removed") {
+        p.flange_stiffness = 0.0;
+        const NonlinearModel model(p, Configuration::passive, ContactGeometry::from_parameters(p), Eigen::VectorXd(), 0.0);
+        const SimulationResult r = simulate(model, 400.0 / 3.6, x0, Disturbance{}, options(20.0));
+        CHECK(r.status == SimulationStatus::flange_exceeded);
+        CHECK(r.end_time < 20.0);
+        CHECK(std::abs(r.final_state(0)) > p.flange_clearance + 0.01);
+        CHECK(r.times(r.times.size() - 1) == r.end_time);
+        CHECK(r.states.allFinite());
+    }
+    SUBCASE("an unstable control loop diverges") {
+        Eigen::VectorXd gains(4);
+        gains << -2e5, -2e5, -2e5, -2e5;
+        Eigen::VectorXd x16 = Eigen::VectorXd::Zero(16);
+        x16(6) = 1e-3;
+        const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), gains, 0.0);
+        SimulationOptions o = options(20.0);
+        o.flange_margin = std::numeric_limits<double>::infinity();  // else the flange check stops it first
+        const SimulationResult r = simulate(model, 200.0 / 3.6, x16, Disturbance{}, o);
+        CHECK(r.status == SimulationStatus::diverged);
+        CHECK(r.end_time < 20.0);
+        CHECK(r.final_state.allFinite());
+        CHECK(r.final_state.cwiseAbs().maxCoeff() > 10.0);
+    }
+}
+
+TEST_CASE("disturbances: an impulse, a sine and a sampled signal") {
+    Disturbance d;
+    d.kind = DisturbanceKind::impulse;
+    d.amplitude = 0.002;
+    d.start = 0.1;
+    d.duration = 0.05;
+    CHECK(d.value(0.09) == 0.0);
+    CHECK(d.value(0.12) == 0.002);
+    CHECK(d.value(0.16) == 0.0);
+    d.kind = DisturbanceKind::sine;
+    d.frequency = 2.0;
+    d.duration = std::numeric_limits<double>::infinity();
+    CHECK(d.value(0.1 + 0.125) == doctest::Approx(0.002));
+    d.kind = DisturbanceKind::sampled;
+    d.samples = Eigen::Vector3d(0.0, 1e-3, -1e-3);
+    d.sample_interval = 0.01;
+    d.duration = 1.0;
+    CHECK(d.value(0.105) == doctest::Approx(0.5e-3));
+    CHECK(d.value(0.115) == doctest::Approx(0.0));
+    CHECK(d.value(0.2) == 0.0);
+    // A track displacement moves the wheelsets through k_py: from rest, the run is no longer at rest.
+    BogieParameters p;
+    const NonlinearModel model(p, Configuration::passive, ContactGeometry::from_parameters(p), Eigen::VectorXd(), 0.0);
+    d.kind = DisturbanceKind::impulse;
+    d.duration = 0.05;
+    const SimulationResult r = simulate(model, 300.0 / 3.6, Eigen::VectorXd::Zero(12), d, options(1.0));
+    CHECK(r.states.col(0).cwiseAbs().maxCoeff() > 1e-4);
+}
+
+TEST_CASE("bad simulation input is refused naming the input") {
+    BogieParameters p;
+    const auto geometry = ContactGeometry::from_parameters(p);
+    const NonlinearModel model(p, Configuration::passive, geometry, Eigen::VectorXd(), 0.0);
+    const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
+    CHECK_THROWS_WITH_AS(simulate(model, 80.0, x0, Disturbance{}, options(1.0, 0.0)), doctest::Contains("step"),
+                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(simulate(model, 80.0, Eigen::VectorXd::Zero(16), Disturbance{}, options(1.0)),
+                         doctest::Contains("initial state has 16 entries"), std::invalid_argument);
+    SimulationOptions ramp = options(10.0);
+    ramp.speed_rate = -10.0;
+    CHECK_THROWS_WITH_AS(simulate(model, 80.0, x0, Disturbance{}, ramp), doctest::Contains("speed_rate"),
+                         std::invalid_argument);
+    p.friction_coefficient = 0.0;
+    CHECK_THROWS_WITH_AS(NonlinearModel(p, Configuration::passive, geometry, Eigen::VectorXd(), 0.0),
+                         doctest::Contains("friction_coefficient"), std::invalid_argument);
+    p.friction_coefficient = 0.3;
+    CHECK_THROWS_WITH_AS(NonlinearModel(p, Configuration::with_oscillators, geometry, paper_gains(), -0.01),
+                         doctest::Contains("delay"), std::invalid_argument);
+    CHECK_THROWS_AS(NonlinearModel(p, Configuration::passive, geometry, paper_gains(), 0.0), std::invalid_argument);
+}
+
+TEST_CASE("a batch over threads equals the runs one by one") {
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    CaseBatch cases{{p}, Eigen::Vector3d(300.0 / 3.6, 350.0 / 3.6, 400.0 / 3.6), paper_gains().transpose(),
+                    Configuration::with_oscillators};
+    Eigen::MatrixXd x0 = Eigen::MatrixXd::Zero(1, 16);
+    x0(0, 0) = 0.006;
+    const Eigen::VectorXd delays = Eigen::VectorXd::Constant(1, 0.015);
+    const auto results = simulate_batch(cases, delays, x0, std::nullopt, Disturbance{}, options(1.0), 2);
+    REQUIRE(results.size() == 3);
+    const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                               0.015);
+    for (int i = 0; i < 3; ++i) {
+        const SimulationResult one = simulate(model, cases.speeds(i), x0.row(0).transpose(), Disturbance{}, options(1.0));
+        CHECK(results[i].states == one.states);
+    }
+    CHECK_THROWS_WITH_AS(simulate_batch(cases, Eigen::Vector2d(0.0, 0.01), x0, std::nullopt, Disturbance{}, options(1.0)),
+                         doctest::Contains("delays"), std::invalid_argument);
+}
