@@ -30,9 +30,9 @@ ContactGeometry ContactGeometry::polynomial(std::vector<double> conicity_coeffic
 
 ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::VectorXd& radius_difference) {
     const Eigen::Index n = y.size();
-    if (n < 3 || radius_difference.size() != n) {
+    if (n < 4 || radius_difference.size() != n) {
         std::ostringstream msg;
-        msg << "rolling-radius difference table needs at least 3 points and as many values as positions, got "
+        msg << "rolling-radius difference table needs at least 4 points and as many values as positions, got "
             << n << " positions and " << radius_difference.size() << " values";
         throw std::invalid_argument(msg.str());
     }
@@ -53,17 +53,25 @@ ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::Ve
     ContactGeometry g;
     g.knots_ = y;
     g.values_ = radius_difference / 2.0;
-    // Natural cubic spline: solve the tridiagonal system for the second derivatives (Thomas).
-    Eigen::VectorXd m = Eigen::VectorXd::Zero(n), c_prime = Eigen::VectorXd::Zero(n);
+    // Not-a-knot cubic spline (as scipy's CubicSpline): continuity of the second derivatives m_i at
+    // the interior knots, continuity of the third derivative at the second and last-but-one knots.
+    // Tables are short (hundreds of points), so a dense solve is fine.
+    const Eigen::VectorXd h = y.tail(n - 1) - y.head(n - 1);
+    Eigen::MatrixXd system = Eigen::MatrixXd::Zero(n, n);
+    Eigen::VectorXd rhs = Eigen::VectorXd::Zero(n);
     for (Eigen::Index i = 1; i + 1 < n; ++i) {
-        const double h0 = y(i) - y(i - 1), h1 = y(i + 1) - y(i);
-        const double rhs = 6.0 * ((g.values_(i + 1) - g.values_(i)) / h1 - (g.values_(i) - g.values_(i - 1)) / h0);
-        const double diag = 2.0 * (h0 + h1) - h0 * c_prime(i - 1);
-        c_prime(i) = h1 / diag;
-        m(i) = (rhs - h0 * m(i - 1)) / diag;
+        system(i, i - 1) = h(i - 1);
+        system(i, i) = 2.0 * (h(i - 1) + h(i));
+        system(i, i + 1) = h(i);
+        rhs(i) = 6.0 * ((g.values_(i + 1) - g.values_(i)) / h(i) - (g.values_(i) - g.values_(i - 1)) / h(i - 1));
     }
-    for (Eigen::Index i = n - 2; i >= 1; --i) m(i) -= c_prime(i) * m(i + 1);
-    g.second_derivatives_ = m;
+    system(0, 0) = h(1);
+    system(0, 1) = -(h(0) + h(1));
+    system(0, 2) = h(0);
+    system(n - 1, n - 3) = h(n - 2);
+    system(n - 1, n - 2) = -(h(n - 3) + h(n - 2));
+    system(n - 1, n - 1) = h(n - 3);
+    g.second_derivatives_ = system.partialPivLu().solve(rhs);
     return g;
 }
 
@@ -73,20 +81,11 @@ double ContactGeometry::half_radius_difference(double y) const {
         for (auto c = coefficients_.rbegin(); c != coefficients_.rend(); ++c) lambda = lambda * y + *c;
         return lambda * y;
     }
+    // The piece of y's interval; beyond the table, the end piece's cubic continues (C-infinity there).
     const Eigen::Index n = knots_.size();
-    // Beyond the table: the end tangent (the natural spline's second derivative is 0 there, so the
-    // extension keeps the curve C2).
-    if (y <= knots_(0) || y >= knots_(n - 1)) {
-        const bool low = y <= knots_(0);
-        const Eigen::Index i = low ? 0 : n - 2;
-        const double h = knots_(i + 1) - knots_(i);
-        const double slope = (values_(i + 1) - values_(i)) / h +
-                             (low ? -h * (2.0 * second_derivatives_(i) + second_derivatives_(i + 1))
-                                  : h * (second_derivatives_(i) + 2.0 * second_derivatives_(i + 1))) / 6.0;
-        return low ? values_(0) + slope * (y - knots_(0)) : values_(n - 1) + slope * (y - knots_(n - 1));
-    }
     const auto* begin = knots_.data();
-    const Eigen::Index i = std::upper_bound(begin, begin + n, y) - begin - 1;
+    const Eigen::Index found = std::upper_bound(begin, begin + n, y) - begin - 1;
+    const Eigen::Index i = std::clamp<Eigen::Index>(found, 0, n - 2);
     const double h = knots_(i + 1) - knots_(i);
     const double a = (knots_(i + 1) - y) / h, b = (y - knots_(i)) / h;
     return a * values_(i) + b * values_(i + 1) +

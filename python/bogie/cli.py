@@ -460,6 +460,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--out", type=Path, default=Path("delay-accuracy"), help="output folder")
     p.set_defaults(run=cmd_delay_accuracy)
 
+    from bogie.cli_nonlinear import add_parsers as add_nonlinear_parsers
+
+    add_nonlinear_parsers(sub)
+
     p = sub.add_parser("report", help="the main job: linear analyses of the bogie, figures and summary")
     _common(p)
     p.add_argument("--out", type=Path, default=Path("bogie-report"), help="output folder (default bogie-report)")

@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 
+from bogie import _core
 from bogie.model import LinearModel
 from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE
 
@@ -44,3 +45,65 @@ def zeta_max_of_matrices(matrices: np.ndarray, neutral_tolerance: float = DEFAUL
 def zeta_max(model: LinearModel | NumpyModel, gains: np.ndarray) -> np.ndarray:
     """zeta_max of the closed loops of ``model`` for gains ``(n, 4)``, all in NumPy."""
     return zeta_max_of_matrices(closed_loops(model, gains))
+
+
+@dataclasses.dataclass(frozen=True)
+class NonlinearNumpyModel:
+    """The nonlinear bogie's right-hand side in plain NumPy (undelayed control): an independent
+    reference for the C++ model and the right-hand side a user would hand to ``solve_ivp``.
+
+    Built from the linear model's suspension matrices; the wheel-rail forces follow the paper's
+    section 6 as written in ``docs/nonlinear.md`` (per-wheel creepages, Shen-Hedrick-Elkins
+    saturation, ``lambda(y) = lambda_e + lambda_2 y^2``, dead-band flange spring).
+    """
+
+    A_suspension: np.ndarray  # [[0, I], [-M^-1 K_b, -M^-1 C_b]] (with the undelayed control folded in)
+    inverse_mass: np.ndarray
+    speed: float              # [m/s]
+    kalker: tuple[float, float]   # f11, f22 [N]
+    contact_semispacing: float
+    wheel_radius: float
+    conicity: tuple[float, float]  # lambda_e, lambda_2
+    saturation_limit: float        # mu N [N]
+    flange: tuple[float, float]    # clearance [m], stiffness [N/m]
+
+    @classmethod
+    def of(cls, params, speed_kmh: float, gains=None) -> "NonlinearNumpyModel":
+        configuration = "passive" if gains is None else "with_oscillators"
+        model = LinearModel(params, speed_kmh, configuration)
+        n = model.M.shape[0]
+        inverse_mass = 1.0 / np.diag(model.M)
+        A = np.zeros((2 * n, 2 * n))
+        A[:n, n:] = np.eye(n)
+        A[n:, :n] = -inverse_mass[:, None] * model.K_b
+        A[n:, n:] = -inverse_mass[:, None] * model.C_b
+        if gains is not None:
+            A = A - model.B @ (np.asarray(_core.gain_matrix(np.asarray(gains, dtype=float))) @ (model.D @ model.T[:8]))
+        p = params
+        return cls(A, inverse_mass, float(speed_kmh) / 3.6, (p.kalker_longitudinal, p.kalker_lateral),
+                   p.contact_semispacing, p.wheel_radius, (p.equivalent_conicity, p.conicity_quadratic),
+                   p.friction_coefficient * p.axle_load / 2.0, (p.flange_clearance, p.flange_stiffness))
+
+    def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
+        n = self.inverse_mass.size
+        dx = self.A_suspension @ x
+        f11, f22 = self.kalker
+        l0, v = self.contact_semispacing, self.speed
+        for k in (0, 1):
+            y, psi, dy, dpsi = x[2 * k], x[2 * k + 1], x[n + 2 * k], x[n + 2 * k + 1]
+            rho = (self.conicity[0] + self.conicity[1] * y * y) * y
+            xi_x = l0 * dpsi / v + rho / self.wheel_radius
+            xi_y = dy / v - psi
+            # Both wheels carry the same creep-force magnitude, so one saturation factor serves.
+            force = np.hypot(f11 * xi_x, f22 * xi_y)
+            beta = force / self.saturation_limit
+            eps = 1.0 - beta / 3.0 + beta * beta / 27.0 if beta <= 3.0 else 1.0 / beta
+            lateral = -2.0 * eps * f22 * xi_y
+            moment = -2.0 * eps * f11 * l0 * xi_x
+            clearance, stiffness = self.flange
+            if abs(y) > clearance:
+                lateral -= stiffness * (y - np.copysign(clearance, y))
+            dx[n + 2 * k] += self.inverse_mass[2 * k] * lateral
+            dx[n + 2 * k + 1] += self.inverse_mass[2 * k + 1] * moment
+        return dx
+

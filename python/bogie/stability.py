@@ -198,6 +198,21 @@ def modal_analysis(
     )
 
 
+def hunting_mode_shape(
+    params: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    gains: Sequence[float] | None = None,
+    configuration: Configuration = "with_oscillators",
+) -> np.ndarray:
+    """The hunting mode's eigenvector (undelayed linear model), scaled so that its ``y_w1`` entry
+    is 1: ``amplitude * shape.real`` is a state of the hunting motion with ``y_w1 = amplitude``."""
+    params = params or BogieParameters()
+    values, vectors = _core.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
+    values, vectors = values[0], vectors[0]
+    vector = vectors[:, _hunting_index(params, speed_kmh, values, vectors, configuration)]
+    return vector / vector[0]
+
+
 @dataclasses.dataclass(frozen=True)
 class CriticalSpeed:
     """Result of :func:`critical_speed`. ``speed_kmh`` is ``None`` unless ``status == "found"``."""

@@ -27,22 +27,27 @@ TEST_CASE("a rolling-radius difference table is interpolated by a smooth spline"
         dr(i) = 2.0 * (0.15 + 1000.0 * y(i) * y(i)) * y(i);
     }
     const ContactGeometry g = ContactGeometry::table(y, dr);
-    double inside = 0.0, anywhere = 0.0;
-    for (double s = -0.015; s <= 0.015; s += 1.7e-4) {
-        const double error = std::abs(g.half_radius_difference(s) - (0.15 + 1000.0 * s * s) * s);
-        anywhere = std::max(anywhere, error);
-        if (std::abs(s) <= 0.01) inside = std::max(inside, error);
-    }
-    // The values reach 3e-3 m. Inside, the spline's O(h^4) error is far below any contact-geometry
-    // data; the natural end condition (rho'' = 0) costs accuracy over the last few knots only.
-    CHECK(inside < 1e-8);
-    CHECK(anywhere < 2e-7);
-    CHECK(g.conicity_at_centre() == doctest::Approx(0.15).epsilon(1e-5));
-    // Beyond the table the curve continues along its end tangent, without a jump.
-    const double end = g.half_radius_difference(0.015);
-    CHECK(g.half_radius_difference(0.015 + 1e-9) == doctest::Approx(end).epsilon(1e-9));
-    const double slope = (g.half_radius_difference(0.017) - g.half_radius_difference(0.016)) / 0.001;
-    CHECK(slope == doctest::Approx((g.half_radius_difference(0.019) - g.half_radius_difference(0.018)) / 0.001));
+    // The default rho(y) = 0.15 y + 1000 y^3 is a cubic, which a not-a-knot spline reproduces to
+    // rounding, inside the table and beyond it.
+    double worst = 0.0;
+    for (double s = -0.02; s <= 0.02; s += 1.7e-4)
+        worst = std::max(worst, std::abs(g.half_radius_difference(s) - (0.15 + 1000.0 * s * s) * s));
+    CHECK(worst < 1e-15);
+    CHECK(g.conicity_at_centre() == doctest::Approx(0.15).epsilon(1e-6));
+    // A smooth non-polynomial profile rho = 0.02 sinh(y / 0.01) m: the error falls as h^4 (16 times
+    // per halving of the table spacing; the bound (5/384) h^4 max|rho''''| is 6e-8 m at 1 mm).
+    auto spline_error = [](int points) {
+        Eigen::VectorXd yy = Eigen::VectorXd::LinSpaced(points, -0.015, 0.015), rr(points);
+        for (int i = 0; i < points; ++i) rr(i) = 2.0 * 0.02 * std::sinh(yy(i) / 0.01);
+        const ContactGeometry curved = ContactGeometry::table(yy, rr);
+        double error = 0.0;
+        for (double s = -0.015; s <= 0.015; s += 1.3e-5)
+            error = std::max(error, std::abs(curved.half_radius_difference(s) - 0.02 * std::sinh(s / 0.01)));
+        return error;
+    };
+    const double coarse = spline_error(31), fine = spline_error(61);
+    CHECK(coarse < 2e-7);
+    CHECK(coarse / fine > 12.0);
 }
 
 TEST_CASE("bad contact geometry is refused with the reason") {
@@ -50,7 +55,7 @@ TEST_CASE("bad contact geometry is refused with the reason") {
     y << -0.01, 0.0, 0.0, 0.01;
     dr << -0.003, 0.0, 0.0, 0.003;
     CHECK_THROWS_WITH_AS(ContactGeometry::table(y, dr), doctest::Contains("strictly increasing"), std::invalid_argument);
-    CHECK_THROWS_AS(ContactGeometry::table(y.head(2), dr.head(2)), std::invalid_argument);
+    CHECK_THROWS_AS(ContactGeometry::table(y.head(3), dr.head(3)), std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::table(y, dr.head(3)), std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({}), std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({0.15, NAN}), std::invalid_argument);

@@ -22,7 +22,7 @@ std::string message_of(const BogieParameters& p) {
 
 TEST_CASE("the default bogie is valid and every spec names a distinct field") {
     CHECK_NOTHROW(validate(BogieParameters{}));
-    CHECK(parameter_specs().size() == 26);
+    CHECK(parameter_specs().size() == 31);
     for (const auto& a : parameter_specs())
         for (const auto& b : parameter_specs())
             if (&a != &b) CHECK(std::string(a.name) != b.name);

@@ -12,17 +12,17 @@ namespace bogie {
 
 // The half rolling-radius difference rho(y) = (r_left - r_right) / 2 [m] of a wheelset displaced by
 // y [m] (positive to the left). Either rho(y) = lambda(y) y with the equivalent conicity a
-// polynomial lambda(y) = c_0 + c_1 y + c_2 y^2 + ..., or a natural cubic spline through a table of
-// the rolling-radius difference r_left - r_right (the usual output of contact-geometry programs),
-// extended linearly beyond the table's ends. Both are C2, which the shooting of the continuation
-// needs.
+// polynomial lambda(y) = c_0 + c_1 y + c_2 y^2 + ..., or a not-a-knot cubic spline through a table
+// of the rolling-radius difference r_left - r_right (the usual output of contact-geometry programs),
+// continued beyond the table by its end pieces (as scipy's CubicSpline). Both are C2, which the
+// shooting of the continuation needs.
 class ContactGeometry {
 public:
     // lambda(y) = lambda_e + lambda_2 y^2 from the parameters (the default).
     static ContactGeometry from_parameters(const BogieParameters& p);
     // lambda(y) = sum_k coefficients[k] y^k; at least one coefficient, all finite.
     static ContactGeometry polynomial(std::vector<double> conicity_coefficients);
-    // y strictly increasing [m], at least 3 points; radius_difference = r_left - r_right [m], finite.
+    // y strictly increasing [m], at least 4 points; radius_difference = r_left - r_right [m], finite.
     static ContactGeometry table(const Eigen::VectorXd& y, const Eigen::VectorXd& radius_difference);
 
     double half_radius_difference(double y) const;  // rho(y) [m]

@@ -1,0 +1,200 @@
+"""The nonlinear commands of ``bogie``: ``simulate`` (Fig. 10), ``bifurcation`` (Fig. 11), ``ramp-test``."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+from pathlib import Path
+
+import numpy as np
+
+from bogie import cli
+from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings
+from bogie.nonlinear_cases import NonlinearCase, figure_10_cases, figure_11_cases, select_cases, with_gains
+
+
+def _integration_options(parser: argparse.ArgumentParser, duration_s: float) -> None:
+    group = parser.add_argument_group("integration")
+    group.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
+    group.add_argument("--duration-s", type=float, default=duration_s, help=f"run length [s] (default {duration_s:g})")
+    _geometry_option(group)
+
+
+def _geometry_option(parser) -> None:
+    parser.add_argument("--geometry", type=Path,
+                        help="CSV of y [m], rolling-radius difference r_left - r_right [m] (default: the conicity "
+                             "polynomial of the parameters)")
+
+
+def _geometry(args) -> ContactGeometry | None:
+    return ContactGeometry.from_csv(args.geometry) if args.geometry else None
+
+
+def _custom_case(args) -> NonlinearCase | None:
+    """A case from --gains/--paper-gains/--passive and --delay-ms, when any is given."""
+    gains = cli._gains(args)
+    if gains is None and not args.passive:
+        return None
+    params = cli._params(args)
+    oscillator = None if gains is None else (params.oscillator_frequency, params.oscillator_damping_ratio)
+    return NonlinearCase("custom", "(custom) " + ("passive" if gains is None else f"gains {gains}"),
+                         params.yaw_damper_fault, oscillator, (args.delay_ms or 0.0) / 1000.0, gains)
+
+
+def cmd_simulate(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from bogie.time_histories import time_histories
+
+    base = cli._params(args)
+    custom = _custom_case(args)
+    cases = [custom] if custom else select_cases(figure_10_cases(), args.cases)
+    cases = with_gains(cases, base)
+    settings = SimulationSettings(step_s=args.step_ms / 1000.0, duration_s=args.duration_s, decimation=4,
+                                  window_s=min(1.0, args.duration_s / 2))
+    disturbance = (Disturbance.impulse(args.impulse_mm / 1000.0, args.impulse_ms / 1000.0, args.impulse_at_s)
+                   if args.impulse_mm else None)
+    result = time_histories(cases, base, args.speed_kmh, args.initial_mm / 1000.0, settings, disturbance,
+                            _geometry(args))
+    result.save(args.out)
+    result.plot().savefig(args.out / "fig10.png", dpi=110)
+    for row in result.summary():
+        print(f"{row['case']:<16} {row['status']:<16} final amplitude {row['final_amplitude_m'] * 1e3:8.3f} mm, "
+              f"envelope growth {row['growth_rate_per_s']:+8.3f} 1/s")
+    print(f"wrote {args.out}/fig10.(png|json) and one CSV per case")
+
+
+def cmd_bifurcation(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, bifurcation_diagrams
+
+    base = cli._params(args)
+    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
+    speeds = np.linspace(*args.speeds_kmh[:2], int(args.speeds_kmh[2])) if args.speeds_kmh else None
+    if speeds is None:
+        speeds = np.linspace(200.0, 700.0, 11) if args.quick else np.linspace(150.0, 750.0, 31)
+    amplitudes = (np.asarray(args.amplitudes_mm) / 1000.0 if args.amplitudes_mm
+                  else (0.001, 0.006, 0.012) if args.quick else DEFAULT_AMPLITUDES_M)
+    duration = args.duration_s or (8.0 if args.quick else DEFAULT_SETTINGS.duration_s)
+    settings = SimulationSettings(step_s=args.step_ms / 1000.0, duration_s=duration, decimation=0,
+                                  window_s=min(2.0, duration / 4))
+    args.out.mkdir(parents=True, exist_ok=True)
+    with cli._executor(args) as executor:
+        bar = cli._ProgressBar("bifurcation points")
+        try:
+            diagrams = bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
+                                            refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
+                                            executor=executor, progress=bar)
+        finally:
+            bar.close()
+    columns = min(2, len(diagrams))
+    rows = -(-len(diagrams) // columns)
+    fig, axes = plt.subplots(rows, columns, figsize=(6 * columns, 4 * rows), squeeze=False)
+    for diagram, ax in zip(diagrams, axes.ravel()):
+        diagram.plot(ax)
+    for ax in axes.ravel()[len(diagrams):]:
+        ax.set_visible(False)
+    fig.tight_layout()
+    fig.savefig(args.out / "fig11.png", dpi=100)
+    for diagram in diagrams:
+        diagram.save(args.out / f"fig11_{diagram.case}.json")
+    summary = [d.summary() for d in diagrams]
+    (args.out / "fig11_summary.json").write_text(json.dumps(summary, indent=1), encoding="utf-8")
+    with open(args.out / "critical_speeds.csv", "w", newline="", encoding="utf-8") as handle:
+        writer = csv.DictWriter(handle, fieldnames=list(summary[0]))
+        writer.writeheader()
+        writer.writerows(summary)
+    print(f"{'case':<16}{'linear':>10}{'nonlinear':>11}{'kind':>6}{'paper':>8}")
+    for row in summary:
+        fmt = lambda v: f"{v:.1f}" if v is not None else "-"  # noqa: E731
+        print(f"{row['case']:<16}{fmt(row['linear_critical_kmh']):>10}{fmt(row['nonlinear_critical_kmh']):>11}"
+              f"{row['nonlinear_critical_kind']:>6}{fmt(row['paper_nonlinear_critical_kmh']):>8}")
+    print(f"wrote {args.out}/fig11.png, fig11_summary.json, critical_speeds.csv and one JSON per case")
+
+
+def cmd_ramp_test(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from bogie.bifurcation import ramp_test
+    from bogie.stability import critical_speed
+
+    base = cli._params(args)
+    case = with_gains(select_cases(figure_11_cases(args.harder_hz), [args.case]), base)[0]
+    start = args.from_kmh
+    if start is None:  # above the linear critical speed, where the bogie hunts
+        linear = critical_speed(case.params(base), case.gains, "passive" if case.gains is None else "with_oscillators",
+                                delay_s=case.delay_s or None)
+        if linear.speed_kmh is None:
+            raise ValueError(f"case {case.name}: no linear critical speed up to 800 km/h; give --from-kmh")
+        start = 1.1 * linear.speed_kmh
+    result = ramp_test(case, base, start, args.to_kmh, -abs(args.rate_kmh_per_s), args.initial_mm / 1000.0,
+                       threshold_m=args.threshold_mm / 1000.0, step_s=args.step_ms / 1000.0, geometry=_geometry(args))
+    args.out.mkdir(parents=True, exist_ok=True)
+    ax = result.plot()
+    ax.figure.tight_layout()
+    ax.figure.savefig(args.out / f"ramp_{case.name}.png", dpi=110)
+    data = {"case": case.name, "start_speed_kmh": start, "end_speed_kmh": args.to_kmh,
+            "rate_kmh_per_s": result.rate_kmh_per_s, "threshold_m": result.threshold_m,
+            "status": result.status, "stop_speed_kmh": result.stop_speed_kmh}
+    (args.out / f"ramp_{case.name}.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
+    if result.stop_speed_kmh is not None:
+        print(f"{case.name}: hunting stops at {result.stop_speed_kmh:.1f} km/h "
+              f"(from {start:.0f} km/h at {result.rate_kmh_per_s:g} km/h per s)")
+    else:
+        print(f"{case.name}: {result.status.replace('_', ' ')}")
+    print(f"wrote {args.out}/ramp_{case.name}.(png|json)")
+
+
+def add_parsers(sub) -> None:
+    """The nonlinear subcommands on the ``bogie`` parser."""
+    names10 = ", ".join(c.name for c in figure_10_cases())
+    p = sub.add_parser("simulate", help="Fig. 10: time histories of the nonlinear bogie (or one custom case)")
+    cli._common(p)
+    cli._gains_options(p)
+    p.add_argument("--passive", action="store_true", help="custom case: the bogie without oscillators")
+    p.add_argument("--delay-ms", type=float, help="custom case: control delay [ms]")
+    p.add_argument("--cases", nargs="+", metavar="NAME", help=f"Fig. 10 cases to run (default all: {names10})")
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
+    p.add_argument("--initial-mm", type=float, default=3.0, help="initial y_w1 [mm] (default 3)")
+    p.add_argument("--impulse-mm", type=float, help="track disturbance d(t): a pulse of this height [mm] ...")
+    p.add_argument("--impulse-ms", type=float, default=20.0, help="... lasting this long [ms] (default 20) ...")
+    p.add_argument("--impulse-at-s", type=float, default=0.0, help="... starting at this time [s] (default 0)")
+    _integration_options(p, 10.0)
+    p.add_argument("--out", type=Path, default=Path("simulate"), help="output folder")
+    p.set_defaults(run=cmd_simulate)
+
+    p = sub.add_parser("bifurcation", help="Fig. 11: hunting bifurcation diagrams, linear and nonlinear critical speeds")
+    cli._common(p)
+    p.add_argument("--cases", nargs="+", metavar="NAME", help="Fig. 11 cases (default all)")
+    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0],
+                   help="harder oscillator frequencies for panels (e, f) (default 7 9: caption and text)")
+    p.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
+                   help="speed grid [km/h] (default 150 750 31)")
+    p.add_argument("--amplitudes-mm", type=float, nargs="+", help="initial y_w1 amplitudes [mm] (default 1 4 8 12)")
+    p.add_argument("--quick", action="store_true", help="11 speeds, 3 amplitudes, 8 s runs")
+    p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
+    p.add_argument("--duration-s", type=float, help="run length [s] (default 15; quick 8)")
+    _geometry_option(p)
+    cli._sweep_options(p, "bifurcation")
+    p.set_defaults(run=cmd_bifurcation)
+
+    p = sub.add_parser("ramp-test", help="speed falls slowly from a hunting state: where does hunting stop?")
+    cli._common(p)
+    p.add_argument("--case", default="passive-fault", help="a Fig. 11 case (default passive-fault)")
+    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0], help="as for bifurcation")
+    p.add_argument("--from-kmh", type=float, help="start speed [km/h] (default 1.1 x the linear critical speed)")
+    p.add_argument("--to-kmh", type=float, default=150.0, help="end speed [km/h] (default 150)")
+    p.add_argument("--rate-kmh-per-s", type=float, default=2.0, help="deceleration [km/h per s] (default 2)")
+    p.add_argument("--initial-mm", type=float, default=12.0, help="initial y_w1 to start hunting [mm] (default 12)")
+    p.add_argument("--threshold-mm", type=float, default=1.0, help="hunting has stopped below this |y_w1| [mm]")
+    p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
+    _geometry_option(p)
+    p.add_argument("--out", type=Path, default=Path("ramp-test"), help="output folder")
+    p.set_defaults(run=cmd_ramp_test)

@@ -1,0 +1,290 @@
+"""The nonlinear bogie (paper section 6): saturated creep forces, contact geometry, flange contact.
+
+The suspension, oscillators and control are those of the linear model; the wheel-rail forces are
+computed per wheel from the creepages (linear Kalker coefficients, then the Shen-Hedrick-Elkins
+saturation with the normal load ``axle_load / 2`` and ``friction_coefficient``), the rolling-radius
+difference comes from a conicity polynomial or a table (:class:`ContactGeometry`), and the flange
+is a dead-band spring. The control ``u(t) = -K_c z(t - tau)`` reads a buffer of past forces. The
+fixed-step RK4 integration runs in C++ with the GIL released; :func:`simulate_many` spreads many
+runs over all cores. See ``docs/nonlinear.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Literal, Sequence
+
+import numpy as np
+
+from bogie import _core
+from bogie._units import kmh_to_ms
+from bogie.model import DOF_NAMES, gains_array
+from bogie.parameters import BogieParameters
+
+Status = Literal["completed", "diverged", "flange_exceeded"]
+
+
+@dataclasses.dataclass(frozen=True)
+class ContactGeometry:
+    """The half rolling-radius difference ``rho(y) = (r_left - r_right) / 2`` of a wheelset [m].
+
+    Build it with :meth:`polynomial` (equivalent conicity ``lambda(y) = c0 + c1 y + c2 y^2 + ...``,
+    ``rho = lambda(y) y``) or :meth:`table` (rolling-radius difference against lateral
+    displacement, interpolated by a not-a-knot cubic spline). Without one, a simulation uses the
+    parameters' ``equivalent_conicity + conicity_quadratic y^2``. Picklable (for the sweep engine).
+    """
+
+    conicity_coefficients: tuple[float, ...] = ()
+    y_m: tuple[float, ...] = ()
+    radius_difference_m: tuple[float, ...] = ()
+
+    @classmethod
+    def polynomial(cls, conicity_coefficients: Sequence[float]) -> "ContactGeometry":
+        """``lambda(y) = sum_k c_k y^k`` (y in m; c_k in 1/m^k)."""
+        geometry = cls(conicity_coefficients=tuple(float(c) for c in conicity_coefficients))
+        geometry.core()  # validates
+        return geometry
+
+    @classmethod
+    def table(cls, y_m: Sequence[float], radius_difference_m: Sequence[float]) -> "ContactGeometry":
+        """A table of ``r_left - r_right`` [m] at strictly increasing lateral displacements [m]."""
+        geometry = cls(y_m=tuple(float(v) for v in y_m), radius_difference_m=tuple(float(v) for v in radius_difference_m))
+        geometry.core()
+        return geometry
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> "ContactGeometry":
+        """A two-column CSV file (header allowed): y [m], rolling-radius difference [m]."""
+        try:
+            data = np.loadtxt(path, delimiter=",", ndmin=2, comments="#", skiprows=_header_rows(path))
+        except ValueError as error:
+            raise ValueError(f"contact geometry file {path}: {error}") from error
+        if data.shape[1] != 2:
+            raise ValueError(f"contact geometry file {path} must have 2 columns (y [m], dr [m]), got {data.shape[1]}")
+        return cls.table(data[:, 0], data[:, 1])
+
+    def core(self) -> "_core.ContactGeometry":
+        if self.y_m:
+            return _core.ContactGeometry.table(np.asarray(self.y_m), np.asarray(self.radius_difference_m))
+        return _core.ContactGeometry.polynomial(list(self.conicity_coefficients))
+
+    def half_radius_difference(self, y_m: float | np.ndarray) -> np.ndarray:
+        """``rho(y)`` [m] at lateral displacements ``y_m`` [m]."""
+        return np.asarray(self.core().half_radius_difference(np.asarray(y_m, dtype=float)))
+
+    @property
+    def conicity_at_centre(self) -> float:
+        """The equivalent conicity of the linear model, ``d rho / dy`` at ``y = 0`` [-]."""
+        return float(self.core().conicity_at_centre())
+
+
+def _header_rows(path: str | Path) -> int:
+    first = Path(path).read_text(encoding="utf-8").lstrip().split("\n", 1)[0]
+    try:
+        [float(v) for v in first.split(",")]
+        return 0
+    except ValueError:
+        return 1
+
+
+@dataclasses.dataclass(frozen=True)
+class Disturbance:
+    """``d(t)`` of Eq. 1, a lateral track displacement [m] acting through ``w = [k_py, 0, k_py, ...]``.
+
+    ``impulse``: ``amplitude_m`` for ``start_s <= t < start_s + duration_s``; ``sine``:
+    ``amplitude_m sin(2 pi frequency_hz (t - start_s))`` for ``duration_s``; ``sampled``:
+    ``samples_m`` at ``start_s + k sample_interval_s``, linear in between, 0 outside.
+    """
+
+    kind: Literal["none", "impulse", "sine", "sampled"] = "none"
+    amplitude_m: float = 0.0
+    start_s: float = 0.0
+    duration_s: float = math.inf
+    frequency_hz: float = 0.0
+    samples_m: tuple[float, ...] = ()
+    sample_interval_s: float = 0.0
+
+    @classmethod
+    def impulse(cls, amplitude_m: float, duration_s: float, start_s: float = 0.0) -> "Disturbance":
+        return cls("impulse", amplitude_m=amplitude_m, duration_s=duration_s, start_s=start_s)
+
+    @classmethod
+    def sine(cls, amplitude_m: float, frequency_hz: float, duration_s: float = math.inf,
+             start_s: float = 0.0) -> "Disturbance":
+        return cls("sine", amplitude_m=amplitude_m, frequency_hz=frequency_hz, duration_s=duration_s, start_s=start_s)
+
+    @classmethod
+    def sampled(cls, samples_m: Sequence[float], sample_interval_s: float, start_s: float = 0.0) -> "Disturbance":
+        return cls("sampled", samples_m=tuple(float(v) for v in samples_m), sample_interval_s=sample_interval_s,
+                   start_s=start_s)
+
+    def core(self) -> "_core.Disturbance":
+        kinds = {"none": _core.DisturbanceKind.none, "impulse": _core.DisturbanceKind.impulse,
+                 "sine": _core.DisturbanceKind.sine, "sampled": _core.DisturbanceKind.sampled}
+        if self.kind not in kinds:
+            raise ValueError(f"disturbance kind must be one of {sorted(kinds)}, got {self.kind!r}")
+        d = _core.Disturbance()
+        d.kind = kinds[self.kind]
+        d.amplitude, d.start, d.duration = self.amplitude_m, self.start_s, self.duration_s
+        d.frequency, d.sample_interval = self.frequency_hz, self.sample_interval_s
+        d.samples = np.asarray(self.samples_m, dtype=float)
+        return d
+
+    def value(self, t_s: float | np.ndarray) -> np.ndarray:
+        """``d(t)`` [m]."""
+        return np.asarray(self.core().value(np.asarray(t_s, dtype=float)))
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationSettings:
+    """Integration settings (SI): RK4 step, duration, kept samples, ramp, stop criteria."""
+
+    step_s: float = 5e-4
+    duration_s: float = 10.0
+    decimation: int = 10          # keep every n-th step; 0 keeps none (amplitudes only)
+    speed_rate_kmh_per_s: float = 0.0  # the speed changes by this per second (ramp test: < 0)
+    flange_margin_m: float = 0.01      # stop when |y_w| > flange_clearance + this
+    divergence_limit: float = 10.0     # stop when any state leaves +-this (m, rad, m/s, rad/s)
+    window_s: float = 2.0              # amplitude windows at the end of the run
+
+    def core(self) -> "_core.SimulationOptions":
+        o = _core.SimulationOptions()
+        o.step, o.duration, o.decimation = self.step_s, self.duration_s, int(self.decimation)
+        o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)
+        o.flange_margin, o.divergence_limit, o.window = self.flange_margin_m, self.divergence_limit, self.window_s
+        return o
+
+
+@dataclasses.dataclass(frozen=True)
+class Simulation:
+    """One run: kept samples of every state (SI) and how it ended."""
+
+    speed_kmh: float
+    delay_s: float
+    gains: tuple[float, ...] | None
+    status: Status
+    end_time_s: float
+    times_s: np.ndarray
+    states: np.ndarray            # rows: samples; columns: state_names
+    final_state: np.ndarray
+    amplitude_m: float            # max |y_w1| over the last window
+    previous_amplitude_m: float   # max |y_w1| over the window before it
+    state_names: tuple[str, ...]
+    speed_rate_kmh_per_s: float = 0.0
+
+    def state(self, name: str) -> np.ndarray:
+        """The kept samples of one state, by name (``"y_w1"``, ``"dy_f/dt"``, ...)."""
+        try:
+            return self.states[:, self.state_names.index(name)]
+        except ValueError:
+            raise ValueError(f"unknown state {name!r}; states: {', '.join(self.state_names)}") from None
+
+    @property
+    def speeds_kmh(self) -> np.ndarray:
+        """The speed at each kept sample [km/h] (constant unless a ramp)."""
+        return self.speed_kmh + self.speed_rate_kmh_per_s * self.times_s
+
+    def save_csv(self, path: str | Path) -> None:
+        """Time [s] and every state (SI), with a header naming them."""
+        data = np.column_stack([self.times_s, self.states])
+        header = ",".join(["t_s", *self.state_names])
+        np.savetxt(path, data, delimiter=",", header=header, comments="")
+
+
+def state_names(configuration: str) -> tuple[str, ...]:
+    dofs = DOF_NAMES[:6] if configuration == "passive" else DOF_NAMES
+    return dofs + tuple(f"d{name}/dt" for name in dofs)
+
+
+def initial_state(configuration: str, wheelset_lateral_m: float = 0.0, **values: float) -> np.ndarray:
+    """A state vector at rest with the front wheelset displaced by ``wheelset_lateral_m`` [m]; other
+    states by name (``initial_state("passive", 0.004, y_f=0.001)``)."""
+    names = state_names(configuration)
+    x = np.zeros(len(names))
+    x[0] = wheelset_lateral_m
+    for name, value in values.items():
+        if name not in names:
+            raise ValueError(f"unknown state {name!r}; states: {', '.join(names)}")
+        x[names.index(name)] = value
+    return x
+
+
+def simulate_many(
+    params: BogieParameters | Sequence[BogieParameters],
+    speeds_kmh: float | Sequence[float],
+    initial_states: np.ndarray,
+    gains: Sequence[float] | np.ndarray | None = None,
+    delays_s: float | Sequence[float] = 0.0,
+    geometry: ContactGeometry | None = None,
+    disturbance: Disturbance | None = None,
+    settings: SimulationSettings | None = None,
+    threads: int = 0,
+) -> list[Simulation]:
+    """Many runs in one C++ call over all cores (GIL released).
+
+    ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: the passive bogie
+    without oscillators), ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n,
+    n_states)``) broadcast against each other. Bad input raises ``ValueError`` naming it.
+    """
+    param_list = [params] if isinstance(params, BogieParameters) else list(params)
+    speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
+    gain_rows = gains_array(gains)
+    configuration = "passive" if gain_rows.shape[0] == 0 else "with_oscillators"
+    delays = np.atleast_1d(np.asarray(delays_s, dtype=float))
+    states = np.atleast_2d(np.asarray(initial_states, dtype=float))
+    settings = settings or SimulationSettings()
+    raw = _core.simulate_batch(
+        [p._core for p in param_list], kmh_to_ms(speeds), gain_rows,
+        _core.Configuration.passive if configuration == "passive" else _core.Configuration.with_oscillators,
+        delays, states, geometry.core() if geometry is not None else None,
+        (disturbance or Disturbance()).core(), settings.core(), threads)
+    names = state_names(configuration)
+    out = []
+    for i, r in enumerate(raw):
+        pick = lambda a: a[0] if len(a) == 1 else a[i]  # noqa: E731 - broadcasting
+        out.append(Simulation(
+            speed_kmh=float(pick(speeds)), delay_s=float(pick(delays)),
+            gains=None if gain_rows.shape[0] == 0 else tuple(float(g) for g in pick(gain_rows)),
+            status=r["status"], end_time_s=float(r["end_time"]), times_s=np.asarray(r["times"]),
+            states=np.asarray(r["states"]), final_state=np.asarray(r["final_state"]),
+            amplitude_m=float(r["amplitude"]), previous_amplitude_m=float(r["previous_amplitude"]),
+            state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s))
+    return out
+
+
+def simulate(
+    params: BogieParameters,
+    speed_kmh: float,
+    initial: np.ndarray | float = 0.005,
+    gains: Sequence[float] | None = None,
+    delay_s: float = 0.0,
+    geometry: ContactGeometry | None = None,
+    disturbance: Disturbance | None = None,
+    settings: SimulationSettings | None = None,
+) -> Simulation:
+    """One run of the nonlinear bogie at ``speed_kmh`` [km/h].
+
+    ``initial``: a full state vector, or a front-wheelset lateral displacement [m] (the rest at
+    rest). ``gains=None`` is the passive bogie (no oscillators); with gains the control acts with
+    delay ``delay_s`` [s] (the history before t = 0 is the initial state).
+    """
+    configuration = "passive" if gains is None else "with_oscillators"
+    x0 = initial_state(configuration, float(initial)) if np.ndim(initial) == 0 else np.asarray(initial, dtype=float)
+    return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings)[0]
+
+
+def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
+                   geometry: ContactGeometry | None = None) -> np.ndarray:
+    """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
+    configuration = _core.Configuration.passive if gains is None else _core.Configuration.with_oscillators
+    core_geometry = geometry.core() if geometry is not None else _core.ContactGeometry.from_parameters(params._core)
+    g = np.zeros(0) if gains is None else gains_array(gains)[0]
+    return np.asarray(_core.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,
+                                                 np.asarray(state, dtype=float), kmh_to_ms(speed_kmh),
+                                                 np.zeros(2), 0.0))
+
+
+__all__ = ["ContactGeometry", "Disturbance", "Simulation", "SimulationSettings", "initial_state", "simulate",
+           "simulate_many", "state_names", "wheel_rail_rhs"]

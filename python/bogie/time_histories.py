@@ -1,0 +1,85 @@
+"""Time histories of the nonlinear bogie at one speed (paper Fig. 10)."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from bogie.nonlinear import ContactGeometry, Disturbance, Simulation, SimulationSettings, initial_state, simulate_many
+from bogie.nonlinear_cases import NonlinearCase
+from bogie.parameters import BogieParameters
+
+DEFAULT_SETTINGS = SimulationSettings(step_s=5e-4, duration_s=10.0, decimation=4, window_s=1.0)
+
+
+@dataclasses.dataclass(frozen=True)
+class TimeHistories:
+    """One run per case from a lateral displacement of the front wheelset."""
+
+    speed_kmh: float
+    initial_m: float
+    cases: tuple[NonlinearCase, ...]
+    runs: tuple[Simulation, ...]
+    window_s: float
+
+    def summary(self) -> list[dict[str, Any]]:
+        """Per case: how the run ended, the final amplitude and the envelope's growth rate."""
+        rows = []
+        for case, run in zip(self.cases, self.runs):
+            grows = (np.log(run.amplitude_m / run.previous_amplitude_m) / self.window_s
+                     if run.amplitude_m > 0 and run.previous_amplitude_m > 0 else float("-inf"))
+            rows.append({"case": case.name, "title": case.title, "gains": case.gains, "delay_s": case.delay_s,
+                         "status": run.status, "end_time_s": run.end_time_s, "final_amplitude_m": run.amplitude_m,
+                         "growth_rate_per_s": float(grows)})
+        return rows
+
+    def save(self, folder: str | Path) -> None:
+        """One CSV per case (time and every state, SI) and ``fig10.json`` (the summary)."""
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        for case, run in zip(self.cases, self.runs):
+            run.save_csv(folder / f"fig10_{case.name}.csv")
+        (folder / "fig10.json").write_text(json.dumps({"speed_kmh": self.speed_kmh, "initial_m": self.initial_m,
+                                                        "cases": self.summary()}, indent=1), encoding="utf-8")
+
+    def plot(self):
+        import matplotlib.pyplot as plt
+
+        panels = sorted({case.title.split(")")[0] + ")" for case in self.cases})
+        fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels)), squeeze=False)
+        for case, run in zip(self.cases, self.runs):
+            ax = axes[panels.index(case.title.split(")")[0] + ")"), 0]
+            label = case.title.split(") ", 1)[-1] + ("" if run.status == "completed" else f" [{run.status}]")
+            ax.plot(run.times_s, run.state("y_w1") * 1e3, lw=0.8, label=label)
+        for ax, panel in zip(axes[:, 0], panels):
+            ax.set_ylabel("y_w1 [mm]")
+            ax.set_title(f"{panel} {self.speed_kmh:g} km/h", fontsize=9, loc="left")
+            ax.legend(fontsize=7, loc="upper right")
+        axes[-1, 0].set_xlabel("time [s]")
+        fig.tight_layout()
+        return fig
+
+
+def time_histories(
+    cases: Sequence[NonlinearCase],
+    base: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    initial_m: float = 0.003,
+    settings: SimulationSettings = DEFAULT_SETTINGS,
+    disturbance: Disturbance | None = None,
+    geometry: ContactGeometry | None = None,
+) -> TimeHistories:
+    """Fig. 10: every case at ``speed_kmh`` from ``y_w1 = initial_m`` (the rest at rest)."""
+    base = base if base is not None else BogieParameters()
+    runs = []
+    for case in cases:
+        if case.oscillator is not None and case.gains is None:
+            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
+        configuration = "passive" if case.gains is None else "with_oscillators"
+        runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(configuration, initial_m), case.gains,
+                                  case.delay_s, geometry=geometry, disturbance=disturbance, settings=settings))
+    return TimeHistories(float(speed_kmh), float(initial_m), tuple(cases), tuple(runs), settings.window_s)
