@@ -1,0 +1,200 @@
+"""The nonlinear model and its integrator, checked against independent references: a NumPy
+right-hand side, the linear eigen-analysis (with and without delay), RK4's order, symmetry."""
+
+import math
+
+import numpy as np
+import pytest
+
+from bogie import PAPER_GAINS, BogieParameters
+from bogie.bifurcation import mode_states
+from bogie.delay import delayed_eigenvalues
+from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings, simulate, simulate_many, wheel_rail_rhs
+from bogie.numpy_reference import NonlinearNumpyModel
+from bogie.stability import eigenvalues
+
+FAULT = BogieParameters().with_yaw_damper_fault()
+# The linear limit: no saturation, constant conicity, no flange.
+LINEAR_LIMIT = FAULT.replace(friction_coefficient=1e9, conicity_quadratic=0.0, flange_stiffness=0.0)
+
+
+@pytest.mark.parametrize("gains", [None, PAPER_GAINS])
+def test_right_hand_side_matches_an_independent_numpy_model(gains):
+    # States from small (linear creep) to large (saturated creep, flange contact): the C++ model and
+    # the NumPy one, written separately from the same equations, agree to rounding.
+    rng = np.random.default_rng(7)
+    n = 12 if gains is None else 16
+    reference = NonlinearNumpyModel.of(FAULT, 350.0, gains)
+    for scale in (1e-5, 1e-3, 1.2e-2):
+        x = rng.normal(size=n) * scale
+        expected = reference.rhs(0.0, x)
+        assert np.max(np.abs(wheel_rail_rhs(FAULT, 350.0, x, gains) - expected)) <= 1e-12 * np.max(np.abs(expected))
+
+
+def _envelope(times, y, start_s):
+    """Growth rate [1/s] and angular frequency [rad/s] of y(t) after start_s, from its peaks."""
+    keep = times >= start_s
+    t, v = times[keep], y[keep]
+    peaks = np.flatnonzero((v[1:-1] > v[:-2]) & (v[1:-1] >= v[2:]) & (v[1:-1] > 0)) + 1
+    # A parabola through each peak and its neighbours places it between samples.
+    a, b, c = v[peaks - 1], v[peaks], v[peaks + 1]
+    shift = 0.5 * (a - c) / (a - 2 * b + c)
+    peak_t = t[peaks] + shift * (t[1] - t[0])
+    peak_v = b - 0.25 * (a - c) * shift
+    rate = np.polyfit(peak_t, np.log(peak_v), 1)[0]
+    return rate, 2 * np.pi / np.mean(np.diff(peak_t))
+
+
+@pytest.mark.parametrize("speed_kmh, gains, delay_s", [
+    (300.0, None, 0.0), (360.0, None, 0.0), (450.0, PAPER_GAINS, 0.0), (560.0, PAPER_GAINS, 0.0),
+    (350.0, PAPER_GAINS, 0.015), (450.0, PAPER_GAINS, 0.015),
+])
+def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, gains, delay_s):
+    # In the linear limit a small motion started along the hunting mode settles on the rightmost
+    # root: its envelope's rate and its frequency must be those of the eigen-analysis (the CTA's
+    # rightmost root with delay). Measured: both agree to 1e-10 .. 2e-9 (RK4 at 2.5e-4 s, peak
+    # fitting, the other modes' transient); the bound 1e-6 leaves a factor of 500.
+    if delay_s:
+        values = delayed_eigenvalues(LINEAR_LIMIT, speed_kmh, gains, delay_s)
+        values = values[np.abs(values.imag) < 2 * np.pi * 60]
+    else:
+        values = eigenvalues(LINEAR_LIMIT, speed_kmh, gains, "passive" if gains is None else "with_oscillators")
+    values = values[values.imag > 1.0]
+    root = values[np.argmax(values.real)]
+    x0 = mode_states(LINEAR_LIMIT, speed_kmh, gains, [1e-6])[0]
+    run = simulate(LINEAR_LIMIT, speed_kmh, x0, gains, delay_s,
+                   settings=SimulationSettings(step_s=2.5e-4, duration_s=6.0, decimation=1, flange_margin_m=math.inf))
+    assert run.status == "completed"
+    rate, omega = _envelope(run.times_s, run.state("y_w1"), 2.0)
+    assert abs(rate - root.real) <= 1e-6 * abs(root)
+    assert abs(omega - root.imag) <= 1e-6 * root.imag
+
+
+def _cycle_measures(run):
+    """Period [s] and amplitude [m] of y_w1 on a limit cycle, from cubic Hermite interpolation of
+    the samples (y and dy/dt at every step): both O(h^4), like RK4 itself."""
+    t, y, dy = run.times_s, run.state("y_w1"), run.state("dy_w1/dt")
+    h = t[1] - t[0]
+    crossings, peaks = [], []
+    for k in np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0)):
+        # Hermite cubic on [t_k, t_k+1] in s in [0, 1]; its root by Newton from the linear guess.
+        def cubic(s, k=k):
+            h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+            return h00 * y[k] + h10 * h * dy[k] + h01 * y[k + 1] + h11 * h * dy[k + 1]
+        s = -y[k] / (y[k + 1] - y[k])
+        for _ in range(20):
+            s -= cubic(s) / ((cubic(s + 1e-7) - cubic(s - 1e-7)) / 2e-7)
+        crossings.append(t[k] + s * h)
+    for k in np.flatnonzero((dy[:-1] > 0) & (dy[1:] <= 0) & (y[:-1] > 0)):
+        s = np.linspace(0.0, 1.0, 2001)
+        h00, h10, h01, h11 = 2 * s**3 - 3 * s**2 + 1, s**3 - 2 * s**2 + s, -2 * s**3 + 3 * s**2, s**3 - s**2
+        peaks.append(np.max(h00 * y[k] + h10 * h * dy[k] + h01 * y[k + 1] + h11 * h * dy[k + 1]))
+    return np.mean(np.diff(crossings)), np.mean(peaks)
+
+
+def test_limit_cycle_amplitude_and_period_converge_at_fourth_order():
+    # A smooth limit cycle (conicity falling with amplitude, below the flange: a supercritical
+    # Hopf at 333 km/h, an 8.9 mm cycle at 350 km/h). Started on the cycle from a fine run, each
+    # step size integrates 4 s; errors against h = 1.25e-4 s must fall about 16 times per halving
+    # (measured 17-20; second order would give 4, third 8).
+    params = FAULT.replace(conicity_quadratic=-1000.0)
+    settle = simulate(params, 350.0, 0.003, settings=SimulationSettings(step_s=2.5e-4, duration_s=60.0, decimation=0))
+    assert settle.status == "completed" and abs(settle.amplitude_m / settle.previous_amplitude_m - 1) < 1e-6
+
+    def measures(h):
+        run = simulate(params, 350.0, settle.final_state,
+                       settings=SimulationSettings(step_s=h, duration_s=4.0, decimation=1, window_s=1.0))
+        return np.array(_cycle_measures(run))
+
+    reference = measures(1.25e-4)
+    errors = [np.abs(measures(h) - reference) / reference for h in (2e-3, 1e-3, 5e-4)]
+    assert errors[0].max() < 1e-5
+    for coarse, fine in zip(errors, errors[1:]):
+        assert np.all(coarse / fine > 10.0), (coarse, fine)
+
+
+def test_mirrored_initial_conditions_give_mirrored_motion():
+    x0 = mode_states(FAULT, 380.0, PAPER_GAINS, [0.011])[0]
+    a, b = simulate_many(FAULT, 380.0, np.vstack([x0, -x0]), PAPER_GAINS, 0.015,
+                         settings=SimulationSettings(duration_s=3.0, decimation=5))
+    assert np.max(np.abs(a.states + b.states)) <= 1e-12 * np.max(np.abs(a.states))
+    assert np.max(np.abs(a.state("y_w1"))) > FAULT.flange_clearance  # into flange contact: nonlinear
+
+
+def test_a_contact_table_reproduces_the_polynomial_it_samples():
+    y = np.linspace(-0.02, 0.02, 81)
+    table = ContactGeometry.table(y, 2 * (0.15 + 1000 * y**2) * y)
+    polynomial = ContactGeometry.polynomial([0.15, 0.0, 1000.0])
+    assert table.conicity_at_centre == pytest.approx(0.15, rel=1e-6)
+    runs = [simulate(FAULT, 350.0, 0.004, geometry=g, settings=SimulationSettings(duration_s=3.0))
+            for g in (None, table, polynomial)]
+    for run in runs[1:]:
+        assert np.max(np.abs(run.states - runs[0].states)) <= 1e-9 * np.max(np.abs(runs[0].states))
+
+
+def test_a_geometry_file_is_read(tmp_path):
+    path = tmp_path / "dr.csv"
+    y = np.linspace(-0.015, 0.015, 31)
+    np.savetxt(path, np.column_stack([y, 0.3 * y]), delimiter=",", header="y_m,dr_m", comments="")
+    assert ContactGeometry.from_csv(path).conicity_at_centre == pytest.approx(0.15, rel=1e-9)
+    np.savetxt(path, np.column_stack([y[::-1], 0.3 * y]), delimiter=",")
+    with pytest.raises(ValueError, match="strictly increasing"):
+        ContactGeometry.from_csv(path)
+
+
+def test_a_track_disturbance_excites_the_bogie_at_rest():
+    rest = np.zeros(12)
+    pulse = Disturbance.impulse(0.002, 0.02, start_s=0.1)
+    quiet = simulate(FAULT, 300.0, rest, settings=SimulationSettings(duration_s=1.0))
+    kicked = simulate(FAULT, 300.0, rest, disturbance=pulse, settings=SimulationSettings(duration_s=1.0))
+    assert np.max(np.abs(quiet.states)) == 0.0
+    assert np.max(np.abs(kicked.state("y_w1")[kicked.times_s < 0.1])) == 0.0
+    assert np.max(np.abs(kicked.state("y_w1"))) > 1e-4
+    sine = Disturbance.sine(0.001, 3.0)
+    assert sine.value(1 / 12) == pytest.approx(0.001)
+    sampled = Disturbance.sampled([0.0, 0.001, 0.0], 0.01)
+    assert sampled.value(0.005) == pytest.approx(0.0005)
+
+
+def test_outcomes_are_reported_with_their_time():
+    no_flange = FAULT.replace(flange_stiffness=0.0)
+    run = simulate(no_flange, 400.0, 0.002, settings=SimulationSettings(duration_s=20.0))
+    assert run.status == "flange_exceeded" and run.end_time_s < 20.0
+    assert np.all(np.isfinite(run.states)) and run.times_s[-1] == run.end_time_s
+    unstable = simulate(FAULT, 200.0, 0.001, gains=(-2e5, -2e5, -2e5, -2e5),
+                        settings=SimulationSettings(duration_s=20.0, flange_margin_m=math.inf))
+    assert unstable.status == "diverged" and unstable.end_time_s < 20.0
+    assert np.all(np.isfinite(unstable.final_state))
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda: simulate(FAULT, 350.0, settings=SimulationSettings(step_s=0.0)), "step"),
+    (lambda: simulate(FAULT, 350.0, settings=SimulationSettings(step_s=-1e-4)), "step"),
+    (lambda: simulate(FAULT.replace(friction_coefficient=0.0), 350.0), "friction_coefficient"),
+    (lambda: simulate(FAULT, 350.0, np.zeros(16)), "initial state has 16 entries"),
+    (lambda: simulate(FAULT, 350.0, delay_s=0.01), "delay"),
+    (lambda: simulate(FAULT, 350.0, gains=PAPER_GAINS, delay_s=-0.01), "delay"),
+    (lambda: simulate(FAULT, -5.0), "speed"),
+    (lambda: ContactGeometry.table([0.0, 0.01, 0.005, 0.02], [0, 1e-3, 2e-3, 3e-3]), "strictly increasing"),
+    (lambda: ContactGeometry.polynomial([]), "at least one"),
+    (lambda: Disturbance.sine(0.001, 0.0).core() and simulate(FAULT, 300.0, disturbance=Disturbance.sine(0.001, 0.0)),
+     "frequency"),
+    (lambda: simulate(FAULT, 100.0, settings=SimulationSettings(duration_s=10.0, speed_rate_kmh_per_s=-20.0)),
+     "speed_rate"),
+])
+def test_bad_input_is_refused_naming_it(call, message):
+    with pytest.raises(ValueError, match=message):
+        call()
+
+
+def test_the_batch_broadcasts_and_matches_single_runs():
+    speeds = [300.0, 350.0, 400.0]
+    batch = simulate_many(FAULT, speeds, mode_states(FAULT, 350.0, PAPER_GAINS, [0.005])[0], PAPER_GAINS, 0.015,
+                          settings=SimulationSettings(duration_s=1.0), threads=2)
+    assert [r.speed_kmh for r in batch] == speeds
+    for speed, run in zip(speeds, batch):
+        single = simulate(FAULT, speed, mode_states(FAULT, 350.0, PAPER_GAINS, [0.005])[0], PAPER_GAINS, 0.015,
+                          settings=SimulationSettings(duration_s=1.0))
+        np.testing.assert_array_equal(run.states, single.states)
+    with pytest.raises(ValueError, match="delays"):
+        simulate_many(FAULT, speeds, np.zeros(16), PAPER_GAINS, [0.0, 0.01])
