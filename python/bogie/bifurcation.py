@@ -79,7 +79,10 @@ def _geometry(settings: Mapping[str, Any]) -> ContactGeometry | None:
 
 def _runs(case: Mapping[str, Any], speed_kmh: float, settings: Mapping[str, Any]) -> list:
     params = BogieParameters.from_dict(case["params"])
-    states = mode_states(params, speed_kmh, case["gains"], settings["amplitudes_m"])
+    if settings["initial"] == "mode":
+        states = mode_states(params, speed_kmh, case["gains"], settings["amplitudes_m"])
+    else:  # "offset": the front wheelset displaced, everything else at rest
+        states = np.array([initial_state(_configuration(case), a) for a in settings["amplitudes_m"]])
     return simulate_many(params, speed_kmh, states, case["gains"], case["delay_s"], geometry=_geometry(settings),
                          settings=SimulationSettings(**settings["simulation"]), threads=1)
 
@@ -206,7 +209,7 @@ class BifurcationDiagram:
         for j in range(cycles.shape[1]):
             ax.plot(v, cycles[:, j], "o", color="tab:blue", ms=4, label="stable cycle (brute force)" if j == 0 else None)
         if self.branch_speeds_kmh.size:
-            ax.plot(self.branch_speeds_kmh, self.branch_amplitude_m * 1e3, "-", color="tab:blue", lw=1,
+            ax.plot(self.branch_speeds_kmh, self.branch_amplitude_m * 1e3, "-", color="navy", lw=1, zorder=3,
                     label="stable branch followed down")
         beyond = np.isin(self.outcome, (FLANGE_EXCEEDED, DIVERGED)).any(axis=1)
         if beyond.any():
@@ -246,11 +249,14 @@ def bifurcation_diagrams(
     settings: SimulationSettings = DEFAULT_SETTINGS,
     refine_tolerance_kmh: float = 1.0,
     geometry: ContactGeometry | None = None,
+    initial: str = "mode",
     executor=None,
     progress: Progress | None = None,
 ) -> list[BifurcationDiagram]:
     """Fig. 11 for every case (with gains, see :func:`bogie.nonlinear_cases.with_gains`).
 
+    ``initial``: the brute-force runs start along the hunting mode (``"mode"``) or from a lateral
+    offset of the front wheelset alone (``"offset"``, which reaches fewer cycles near the fold).
     ``store``: the brute-force runs' sweep store; the followed branches go to ``store`` with the
     suffix ``.branches.jsonl``. ``progress(done, total)`` counts both sweeps' points.
     """
@@ -267,10 +273,13 @@ def bifurcation_diagrams(
         if case.oscillator is not None and case.gains is None:
             raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
     settings.core()  # validates the integration settings before any work
+    if initial not in ("mode", "offset"):
+        raise ValueError(f"initial must be 'mode' or 'offset', got {initial!r}")
     sweep_settings = {"cases": {c.name: _case_settings(c, base) for c in cases}, "amplitudes_m": amplitudes,
                       "speeds_kmh": speeds, "simulation": dataclasses.asdict(settings),
                       "refine_tolerance_kmh": float(refine_tolerance_kmh),
-                      "geometry": dataclasses.asdict(geometry) if geometry is not None else None}
+                      "geometry": dataclasses.asdict(geometry) if geometry is not None else None,
+                      "initial": initial}
     names = [c.name for c in cases]
     total = len(names) * (len(speeds) + 1)
     # The branch sweep starts where the brute force found a cycle: its header records where.
@@ -301,9 +310,14 @@ def bifurcation_diagrams(
             nonlinear, kind = linear.speed_kmh, "hopf"
         else:
             nonlinear, kind = fold, "fold" if fold is not None else "none"
-        hunting = (outcome[i] != DECAYS).any(axis=1)
+        # Above the linear critical speed the centre line repels: a run that ends small there is
+        # growing too slowly to show within the run, not decaying.
+        case_outcome = outcome[i].copy()
+        if linear.speed_kmh is not None:
+            case_outcome[(np.asarray(speeds) > linear.speed_kmh)[:, None] & (case_outcome == DECAYS)] = GROWING
+        hunting = (case_outcome != DECAYS).any(axis=1)
         diagrams.append(BifurcationDiagram(
-            case.name, case.title, np.asarray(speeds), np.asarray(amplitudes), outcome[i], amplitude[i],
+            case.name, case.title, np.asarray(speeds), np.asarray(amplitudes), case_outcome, amplitude[i],
             np.asarray(branch["speeds_kmh"], dtype=float), np.asarray(branch["amplitude_m"], dtype=float),
             branch["status"], linear.speed_kmh, linear.status, nonlinear, kind, bracket,
             float(np.asarray(speeds)[hunting][0]) if hunting.any() else None, case.paper_nonlinear_critical_kmh))

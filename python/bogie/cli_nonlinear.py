@@ -90,6 +90,7 @@ def cmd_bifurcation(args) -> None:
         try:
             diagrams = bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
                                             refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
+                                            initial=args.initial,
                                             executor=executor, progress=bar)
         finally:
             bar.close()
@@ -110,11 +111,14 @@ def cmd_bifurcation(args) -> None:
         writer = csv.DictWriter(handle, fieldnames=list(summary[0]))
         writer.writeheader()
         writer.writerows(summary)
-    print(f"{'case':<16}{'linear':>10}{'nonlinear':>11}{'kind':>6}{'paper':>8}")
+    print("critical speeds [km/h]: linear (eigen-analysis), nonlinear (fold of the followed branch, or the Hopf "
+          "point), lowest grid speed where a brute-force run hunts, the paper's nonlinear")
+    print(f"{'case':<16}{'linear':>10}{'nonlinear':>11}{'kind':>6}{'brute':>8}{'paper':>8}")
     for row in summary:
         fmt = lambda v: f"{v:.1f}" if v is not None else "-"  # noqa: E731
         print(f"{row['case']:<16}{fmt(row['linear_critical_kmh']):>10}{fmt(row['nonlinear_critical_kmh']):>11}"
-              f"{row['nonlinear_critical_kind']:>6}{fmt(row['paper_nonlinear_critical_kmh']):>8}")
+              f"{row['nonlinear_critical_kind']:>6}{fmt(row['lowest_hunting_grid_kmh']):>8}"
+              f"{fmt(row['paper_nonlinear_critical_kmh']):>8}")
     print(f"wrote {args.out}/fig11.png, fig11_summary.json, critical_speeds.csv and one JSON per case")
 
 
@@ -178,6 +182,8 @@ def add_parsers(sub) -> None:
     p.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
                    help="speed grid [km/h] (default 150 750 31)")
     p.add_argument("--amplitudes-mm", type=float, nargs="+", help="initial y_w1 amplitudes [mm] (default 1 4 8 12)")
+    p.add_argument("--initial", choices=("mode", "offset"), default="mode",
+                   help="brute-force initial states: along the hunting mode (default) or a front-wheelset offset")
     p.add_argument("--quick", action="store_true", help="11 speeds, 3 amplitudes, 8 s runs")
     p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
     p.add_argument("--duration-s", type=float, help="run length [s] (default 15; quick 8)")
