@@ -87,6 +87,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     delay_ = delay;
     delayed_ = gains.size() != 0 && delay > 0.0;
     if (gains.size() != 0 && !delayed_) linear_ -= ss.B * feedback_;
+    dynamics_ = linear_.bottomRows(n);
 }
 
 Eigen::Vector2d NonlinearModel::control_force(const State& x) const { return -(feedback_ * x); }
@@ -101,14 +102,13 @@ Eigen::Vector2d NonlinearModel::wheel_rail_forces(int wheelset, const State& x, 
     const double longitudinal = l0 * dpsi / speed + geometry_.half_radius_difference(y) / p.wheel_radius;
     const double lateral = dy / speed - psi;
     const double limit = p.friction_coefficient * p.axle_load / 2.0;
-    double force_y = 0.0, moment = 0.0;
-    for (const double side : {+1.0, -1.0}) {
-        const double fx = -p.kalker_longitudinal * side * longitudinal;
-        const double fy = -p.kalker_lateral * lateral;
-        const double eps = saturation_factor(std::hypot(fx, fy), limit);
-        force_y += eps * fy;
-        moment += side * l0 * eps * fx;
-    }
+    // Per wheel, F_x = -f11 s xi_x and F_y = -f22 xi_y (s = +1 left, -1 right): with equal wheel
+    // loads both resultants have the same magnitude, so one saturation factor serves both wheels,
+    // whose lateral forces add and whose longitudinal forces make the yaw moment l0 (F_xL - F_xR).
+    const double fx = -p.kalker_longitudinal * longitudinal, fy = -p.kalker_lateral * lateral;
+    const double eps = saturation_factor(std::sqrt(fx * fx + fy * fy), limit);
+    double force_y = 2.0 * eps * fy;
+    double moment = 2.0 * l0 * eps * fx;
     force_y += flange_force(y, p.flange_clearance, p.flange_stiffness) - p.gravitational_lateral_stiffness * y;
     moment -= p.gravitational_yaw_stiffness * psi;
     return {force_y, moment};
@@ -117,7 +117,9 @@ Eigen::Vector2d NonlinearModel::wheel_rail_forces(int wheelset, const State& x, 
 void NonlinearModel::derivative(const State& x, double speed, const Eigen::Vector2d& u_delayed, double d,
                                 State& dx) const {
     const int n = state_count() / 2;
-    dx.noalias() = linear_ * x;
+    // A_s = [[0, I], [lower rows]]: the kinematic half is a copy, only the dynamic half multiplies.
+    dx.head(n) = x.tail(n);
+    dx.tail(n).noalias() = dynamics_ * x;
     for (int k = 0; k < 2; ++k) {
         const Eigen::Vector2d q = wheel_rail_forces(k, x, speed);
         // w d(t) acts through the primary lateral springs (Eq. 1).

@@ -82,6 +82,7 @@ private:
     BogieParameters params_;
     ContactGeometry geometry_;
     StateMatrix linear_;                          // A_s
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 16> dynamics_;  // its lower half rows
     Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 16> feedback_;  // K_c D T_1 (zero in open loop)
     Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 8, 2> input_;      // M^-1 E
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> inverse_mass_;
