@@ -145,6 +145,27 @@ struct AmplitudeWindows {
     }
 };
 
+// The fraction of a step of length dt at which wheelset DOF `index` meets |y| = clearance, from
+// its value and rate at both ends; 1 if it does not (or only touches it at the start).
+double contact_crossing(const State& a, const State& b, int index, int n_dof, double clearance, double dt) {
+    const double y0 = a(index), y1 = b(index);
+    const double g0 = std::abs(y0) - clearance, g1 = std::abs(y1) - clearance;
+    if (g0 * g1 >= 0.0 || std::abs(g0) <= 1e-14) return 1.0;
+    const double level = std::abs(y0) > clearance ? std::copysign(clearance, y0) : std::copysign(clearance, y1);
+    const double v0 = dt * a(n_dof + index), v1 = dt * b(n_dof + index);
+    auto hermite = [&](double s) {
+        const double s2 = s * s, s3 = s2 * s;
+        return (2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * v0 + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * v1 - level;
+    };
+    double low = 0.0, high = 1.0;
+    const bool rising = hermite(0.0) < 0.0;
+    for (int i = 0; i < 60; ++i) {
+        const double middle = 0.5 * (low + high);
+        ((hermite(middle) < 0.0) == rising ? low : high) = middle;
+    }
+    return 0.5 * (low + high);
+}
+
 void check_speed_range(double speed, const SimulationOptions& o) {
     validate_speed(speed);
     const double final_speed = speed + o.speed_rate * o.duration;
@@ -205,6 +226,26 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
         model.derivative(stage, speed_at(t + dt), u1, disturbance.value(t + dt), k4);
         x += (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
     };
+    // The flange force has a kink at |y_w| = clearance: a step across it would drop RK4's order, so
+    // the step is split where the motion meets the kink (located on the cubic Hermite interpolant
+    // of y_w and dy_w/dt at the step's ends, accurate to O(h^4)).
+    const int n_dof = ns / 2;
+    const double clearance = p.flange_clearance;
+    auto advance_across_contact = [&](double t, double dt) {
+        double remaining = dt;
+        for (int event = 0; event < 4 && p.flange_stiffness > 0.0; ++event) {
+            const State start = x;
+            advance(t, remaining);
+            const double fraction = std::min(contact_crossing(start, x, 0, n_dof, clearance, remaining),
+                                             contact_crossing(start, x, 2, n_dof, clearance, remaining));
+            if (!(fraction < 1.0)) return;
+            x = start;
+            advance(t, fraction * remaining);
+            t += fraction * remaining;
+            remaining -= fraction * remaining;
+        }
+        advance(t, remaining);
+    };
     auto finish = [&](SimulationStatus status, double t) {
         result.status = status;
         result.end_time = t;
@@ -242,10 +283,10 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
         // The delayed force has a kink at t = tau, where the constant history hands over to the
         // motion; a step across it would drop RK4 to second order, so it is split there.
         if (model.delayed_control() && t < tau && tau < t + h && tau - t > 1e-9 * h && t + h - tau > 1e-9 * h) {
-            advance(t, tau - t);
-            advance(tau, t + h - tau);
+            advance_across_contact(t, tau - t);
+            advance_across_contact(tau, t + h - tau);
         } else {
-            advance(t, h);
+            advance_across_contact(t, h);
         }
     }
     return finish(SimulationStatus::completed, duration);

@@ -92,12 +92,14 @@ def _cycle_measures(run):
     return np.mean(np.diff(crossings)), np.mean(peaks)
 
 
-def test_limit_cycle_amplitude_and_period_converge_at_fourth_order():
-    # A smooth limit cycle (conicity falling with amplitude, below the flange: a supercritical
-    # Hopf at 333 km/h, an 8.9 mm cycle at 350 km/h). Started on the cycle from a fine run, each
-    # step size integrates 4 s; errors against h = 1.25e-4 s must fall about 16 times per halving
-    # (measured 17-20; second order would give 4, third 8).
-    params = FAULT.replace(conicity_quadratic=-1000.0)
+@pytest.mark.parametrize("conicity_quadratic", [-1000.0, 1000.0])
+def test_limit_cycle_amplitude_and_period_converge_at_fourth_order(conicity_quadratic):
+    # Two limit cycles at 350 km/h: a smooth one (conicity falling with amplitude: supercritical,
+    # 8.9 mm, below the flange) and the default bogie's 12.9 mm cycle in flange contact, whose kink
+    # the integrator steps onto. Started on the cycle from a fine run, each step size integrates
+    # 4 s; errors against h = 1.25e-4 s must fall about 16 times per halving (measured 14-20; a
+    # step across the kink would lower the order).
+    params = FAULT.replace(conicity_quadratic=conicity_quadratic)
     settle = simulate(params, 350.0, 0.003, settings=SimulationSettings(step_s=2.5e-4, duration_s=60.0, decimation=0))
     assert settle.status == "completed" and abs(settle.amplitude_m / settle.previous_amplitude_m - 1) < 1e-6
 
