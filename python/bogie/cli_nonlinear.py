@@ -66,16 +66,10 @@ def cmd_simulate(args) -> None:
     print(f"wrote {args.out}/fig10.(png|json) and one CSV per case")
 
 
-def cmd_bifurcation(args) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
+def _diagrams(args, cases, base, executor):
+    """The brute-force diagrams of the bifurcation options (``--quick``, ``--speeds-kmh``, ...)."""
     from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, bifurcation_diagrams
 
-    base = cli._params(args)
-    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
     speeds = np.linspace(*args.speeds_kmh[:2], int(args.speeds_kmh[2])) if args.speeds_kmh else None
     if speeds is None:
         speeds = np.linspace(200.0, 700.0, 11) if args.quick else np.linspace(150.0, 750.0, 31)
@@ -85,24 +79,44 @@ def cmd_bifurcation(args) -> None:
     settings = SimulationSettings(step_s=args.step_ms / 1000.0, duration_s=duration, decimation=0,
                                   window_s=min(2.0, duration / 4))
     args.out.mkdir(parents=True, exist_ok=True)
-    with cli._executor(args) as executor:
-        bar = cli._ProgressBar("bifurcation points")
-        try:
-            diagrams = bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
-                                            refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
-                                            initial=args.initial,
-                                            executor=executor, progress=bar)
-        finally:
-            bar.close()
+    bar = cli._ProgressBar("bifurcation points")
+    try:
+        return bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
+                                    refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
+                                    initial=args.initial, executor=executor, progress=bar)
+    finally:
+        bar.close()
+
+
+def _panels(diagrams, branches=None):
+    """One panel per case: the brute-force diagram, with the continued branch over it if given."""
+    import matplotlib.pyplot as plt
+
     columns = min(2, len(diagrams))
     rows = -(-len(diagrams) // columns)
     fig, axes = plt.subplots(rows, columns, figsize=(6 * columns, 4 * rows), squeeze=False)
     for diagram, ax in zip(diagrams, axes.ravel()):
         diagram.plot(ax)
+        branch = (branches or {}).get(diagram.case)
+        if branch is not None and not isinstance(branch, str):
+            branch.plot(ax)
+            ax.legend(fontsize=6, loc="upper left")
     for ax in axes.ravel()[len(diagrams):]:
         ax.set_visible(False)
     fig.tight_layout()
-    fig.savefig(args.out / "fig11.png", dpi=100)
+    return fig
+
+
+def cmd_bifurcation(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+    base = cli._params(args)
+    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
+    with cli._executor(args) as executor:
+        diagrams = _diagrams(args, cases, base, executor)
+    _panels(diagrams).savefig(args.out / "fig11.png", dpi=100)
     for diagram in diagrams:
         diagram.save(args.out / f"fig11_{diagram.case}.json")
     summary = [d.summary() for d in diagrams]
@@ -120,6 +134,48 @@ def cmd_bifurcation(args) -> None:
               f"{row['nonlinear_critical_kind']:>6}{fmt(row['lowest_hunting_grid_kmh']):>8}"
               f"{fmt(row['paper_nonlinear_critical_kmh']):>8}")
     print(f"wrote {args.out}/fig11.png, fig11_summary.json, critical_speeds.csv and one JSON per case")
+
+
+def cmd_continuation(args) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from bogie.continuation_study import continuation_study
+
+    base = cli._params(args)
+    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
+    with cli._executor(args) as executor:
+        diagrams = _diagrams(args, cases, base, executor)
+        bar = cli._ProgressBar("branches")
+        try:
+            branches = continuation_study(cases, args.out / "continuation_store.jsonl", base, executor=executor,
+                                          progress=bar)
+        finally:
+            bar.close()
+    _panels(diagrams, branches).savefig(args.out / "continuation.png", dpi=100)
+    rows = []
+    for diagram in diagrams:
+        branch = branches[diagram.case]
+        row = {"case": diagram.case, "linear_critical_kmh": diagram.linear_critical_kmh,
+               "brute_force_fold_kmh": diagram.nonlinear_critical_kmh if diagram.nonlinear_critical_kind == "fold"
+               else None, "paper_nonlinear_critical_kmh": diagram.paper_nonlinear_critical_kmh}
+        if isinstance(branch, str):
+            row.update(note=branch, folds_kmh=[], hopf_kmh=None, nonlinear_critical_kmh=None)
+        else:
+            branch.save(args.out / f"branch_{diagram.case}.json")
+            row.update(branch.summary())
+        rows.append(row)
+    (args.out / "continuation_summary.json").write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    fmt = lambda v: f"{v:.2f}" if v is not None else "-"  # noqa: E731
+    print("speeds [km/h]: linear critical (eigen-analysis), Hopf point and folds of the continued branch, "
+          "the fold of the brute-force branch, the paper's nonlinear critical speed")
+    print(f"{'case':<16}{'linear':>9}{'Hopf':>9}{'nonlinear':>11}{'brute':>9}{'paper':>7}  folds")
+    for row in rows:
+        folds = ", ".join(f"{f:.2f}" for f in row["folds_kmh"]) or row.get("note", row.get("status", ""))
+        print(f"{row['case']:<16}{fmt(row['linear_critical_kmh']):>9}{fmt(row['hopf_kmh']):>9}"
+              f"{fmt(row['nonlinear_critical_kmh']):>11}{fmt(row['brute_force_fold_kmh']):>9}"
+              f"{fmt(row['paper_nonlinear_critical_kmh']):>7}  {folds}")
+    print(f"wrote {args.out}/continuation.png, continuation_summary.json and one branch JSON per case")
 
 
 def cmd_ramp_test(args) -> None:
@@ -190,6 +246,22 @@ def add_parsers(sub) -> None:
     _geometry_option(p)
     cli._sweep_options(p, "bifurcation")
     p.set_defaults(run=cmd_bifurcation)
+
+    p = sub.add_parser("continuation", help="hunting branches by shooting and continuation: folds, Hopf points, "
+                                             "stability, over the brute-force diagrams")
+    cli._common(p)
+    p.add_argument("--cases", nargs="+", metavar="NAME", help="Fig. 11 cases (default all; delayed ones: brute force only)")
+    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0], help="as for bifurcation")
+    p.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
+                   help="brute-force speed grid [km/h] (default 150 750 31)")
+    p.add_argument("--amplitudes-mm", type=float, nargs="+", help="brute-force initial amplitudes [mm]")
+    p.add_argument("--initial", choices=("mode", "offset"), default="mode", help="as for bifurcation")
+    p.add_argument("--quick", action="store_true", help="a coarser brute-force diagram under the branches")
+    p.add_argument("--step-ms", type=float, default=0.5, help="brute-force RK4 step [ms] (default 0.5)")
+    p.add_argument("--duration-s", type=float, help="brute-force run length [s]")
+    _geometry_option(p)
+    cli._sweep_options(p, "continuation")
+    p.set_defaults(run=cmd_continuation)
 
     p = sub.add_parser("ramp-test", help="speed falls slowly from a hunting state: where does hunting stop?")
     cli._common(p)

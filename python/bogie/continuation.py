@@ -1,0 +1,371 @@
+"""Hunting limit cycles by shooting, and their branch by pseudo-arclength continuation in speed.
+
+A cycle is a zero of ``G(x0, T) = Phi(x0, T; v) - x0`` with the phase condition ``y_w1(0) = 0`` (a
+Poincare section; the orbit crosses it upwards). ``Phi`` is the C++ RK4 flow over one period with
+the step ``T / steps_per_period``. Each Newton step makes one batch call of ``2 n + 3`` runs: the
+orbit, one run per perturbed state component (the monodromy matrix ``M = dPhi/dx0`` by forward
+differences, central) and two at perturbed speeds (``dPhi/dv``); ``dPhi/dT`` is the vector field
+at the end point. The Floquet multipliers are the eigenvalues of ``M``; one of them is 1 (the trivial one,
+the orbit's own direction), reported as a check.
+
+The branch is followed in speed by pseudo-arclength continuation (unknowns ``x0, T, v``, scaled),
+through folds, which are located where the tangent's speed component changes sign (bisection on
+the step). Started from a stable cycle of a direct integration, it runs down to the fold and back
+up along the unstable branch until the amplitude vanishes at the Hopf point, whose speed is then
+extrapolated to zero amplitude and compared with the linear critical speed.
+
+Nonsmooth parts: the flange force is continuous with a kink at ``|y| = delta`` (no jump, so the
+saltation matrix is the identity and the flow is C1); the integrator splits every step where the
+motion meets the kink, so the flow map and its finite-difference derivative keep RK4's fourth
+order. The saturation law is C1 at ``beta = 3`` (a jump in the fourth derivative of the motion
+only). The undelayed model only: with a delay the state includes the history (see the notes).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from bogie.nonlinear import SimulationSettings, simulate_many, wheel_rail_rhs
+from bogie.nonlinear_cases import NonlinearCase
+from bogie.parameters import BogieParameters
+
+#: Scales of the unknowns in the arclength norm: states [m or rad, and per second], period, speed.
+SPEED_SCALE_KMH = 100.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Cycle:
+    """A converged (or failed) periodic orbit at one speed."""
+
+    speed_kmh: float
+    period_s: float
+    state: np.ndarray         # on the section y_w1 = 0, rising
+    amplitude_m: float        # max |y_w1| over the orbit
+    multipliers: np.ndarray   # Floquet multipliers, by decreasing modulus
+    residual_m: float         # max |Phi(x0, T) - x0| at convergence
+    iterations: int
+    converged: bool
+
+    @property
+    def trivial_multiplier_error(self) -> float:
+        """|mu - 1| of the multiplier nearest 1 (the orbit's direction)."""
+        return float(np.min(np.abs(self.multipliers - 1.0)))
+
+    @property
+    def stable(self) -> bool:
+        """All multipliers but the trivial one inside the unit circle."""
+        others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
+        return bool(np.all(np.abs(others) < 1.0))
+
+
+class ShootingProblem:
+    """The flow of one case's undelayed nonlinear model over one period, and its derivatives."""
+
+    def __init__(self, case: NonlinearCase, base: BogieParameters, steps_per_period: int = 400):
+        if case.gains is not None and case.delay_s > 0:
+            raise ValueError(f"case {case.name}: shooting needs the undelayed model (delay_s = 0); "
+                             "the delayed loop's state includes its history")
+        if steps_per_period < 50:
+            raise ValueError(f"steps_per_period = {steps_per_period} is outside the allowed range [50, inf)")
+        self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
+        self.gains = case.gains
+
+    def flow(self, state: np.ndarray, period_s: float, speed_kmh: float, derivatives: bool = True):
+        """``Phi``, and with ``derivatives`` also ``M``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's samples."""
+        if not (np.isfinite(period_s) and period_s > 0):
+            raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+        n = state.size
+        # Central differences (error O(step^2)), all runs in one batch: the orbit, +-step on each
+        # state component, +-dv on the speed.
+        steps = np.maximum(1e-5 * np.maximum(np.abs(state), 1e-3 * np.max(np.abs(state))), 1e-12)
+        dv = 1e-4 * speed_kmh
+        eye = np.eye(n)
+        states = [state] + ([state + steps[j] * eye[j] for j in range(n)] + [state - steps[j] * eye[j] for j in range(n)]
+                            + [state, state] if derivatives else [])
+        speeds = [speed_kmh] * (len(states) - 2 if derivatives else 1) + ([speed_kmh + dv, speed_kmh - dv]
+                                                                          if derivatives else [])
+        settings = SimulationSettings(step_s=period_s / self.steps, duration_s=period_s, decimation=1,
+                                      flange_margin_m=np.inf, divergence_limit=np.inf, window_s=period_s)
+        runs = simulate_many(self.params, speeds, np.array(states), self.gains, 0.0, settings=settings)
+        phi = runs[0].final_state
+        if not derivatives:
+            return phi, runs[0]
+        plus = np.array([r.final_state for r in runs[1:n + 1]])
+        minus = np.array([r.final_state for r in runs[n + 1:2 * n + 1]])
+        monodromy = ((plus - minus) / (2 * steps[:, None])).T
+        d_speed = (runs[2 * n + 1].final_state - runs[2 * n + 2].final_state) / (2 * dv)
+        d_period = wheel_rail_rhs(self.params, speed_kmh, phi, self.gains)
+        return phi, monodromy, d_period, d_speed, runs[0]
+
+
+def _cycle(problem: ShootingProblem, state, period, speed, monodromy, orbit, residual, iterations, ok) -> Cycle:
+    multipliers = np.linalg.eigvals(monodromy)
+    multipliers = multipliers[np.argsort(-np.abs(multipliers))]
+    amplitude = float(np.max(np.abs(orbit.state("y_w1"))))
+    return Cycle(float(speed), float(period), state.copy(), amplitude, multipliers, float(residual), iterations, ok)
+
+
+def periodic_orbit(problem: ShootingProblem, speed_kmh: float, state: np.ndarray, period_s: float,
+                   tolerance_m: float = 1e-10, max_iterations: int = 30) -> Cycle:
+    """Newton on ``(x0, T)`` at a fixed speed from a guess near the section ``y_w1 = 0``. A cycle
+    that does not converge comes back with ``converged = False``, its residual and iterations."""
+    x, T = np.array(state, dtype=float), float(period_s)
+    x[0] = 0.0
+    n = x.size
+    for iteration in range(1, max_iterations + 1):
+        phi, M, d_period, _, orbit = problem.flow(x, T, speed_kmh)
+        residual = phi - x
+        if np.max(np.abs(residual)) <= tolerance_m:
+            return _cycle(problem, x, T, speed_kmh, M, orbit, np.max(np.abs(residual)), iteration, True)
+        J = np.zeros((n + 1, n + 1))
+        J[:n, :n], J[:n, n], J[n, 0] = M - np.eye(n), d_period, 1.0
+        step = np.linalg.lstsq(J, -np.append(residual, x[0]), rcond=None)[0]
+        x, T = x + step[:n], T + step[n]
+        if not (np.all(np.isfinite(x)) and np.isfinite(T) and T > 0):
+            break
+    phi, M, _, _, orbit = problem.flow(x, T, speed_kmh) if np.isfinite(T) and T > 0 else (x, np.eye(n), 0, 0, None)
+    residual = float(np.max(np.abs(phi - x)))
+    if orbit is None:
+        return Cycle(float(speed_kmh), float(T), x, float("nan"), np.ones(n), float("inf"), max_iterations, False)
+    return _cycle(problem, x, T, speed_kmh, M, orbit, residual, max_iterations, False)
+
+
+def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np.ndarray,
+                           settle_s: float = 10.0) -> tuple[np.ndarray, float]:
+    """A guess for Newton: integrate from ``state``, then take the state at the last upward crossing
+    of ``y_w1 = 0`` and the time between the last two crossings."""
+    settings = SimulationSettings(step_s=5e-4, duration_s=settle_s, decimation=1, window_s=min(2.0, settle_s / 2))
+    run = simulate_many(problem.params, speed_kmh, state, problem.gains, 0.0, settings=settings)[0]
+    if run.status != "completed":
+        raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: the run {run.status.replace('_', ' ')} "
+                         f"at {run.end_time_s:.2f} s; no cycle to start from")
+    y = run.state("y_w1")
+    up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    if up.size < 3 or run.amplitude_m < 1e-4:
+        raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: no hunting cycle after {settle_s} s "
+                         f"(amplitude {run.amplitude_m:.2e} m); start above the nonlinear critical speed")
+    k = up[-1]
+    f = -y[k] / (y[k + 1] - y[k])
+    crossing = lambda i: run.times_s[i] - y[i] / (y[i + 1] - y[i]) * (run.times_s[i + 1] - run.times_s[i])  # noqa: E731
+    return (1 - f) * run.states[k] + f * run.states[k + 1], float(crossing(up[-1]) - crossing(up[-2]))
+
+
+@dataclasses.dataclass(frozen=True)
+class Branch:
+    """A branch of hunting cycles: points in continuation order, folds, and the Hopf end."""
+
+    case: str
+    title: str
+    cycles: tuple[Cycle, ...]
+    folds_kmh: tuple[float, ...]
+    hopf_kmh: float | None          # extrapolated speed where the amplitude vanishes
+    linear_critical_kmh: float | None
+    status: str                     # why the continuation stopped
+    paper_nonlinear_critical_kmh: float | None = None
+
+    @property
+    def speeds_kmh(self) -> np.ndarray:
+        return np.array([c.speed_kmh for c in self.cycles])
+
+    @property
+    def amplitudes_m(self) -> np.ndarray:
+        return np.array([c.amplitude_m for c in self.cycles])
+
+    @property
+    def stable(self) -> np.ndarray:
+        return np.array([c.stable for c in self.cycles])
+
+    @property
+    def nonlinear_critical_kmh(self) -> float | None:
+        """The lowest fold, or the Hopf point when no fold lies below it."""
+        candidates = list(self.folds_kmh) + ([self.hopf_kmh] if self.hopf_kmh is not None else [])
+        return min(candidates) if candidates else None
+
+    def summary(self) -> dict[str, Any]:
+        return {"case": self.case, "title": self.title, "folds_kmh": list(self.folds_kmh), "hopf_kmh": self.hopf_kmh,
+                "linear_critical_kmh": self.linear_critical_kmh, "nonlinear_critical_kmh": self.nonlinear_critical_kmh,
+                "paper_nonlinear_critical_kmh": self.paper_nonlinear_critical_kmh, "status": self.status,
+                "points": len(self.cycles),
+                "max_trivial_multiplier_error": max((c.trivial_multiplier_error for c in self.cycles), default=None),
+                "max_residual_m": max((c.residual_m for c in self.cycles), default=None)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field, JSON-ready (complex multipliers as [re, im] pairs)."""
+        data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "cycles"}
+        data["folds_kmh"] = list(self.folds_kmh)
+        data["cycles"] = [{**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
+                           "state": c.state.tolist(),
+                           "multipliers": [[m.real, m.imag] for m in c.multipliers]} for c in self.cycles]
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Branch":
+        cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
+                                "multipliers": np.array([complex(*m) for m in c["multipliers"]])})
+                       for c in data["cycles"])
+        return cls(**{**data, "cycles": cycles, "folds_kmh": tuple(data["folds_kmh"])})
+
+    def save(self, path: str | Path) -> None:
+        """The branch as JSON: summary, and every cycle with its state and multipliers."""
+        Path(path).write_text(json.dumps({"summary": self.summary(), **self.to_dict()}, indent=1), encoding="utf-8")
+
+    def plot(self, ax=None):
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(5.5, 4))
+        v, a, stable = self.speeds_kmh, self.amplitudes_m * 1e3, self.stable
+        for mask, style, label in ((stable, "-", "stable cycles (continuation)"),
+                                   (~stable, "--", "unstable cycles (continuation)")):
+            ax.plot(np.where(mask, v, np.nan), np.where(mask, a, np.nan), style, color="black", lw=1.5, label=label)
+        for fold in self.folds_kmh:
+            ax.axvline(fold, color="tab:orange", lw=1, label=f"fold {fold:.1f} km/h")
+        ax.set_xlabel("speed [km/h]")
+        ax.set_ylabel("wheelset lateral amplitude [mm]")
+        return ax
+
+
+def _scales(state: np.ndarray, period: float) -> np.ndarray:
+    return np.append(np.full(state.size, 1.0 / max(np.max(np.abs(state)), 1e-6)), [1.0 / period, 1.0 / SPEED_SCALE_KMH])
+
+
+def continue_branch(
+    case: NonlinearCase,
+    base: BogieParameters | None = None,
+    start_speed_kmh: float | None = None,
+    start_amplitude_m: float = 0.012,
+    speed_range_kmh: tuple[float, float] = (100.0, 900.0),
+    step: float = 0.05,
+    max_step: float = 0.2,
+    max_points: int = 400,
+    min_amplitude_m: float = 5e-5,
+    steps_per_period: int = 400,
+    linear_critical_kmh: float | None = None,
+) -> Branch:
+    """Follow the hunting branch of ``case`` from a stable cycle at ``start_speed_kmh`` (found by
+    direct integration from ``start_amplitude_m``), first towards lower speeds, through its folds,
+    until the amplitude falls below ``min_amplitude_m`` (the Hopf point) or the speed leaves
+    ``speed_range_kmh``. ``step``: initial arclength step in scaled units."""
+    from bogie.bifurcation import mode_states
+
+    base = base if base is not None else BogieParameters()
+    problem = ShootingProblem(case, base, steps_per_period)
+    if start_speed_kmh is None:
+        raise ValueError("start_speed_kmh is required: a speed with a stable hunting cycle")
+    state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m])[0]
+    guess, period = cycle_from_integration(problem, start_speed_kmh, state0)
+    first = periodic_orbit(problem, start_speed_kmh, guess, period)
+    if not first.converged:
+        return Branch(case.name, case.title, (first,), (), None, linear_critical_kmh,
+                      f"no convergence at the start: residual {first.residual_m:.2e} m after {first.iterations} "
+                      "iterations", case.paper_nonlinear_critical_kmh)
+    n = first.state.size
+    z = np.append(first.state, [first.period_s, first.speed_kmh])
+    scale = _scales(first.state, first.period_s)
+    cycles, folds = [first], []
+    tangent = None
+    ds = step
+    status = "max_points reached"
+
+    def jacobian(z):
+        x, T, v = z[:n], z[n], z[n + 1]
+        phi, M, d_period, d_speed, orbit = problem.flow(x, T, v)
+        J = np.zeros((n + 1, n + 2))
+        J[:n, :n], J[:n, n], J[:n, n + 1], J[n, 0] = M - np.eye(n), d_period, d_speed, 1.0
+        return phi - x, J, M, orbit
+
+    def tangent_at(J, previous):
+        # Null vector of the scaled Jacobian: the branch's direction in scaled unknowns.
+        t = np.linalg.svd(J / scale[None, :])[2][-1]
+        if previous is None:
+            return t if t[-1] < 0 else -t  # start towards lower speeds
+        return t if t @ previous >= 0 else -t
+
+    def correct(z_pred, t, max_iterations=8):
+        z_new = z_pred.copy()
+        for iteration in range(1, max_iterations + 1):
+            if not (z_new[n] > 0 and z_new[n + 1] > 0):  # a period or speed gone non-physical: step too long
+                return None
+            residual, J, M, orbit = jacobian(z_new)
+            arclength = (scale * (z_new - z_pred)) @ t
+            if np.max(np.abs(residual)) <= 1e-10 and abs(z_new[0]) <= 1e-12:
+                return z_new, J, M, orbit, iteration, np.max(np.abs(residual))
+            system = np.vstack([J, (t * scale)[None, :]])
+            delta = np.linalg.lstsq(system, -np.concatenate([residual, [z_new[0], arclength]]), rcond=None)[0]
+            z_new = z_new + delta
+            if not np.all(np.isfinite(z_new)):
+                return None
+        return None
+
+    _, J0, _, _ = jacobian(z)
+    tangent = tangent_at(J0, None)
+    while len(cycles) < max_points:
+        z_pred = z + ds * tangent / scale
+        result = correct(z_pred, tangent)
+        if result is None:
+            ds /= 2
+            if ds < 1e-4:
+                status = f"the corrector failed at {z[n + 1]:.1f} km/h with the smallest step"
+                break
+            continue
+        z_new, J, M, orbit, iterations, residual = result
+        new_tangent = tangent_at(J, tangent)
+        if new_tangent @ tangent < 0.95 and ds > 1e-3:  # turned by more than 18 degrees: a shorter step
+            ds /= 2
+            continue
+        if np.sign(new_tangent[-1]) != np.sign(tangent[-1]):
+            folds.append(_locate_fold(z, tangent, ds, scale, correct, tangent_at, n))
+        cycle = _cycle(problem, z_new[:n], z_new[n], z_new[n + 1], M, orbit, residual, iterations, True)
+        shrink = cycles[-1].amplitude_m - cycle.amplitude_m
+        cycles.append(cycle)
+        z, tangent = z_new, new_tangent
+        ds = min(ds * 1.5, max_step) if iterations <= 3 else ds
+        if shrink > 0:  # approaching the Hopf point: at most halve the amplitude per step
+            ds = min(ds, 0.5 * cycle.amplitude_m * ds / shrink)
+        if cycle.amplitude_m < min_amplitude_m:
+            status = "amplitude vanished (Hopf point)"
+            break
+        if not speed_range_kmh[0] <= z[n + 1] <= speed_range_kmh[1]:
+            status = "left the speed range"
+            break
+    hopf = _hopf_speed(cycles) if status.startswith("amplitude vanished") else None
+    return Branch(case.name, case.title, tuple(cycles), tuple(folds), hopf, linear_critical_kmh, status,
+                  case.paper_nonlinear_critical_kmh)
+
+
+def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: float = 1e-3) -> float:
+    """The extreme speed between z and the next point: bisection on the arclength step for the sign
+    change of the tangent's speed component."""
+    sign = np.sign(tangent[-1])
+    low, high, best = 0.0, ds, z[n + 1]
+    for _ in range(40):
+        middle = 0.5 * (low + high)
+        result = correct(z + middle * tangent / scale, tangent)
+        if result is None:
+            break
+        z_mid, J = result[0], result[1]
+        best = z_mid[n + 1]
+        if np.sign(tangent_at(J, tangent)[-1]) == sign:
+            low = middle
+        else:
+            high = middle
+        if (high - low) * SPEED_SCALE_KMH < tolerance_kmh:
+            break
+    return float(best)
+
+
+def _hopf_speed(cycles: Sequence[Cycle]) -> float | None:
+    """The speed at zero amplitude, by the parabola in A through the last three points. In A, not
+    A^2: the saturation law's -beta/3 term depends on |F|, so the force's first nonlinear term is
+    quadratic, F |F|, and near the Hopf point the speed changes linearly with the amplitude."""
+    tail = cycles[-3:]
+    if len(tail) < 3:
+        return None
+    a = np.array([c.amplitude_m for c in tail])
+    v = np.array([c.speed_kmh for c in tail])
+    return float(np.polyfit(a, v, 2)[2])

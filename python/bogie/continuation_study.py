@@ -1,0 +1,64 @@
+"""The continuation of every case's hunting branch on the sweep engine (one task per case)."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+from bogie.continuation import Branch, continue_branch
+from bogie.nonlinear_cases import NonlinearCase
+from bogie.parameters import BogieParameters
+from bogie.stability import critical_speed
+from bogie.sweep import Grid, Progress, run_sweep
+
+START_FACTOR = 1.1  # the branch starts on the stable cycle at this multiple of the linear critical speed
+
+
+def _case(data: Mapping[str, Any]) -> NonlinearCase:
+    return NonlinearCase(**{**data, "oscillator": tuple(data["oscillator"]) if data["oscillator"] else None,
+                            "gains": tuple(data["gains"]) if data["gains"] else None})
+
+
+def _branch_task(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: one case's branch from a stable cycle above its linear critical speed."""
+    case = _case(settings["cases"][point["case"]])
+    base = BogieParameters.from_dict(settings["base"])
+    linear = critical_speed(case.params(base), case.gains, "passive" if case.gains is None else "with_oscillators",
+                            speed_range_kmh=(20.0, settings["speed_range_kmh"][1]))
+    if linear.speed_kmh is None:
+        return {"error": f"no linear critical speed below {settings['speed_range_kmh'][1]} km/h"}
+    start = min(START_FACTOR * linear.speed_kmh, 0.98 * settings["speed_range_kmh"][1])
+    try:
+        branch = continue_branch(case, base, start_speed_kmh=start, speed_range_kmh=tuple(settings["speed_range_kmh"]),
+                                 steps_per_period=settings["steps_per_period"], linear_critical_kmh=linear.speed_kmh)
+    except ValueError as error:  # no cycle to start from: reported, not raised
+        return {"error": str(error)}
+    return branch.to_dict()
+
+
+def continuation_study(
+    cases: Sequence[NonlinearCase],
+    store: str | Path,
+    base: BogieParameters | None = None,
+    speed_range_kmh: tuple[float, float] = (100.0, 900.0),
+    steps_per_period: int = 400,
+    executor=None,
+    progress: Progress | None = None,
+) -> dict[str, Branch | str]:
+    """Each undelayed case's branch (a :class:`Branch`), or why there is none (a message)."""
+    base = base if base is not None else BogieParameters()
+    delayed = [c.name for c in cases if c.gains is not None and c.delay_s > 0]
+    runnable = [c for c in cases if c.name not in delayed]
+    out: dict[str, Branch | str] = {name: "continuation of delayed cases is not available yet (the state would "
+                                          "include the delay's history); see the brute-force branch" for name in delayed}
+    if runnable:
+        settings = {"cases": {c.name: dataclasses.asdict(c) for c in runnable}, "base": base.to_dict(),
+                    "speed_range_kmh": [float(v) for v in speed_range_kmh], "steps_per_period": int(steps_per_period)}
+        result = run_sweep(functools.partial(_branch_task, settings=settings), Grid({"case": [c.name for c in runnable]}),
+                           store, header={"task": "bogie.continuation_study.branch", **settings}, executor=executor,
+                           progress=progress)
+        for case, data in zip(runnable, result.results):
+            out[case.name] = data["error"] if "error" in data else Branch.from_dict(data)
+    return {c.name: out[c.name] for c in cases}
