@@ -118,7 +118,8 @@ def bench_case(name, params, gains, repeat, quick, rk4) -> None:
     print(f"{'method':<46}{'time [s]':>10}{'/ C++':>9}{'RHS evals':>11}{'rel diff':>10}")
     for label, t, nfev, diff in rows:
         print(f"{label:<46}{t:>10.4f}{t / t_cpp:>8.1f}x{nfev:>11}{diff:>10.1e}")
-    kink = (f"; the flange contact (|y| > {params.flange_clearance * 1e3:g} mm) is a kink that lowers RK4's order"
+    kink = (f"; the flange contact (|y| > {params.flange_clearance * 1e3:g} mm) is a kink: the C++ splits its "
+            "steps there, solve_ivp and the Numba RK4 step across it, which lowers their order"
             if run.amplitude_m > params.flange_clearance else "")
     print(f"(C++ RK4 at h 5e-5 vs 1e-4: rel diff {_rel(half.final_state, run.final_state):.1e}, the step's error{kink})")
     if np.max(np.abs(run.final_state)) < 1e-11:

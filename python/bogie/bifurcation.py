@@ -297,7 +297,7 @@ def bifurcation_diagrams(
                          executor=executor, progress=branch_progress)
     diagrams = []
     for i, case in enumerate(cases):
-        linear = critical_speed(case.params(base), case.gains, "passive" if case.gains is None else "with_oscillators",
+        linear = critical_speed(case.params(base), case.gains, case.configuration,
                                 speed_range_kmh=(min(20.0, speeds[0]), max(1000.0, speeds[-1])),
                                 delay_s=case.delay_s if case.gains is not None and case.delay_s > 0 else None)
         branch = branches.results[i]
@@ -377,8 +377,7 @@ def ramp_test(
         raise ValueError(f"threshold_m = {threshold_m} is outside the allowed range (0, inf)")
     base = base if base is not None else BogieParameters()
     params = case.params(base)
-    configuration = "passive" if case.gains is None else "with_oscillators"
-    settle = simulate_many(params, start_speed_kmh, initial_state(configuration, initial_amplitude_m), case.gains,
+    settle = simulate_many(params, start_speed_kmh, initial_state(case.configuration, initial_amplitude_m), case.gains,
                            case.delay_s, geometry=geometry, settings=SimulationSettings(step_s=step_s, duration_s=settle_s, decimation=0,
                                                                      window_s=min(2.0, settle_s / 2)))[0]
     empty = np.zeros(0)

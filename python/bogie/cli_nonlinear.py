@@ -88,6 +88,17 @@ def _diagrams(args, cases, base, executor):
         bar.close()
 
 
+def _table(rows, columns) -> None:
+    """Print rows as a table; columns: (header, key, width), the first left-aligned."""
+    def cell(value, width, first):
+        text = "-" if value is None else f"{value:.2f}" if isinstance(value, float) else str(value)
+        return f"{text:<{width}}" if first else f"{text:>{width}}"
+
+    print("".join(cell(header, width, i == 0) for i, (header, _, width) in enumerate(columns)))
+    for row in rows:
+        print("".join(cell(row.get(key), width, i == 0) for i, (_, key, width) in enumerate(columns)))
+
+
 def _panels(diagrams, branches=None):
     """One panel per case: the brute-force diagram, with the continued branch over it if given."""
     import matplotlib.pyplot as plt
@@ -127,12 +138,9 @@ def cmd_bifurcation(args) -> None:
         writer.writerows(summary)
     print("critical speeds [km/h]: linear (eigen-analysis), nonlinear (fold of the followed branch, or the Hopf "
           "point), lowest grid speed where a brute-force run hunts, the paper's nonlinear")
-    print(f"{'case':<16}{'linear':>10}{'nonlinear':>11}{'kind':>6}{'brute':>8}{'paper':>8}")
-    for row in summary:
-        fmt = lambda v: f"{v:.1f}" if v is not None else "-"  # noqa: E731
-        print(f"{row['case']:<16}{fmt(row['linear_critical_kmh']):>10}{fmt(row['nonlinear_critical_kmh']):>11}"
-              f"{row['nonlinear_critical_kind']:>6}{fmt(row['lowest_hunting_grid_kmh']):>8}"
-              f"{fmt(row['paper_nonlinear_critical_kmh']):>8}")
+    _table(summary, [("case", "case", 16), ("linear", "linear_critical_kmh", 10),
+                     ("nonlinear", "nonlinear_critical_kmh", 11), ("kind", "nonlinear_critical_kind", 6),
+                     ("brute", "lowest_hunting_grid_kmh", 8), ("paper", "paper_nonlinear_critical_kmh", 8)])
     print(f"wrote {args.out}/fig11.png, fig11_summary.json, critical_speeds.csv and one JSON per case")
 
 
@@ -166,15 +174,13 @@ def cmd_continuation(args) -> None:
             row.update(branch.summary())
         rows.append(row)
     (args.out / "continuation_summary.json").write_text(json.dumps(rows, indent=1), encoding="utf-8")
-    fmt = lambda v: f"{v:.2f}" if v is not None else "-"  # noqa: E731
     print("speeds [km/h]: linear critical (eigen-analysis), Hopf point and folds of the continued branch, "
           "the fold of the brute-force branch, the paper's nonlinear critical speed")
-    print(f"{'case':<16}{'linear':>9}{'Hopf':>9}{'nonlinear':>11}{'brute':>9}{'paper':>7}  folds")
     for row in rows:
-        folds = ", ".join(f"{f:.2f}" for f in row["folds_kmh"]) or row.get("note", row.get("status", ""))
-        print(f"{row['case']:<16}{fmt(row['linear_critical_kmh']):>9}{fmt(row['hopf_kmh']):>9}"
-              f"{fmt(row['nonlinear_critical_kmh']):>11}{fmt(row['brute_force_fold_kmh']):>9}"
-              f"{fmt(row['paper_nonlinear_critical_kmh']):>7}  {folds}")
+        row["folds"] = "  " + (", ".join(f"{f:.2f}" for f in row["folds_kmh"]) or row.get("note", row.get("status", "")))
+    _table(rows, [("case", "case", 16), ("linear", "linear_critical_kmh", 9), ("Hopf", "hopf_kmh", 9),
+                  ("nonlinear", "nonlinear_critical_kmh", 11), ("brute", "brute_force_fold_kmh", 9),
+                  ("paper", "paper_nonlinear_critical_kmh", 7), ("  folds", "folds", 0)])
     print(f"wrote {args.out}/continuation.png, continuation_summary.json and one branch JSON per case")
 
 
@@ -189,8 +195,7 @@ def cmd_ramp_test(args) -> None:
     case = with_gains(select_cases(figure_11_cases(args.harder_hz), [args.case]), base)[0]
     start = args.from_kmh
     if start is None:  # above the linear critical speed, where the bogie hunts
-        linear = critical_speed(case.params(base), case.gains, "passive" if case.gains is None else "with_oscillators",
-                                delay_s=case.delay_s or None)
+        linear = critical_speed(case.params(base), case.gains, case.configuration, delay_s=case.delay_s or None)
         if linear.speed_kmh is None:
             raise ValueError(f"case {case.name}: no linear critical speed up to 800 km/h; give --from-kmh")
         start = 1.1 * linear.speed_kmh

@@ -25,7 +25,7 @@ def _branch_task(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[
     """Sweep task: one case's branch from a stable cycle above its linear critical speed."""
     case = _case(settings["cases"][point["case"]])
     base = BogieParameters.from_dict(settings["base"])
-    linear = critical_speed(case.params(base), case.gains, "passive" if case.gains is None else "with_oscillators",
+    linear = critical_speed(case.params(base), case.gains, case.configuration,
                             speed_range_kmh=(20.0, settings["speed_range_kmh"][1]))
     if linear.speed_kmh is None:
         return {"error": f"no linear critical speed below {settings['speed_range_kmh'][1]} km/h"}

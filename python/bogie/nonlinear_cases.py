@@ -38,6 +38,11 @@ class NonlinearCase:
     delay_s: float = 0.0
     gains: tuple[float, float, float, float] | None = None
 
+    @property
+    def configuration(self) -> str:
+        """The model: ``"passive"`` without gains, else ``"with_oscillators"``."""
+        return "passive" if self.gains is None else "with_oscillators"
+
     def params(self, base: BogieParameters) -> BogieParameters:
         params = base.with_yaw_damper_fault(self.fault)
         if self.oscillator is not None:

@@ -79,7 +79,6 @@ def time_histories(
     for case in cases:
         if case.oscillator is not None and case.gains is None:
             raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
-        configuration = "passive" if case.gains is None else "with_oscillators"
-        runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(configuration, initial_m), case.gains,
+        runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(case.configuration, initial_m), case.gains,
                                   case.delay_s, geometry=geometry, disturbance=disturbance, settings=settings))
     return TimeHistories(float(speed_kmh), float(initial_m), tuple(cases), tuple(runs), settings.window_s)

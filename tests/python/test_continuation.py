@@ -1,0 +1,99 @@
+"""Shooting and continuation of hunting cycles, checked against the brute force and the linear
+analysis."""
+
+import numpy as np
+import pytest
+
+from bogie import BogieParameters
+from bogie.bifurcation import bifurcation_diagrams
+from bogie.cli import main
+from bogie.continuation import ShootingProblem, continue_branch, periodic_orbit
+from bogie.continuation_study import continuation_study
+from bogie.nonlinear import SimulationSettings, simulate
+from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
+from bogie.stability import critical_speed
+
+BASE = BogieParameters()
+CASE = select_cases(figure_11_cases(), ["passive-fault"])[0]
+
+
+@pytest.fixture(scope="module")
+def branch():
+    linear = critical_speed(CASE.params(BASE), None, "passive").speed_kmh
+    return continue_branch(CASE, BASE, start_speed_kmh=1.1 * linear, linear_critical_kmh=linear)
+
+
+def test_every_cycle_converged_with_a_trivial_multiplier_of_one(branch):
+    assert branch.status.startswith("amplitude vanished")
+    assert all(c.converged and c.residual_m <= 1e-10 for c in branch.cycles)
+    # 1e-4: central differences on a piecewise-smooth flow (flange kink) at 400 steps per period;
+    # measured 4e-6 on this branch.
+    assert max(c.trivial_multiplier_error for c in branch.cycles) <= 1e-4
+
+
+def test_the_branch_is_subcritical_and_ends_at_the_linear_critical_speed(branch):
+    # The Hopf point, extrapolated to zero amplitude, is the eigen-analysis' critical speed
+    # (measured 0.002 km/h apart); one fold below it, where the stable and unstable parts meet.
+    assert branch.hopf_kmh == pytest.approx(branch.linear_critical_kmh, abs=0.05)
+    assert len(branch.folds_kmh) == 1 and branch.nonlinear_critical_kmh == branch.folds_kmh[0]
+    speeds, stable = branch.speeds_kmh, branch.stable
+    fold = branch.folds_kmh[0]
+    assert speeds.min() >= fold - 1e-6 and speeds.min() <= fold + 0.5
+    # Stable from the start down to the fold, unstable from the fold up to the Hopf point.
+    first_unstable = int(np.argmax(~stable))
+    assert stable[:first_unstable].all() and not stable[first_unstable:].any()
+    assert np.argmin(speeds) in (first_unstable - 1, first_unstable)
+
+
+def test_cycles_integrated_forward_repeat_themselves(branch):
+    stable = next(c for c in branch.cycles if c.stable and c.speed_kmh < 300)
+    unstable = next(c for c in branch.cycles if not c.stable and c.amplitude_m > 0.004)
+    # At the shooting's own step: back to the start to the shooting residual (1e-10 m), which an
+    # unstable cycle amplifies by its largest multiplier (about 2) per period.
+    for cycle, periods, tolerance in ((stable, 20, 1e-8), (unstable, 1, 1e-8)):
+        run = simulate(CASE.params(BASE), cycle.speed_kmh, cycle.state,
+                       settings=SimulationSettings(step_s=cycle.period_s / 400, duration_s=periods * cycle.period_s,
+                                                   decimation=0, flange_margin_m=np.inf))
+        assert np.max(np.abs(run.final_state - cycle.state)) <= tolerance * np.max(np.abs(cycle.state))
+
+
+def test_the_fold_and_the_stable_part_agree_with_the_brute_force(branch, tmp_path):
+    speeds = np.linspace(230.0, 370.0, 8)
+    diagram = bifurcation_diagrams([CASE], tmp_path / "bf.jsonl", BASE, speeds,
+                                   settings=SimulationSettings(duration_s=15.0, decimation=0))[0]
+    # The brute-force fold (bisection to 1 km/h from the followed cycle) against the continuation.
+    assert diagram.nonlinear_critical_kmh == pytest.approx(branch.folds_kmh[0], abs=1.0)
+    stable = branch.stable
+    top = branch.speeds_kmh[stable].max()
+    for speed, amplitude in zip(diagram.branch_speeds_kmh, diagram.branch_amplitude_m):
+        if speed > top:
+            continue
+        on_branch = np.interp(speed, branch.speeds_kmh[stable][::-1], branch.amplitudes_m[stable][::-1])
+        # Amplitudes: max |y_w1| of the samples (0.5 ms steps against T / 400): 2e-4 relative.
+        assert on_branch == pytest.approx(amplitude, rel=2e-3)
+
+
+def test_a_cycle_that_does_not_converge_is_reported():
+    problem = ShootingProblem(CASE, BASE)
+    guess = np.zeros(12)
+    guess[6] = 0.05  # a lateral velocity kick at 250 km/h, below the fold: no cycle nearby
+    cycle = periodic_orbit(problem, 200.0, guess, 0.25, max_iterations=3)
+    assert not cycle.converged and cycle.iterations == 3 and np.isfinite(cycle.residual_m)
+    with pytest.raises(ValueError, match="no hunting cycle"):
+        continue_branch(CASE, BASE, start_speed_kmh=200.0)
+
+
+def test_delayed_cases_are_refused_with_the_reason(tmp_path):
+    delayed = with_gains(select_cases(figure_11_cases(), ["5hz-0.5-15ms"]), BASE)
+    with pytest.raises(ValueError, match="undelayed"):
+        ShootingProblem(delayed[0], BASE)
+    assert "not available" in continuation_study(delayed, tmp_path / "c.jsonl", BASE)["5hz-0.5-15ms"]
+
+
+def test_continuation_command(tmp_path, capsys):
+    assert main(["continuation", "--quick", "--cases", "passive-fault", "--speeds-kmh", "220", "380", "5",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "passive-fault" in out and "245.9" in out and "333.20" in out
+    assert (tmp_path / "continuation.png").stat().st_size > 10_000
+    assert (tmp_path / "branch_passive-fault.json").exists()
