@@ -237,7 +237,7 @@ def _scales(state: np.ndarray, period: float) -> np.ndarray:
 def continue_branch(
     case: NonlinearCase,
     base: BogieParameters | None = None,
-    start_speed_kmh: float | None = None,
+    start_speed_kmh: float | str | None = None,
     start_amplitude_m: float = 0.012,
     speed_range_kmh: tuple[float, float] = (100.0, 900.0),
     step: float = 0.05,
@@ -250,23 +250,31 @@ def continue_branch(
     """Follow the hunting branch of ``case`` from a stable cycle at ``start_speed_kmh`` (found by
     direct integration from ``start_amplitude_m``), first towards lower speeds, through its folds,
     until the amplitude falls below ``min_amplitude_m`` (the Hopf point) or the speed leaves
-    ``speed_range_kmh``. ``step``: initial arclength step in scaled units."""
+    ``speed_range_kmh``. ``start_speed_kmh="hopf"``: start instead at the Hopf point of the linear
+    analysis with a small cycle along the hunting mode (``min_amplitude_m`` x 4) and follow the
+    branch away from it until it leaves the speed range. ``step``: initial arclength step (scaled).
+    """
     from bogie.bifurcation import mode_states
 
     base = base if base is not None else BogieParameters()
     problem = ShootingProblem(case, base, steps_per_period)
     if start_speed_kmh is None:
-        raise ValueError("start_speed_kmh is required: a speed with a stable hunting cycle")
-    state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m])[0]
-    guess, period = cycle_from_integration(problem, start_speed_kmh, state0)
-    first = periodic_orbit(problem, start_speed_kmh, guess, period)
+        raise ValueError("start_speed_kmh is required: a speed with a stable hunting cycle, or 'hopf'")
+    from_hopf = start_speed_kmh == "hopf"
+    if from_hopf:
+        first, linear_critical_kmh = _cycle_near_hopf(problem, 4 * min_amplitude_m)
+    else:
+        state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m])[0]
+        guess, period = cycle_from_integration(problem, start_speed_kmh, state0)
+        first = periodic_orbit(problem, start_speed_kmh, guess, period)
     if not first.converged:
         return Branch(case.name, case.title, (first,), (), None, linear_critical_kmh,
                       f"no convergence at the start: residual {first.residual_m:.2e} m after {first.iterations} "
                       "iterations", case.paper_nonlinear_critical_kmh)
     n = first.state.size
     z = np.append(first.state, [first.period_s, first.speed_kmh])
-    scale = _scales(first.state, first.period_s)
+    # Scaled as a cycle of 10 mm (the size of the flange-bound ones), whatever the start's size.
+    scale = _scales(first.state * max(1.0, 0.01 / first.amplitude_m), first.period_s)
     cycles, folds = [first], []
     tangent = None
     ds = step
@@ -282,8 +290,8 @@ def continue_branch(
     def tangent_at(J, previous):
         # Null vector of the scaled Jacobian: the branch's direction in scaled unknowns.
         t = np.linalg.svd(J / scale[None, :])[2][-1]
-        if previous is None:
-            return t if t[-1] < 0 else -t  # start towards lower speeds
+        if previous is None:  # from the Hopf point: growing amplitude (dy_w1/dt at the section); else slower
+            return t if (t[n // 2] > 0 if from_hopf else t[-1] < 0) else -t
         return t if t @ previous >= 0 else -t
 
     def correct(z_pred, t, max_iterations=8):
@@ -327,13 +335,14 @@ def continue_branch(
         ds = min(ds * 1.5, max_step) if iterations <= 3 else ds
         if shrink > 0:  # approaching the Hopf point: at most halve the amplitude per step
             ds = min(ds, 0.5 * cycle.amplitude_m * ds / shrink)
-        if cycle.amplitude_m < min_amplitude_m:
+        if cycle.amplitude_m < min_amplitude_m and not from_hopf:
             status = "amplitude vanished (Hopf point)"
             break
         if not speed_range_kmh[0] <= z[n + 1] <= speed_range_kmh[1]:
             status = "left the speed range"
             break
-    hopf = _hopf_speed(cycles) if status.startswith("amplitude vanished") else None
+    hopf = _hopf_speed(cycles[:3][::-1]) if from_hopf else (
+        _hopf_speed(cycles) if status.startswith("amplitude vanished") else None)
     return Branch(case.name, case.title, tuple(cycles), tuple(folds), hopf, linear_critical_kmh, status,
                   case.paper_nonlinear_critical_kmh)
 
@@ -357,6 +366,35 @@ def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: f
         if (high - low) * SPEED_SCALE_KMH < tolerance_kmh:
             break
     return float(best)
+
+
+def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float, max_iterations: int = 30) -> tuple[Cycle, float]:
+    """A small cycle next to the Hopf point, and the linear critical speed: the linear hunting mode
+    at that speed, on the section (y_w1 = 0, rising), is the guess; Newton on (x0, T, v) with the
+    amplitude fixed through the section's dy_w1/dt = A omega."""
+    from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
+
+    params, gains = problem.params, problem.gains
+    configuration = problem.case.configuration
+    linear = critical_speed(params, gains, configuration)
+    if linear.speed_kmh is None:
+        raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")
+    speed = linear.speed_kmh
+    omega = modal_analysis(params, speed, gains, configuration).hunting.eigenvalue.imag
+    x = amplitude_m * (-1j * hunting_mode_shape(params, speed, gains, configuration)).real
+    T, n = 2 * np.pi / omega, x.size
+    rate, target = n // 2, amplitude_m * omega  # dy_w1/dt is the first rate
+    for iteration in range(1, max_iterations + 1):
+        phi, M, d_period, d_speed, orbit = problem.flow(x, T, speed)
+        residual = np.concatenate([phi - x, [x[0], x[rate] - target]])
+        if np.max(np.abs(residual[:n])) <= 1e-12 and abs(residual[n + 1]) <= 1e-12:
+            return _cycle(problem, x, T, speed, M, orbit, np.max(np.abs(phi - x)), iteration, True), linear.speed_kmh
+        J = np.zeros((n + 2, n + 2))
+        J[:n, :n], J[:n, n], J[:n, n + 1], J[n, 0], J[n + 1, rate] = M - np.eye(n), d_period, d_speed, 1.0, 1.0
+        step = np.linalg.lstsq(J, -residual, rcond=None)[0]
+        x, T, speed = x + step[:n], T + step[n], speed + step[n + 1]
+    phi, M, _, _, orbit = problem.flow(x, T, speed)
+    return _cycle(problem, x, T, speed, M, orbit, np.max(np.abs(phi - x)), max_iterations, False), linear.speed_kmh
 
 
 def _hopf_speed(cycles: Sequence[Cycle]) -> float | None:

@@ -97,3 +97,16 @@ def test_continuation_command(tmp_path, capsys):
     assert "passive-fault" in out and "245.9" in out and "333.20" in out
     assert (tmp_path / "continuation.png").stat().st_size > 10_000
     assert (tmp_path / "branch_passive-fault.json").exists()
+
+
+def test_a_branch_started_at_the_hopf_point_finds_the_same_fold(branch):
+    # From the other end: a 0.2 mm cycle next to the linear analysis' Hopf point, followed away
+    # from it, down to the fold and up the stable part. The two folds agree to the bisection's
+    # tolerance (measured 1e-7 km/h apart).
+    from_hopf = continue_branch(CASE, BASE, start_speed_kmh="hopf", speed_range_kmh=(100.0, 450.0))
+    assert from_hopf.cycles[0].converged and from_hopf.cycles[0].amplitude_m == pytest.approx(2e-4, rel=0.05)
+    assert from_hopf.cycles[0].speed_kmh == pytest.approx(branch.linear_critical_kmh, abs=1.0)
+    assert from_hopf.status == "left the speed range"
+    assert len(from_hopf.folds_kmh) == 1
+    assert from_hopf.folds_kmh[0] == pytest.approx(branch.folds_kmh[0], abs=1e-3)
+    assert from_hopf.hopf_kmh == pytest.approx(branch.linear_critical_kmh, abs=0.05)
