@@ -66,6 +66,12 @@ def cmd_simulate(args) -> None:
     print(f"wrote {args.out}/fig10.(png|json) and one CSV per case")
 
 
+def _figure_11(args, names):
+    """The parameters and the Fig. 11 cases named (all when none), with their gains."""
+    base = cli._params(args)
+    return base, with_gains(select_cases(figure_11_cases(args.harder_hz), names), base)
+
+
 def _diagrams(args, cases, base, executor):
     """The brute-force diagrams of the bifurcation options (``--quick``, ``--speeds-kmh``, ...)."""
     from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, bifurcation_diagrams
@@ -123,8 +129,7 @@ def cmd_bifurcation(args) -> None:
 
     matplotlib.use("Agg")
 
-    base = cli._params(args)
-    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
+    base, cases = _figure_11(args, args.cases)
     with cli._executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
     _panels(diagrams).savefig(args.out / "fig11.png", dpi=100)
@@ -150,8 +155,7 @@ def cmd_continuation(args) -> None:
     matplotlib.use("Agg")
     from bogie.continuation_study import continuation_study
 
-    base = cli._params(args)
-    cases = with_gains(select_cases(figure_11_cases(args.harder_hz), args.cases), base)
+    base, cases = _figure_11(args, args.cases)
     with cli._executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
         bar = cli._ProgressBar("branches")
@@ -191,8 +195,7 @@ def cmd_ramp_test(args) -> None:
     from bogie.bifurcation import ramp_test
     from bogie.stability import critical_speed
 
-    base = cli._params(args)
-    case = with_gains(select_cases(figure_11_cases(args.harder_hz), [args.case]), base)[0]
+    base, (case,) = _figure_11(args, [args.case])
     start = args.from_kmh
     if start is None:  # above the linear critical speed, where the bogie hunts
         linear = critical_speed(case.params(base), case.gains, case.configuration, delay_s=case.delay_s or None)
