@@ -10,6 +10,7 @@ not computed again. On Ctrl-C the points already running are finished and saved 
 from __future__ import annotations
 
 import concurrent.futures as cf
+from concurrent.futures.process import BrokenProcessPool
 import contextlib
 import dataclasses
 import itertools
@@ -164,7 +165,7 @@ def run_sweep(
         computed += _drain(futures, saved)
         raise SweepInterrupted(f"interrupted: {len(saved.done)} of {total} points are saved in {store}; "
                                "run again to resume") from None
-    except cf.process.BrokenProcessPool as error:
+    except BrokenProcessPool as error:
         raise SweepInterrupted(f"a worker process died: {len(saved.done)} of {total} points are saved in "
                                f"{store}; run again to resume") from error
     finally:

@@ -115,3 +115,23 @@ def test_sweep_on_a_dask_local_cluster_matches_local_processes(tmp_path):
                       tmp_path / "local.jsonl", max_workers=2)
     assert on_dask.array("value").tolist() == local.array("value").tolist()
     assert set(calls_per_point(tmp_path / "dask").values()) == {1}
+
+
+def test_a_task_error_reaches_the_caller_on_any_executor(tmp_path):
+    # In a fresh interpreter (where no process pool has been imported yet), a task's own error
+    # comes out of a thread-pool sweep unchanged, not as an error of the sweep's bookkeeping.
+    import subprocess
+    import sys
+
+    code = (
+        "import concurrent.futures as cf, sys\n"
+        "from bogie.sweep import Grid, run_sweep\n"
+        "def task(point):\n"
+        "    raise ValueError('bad point ' + str(point['a']))\n"
+        "try:\n"
+        f"    run_sweep(task, Grid({{'a': [1]}}), {str(tmp_path / 's.jsonl')!r}, executor=cf.ThreadPoolExecutor(1))\n"
+        "except ValueError as error:\n"
+        "    print('ValueError:', error)\n"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=60)
+    assert "ValueError: bad point 1" in out.stdout, out.stderr
