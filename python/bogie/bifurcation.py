@@ -47,6 +47,20 @@ CYCLE_FLOOR_M = 5e-4
 #: A cycle is settled when its amplitude changed by less than this fraction between the windows.
 SETTLED_TOLERANCE = 0.02
 DEFAULT_SETTINGS = SimulationSettings(step_s=5e-4, duration_s=15.0, decimation=0, window_s=2.0)
+#: Hunting is started (ramp test, continuation) at this multiple of the linear critical speed.
+HUNTING_START_FACTOR = 1.1
+
+
+def linear_critical_kmh(case: NonlinearCase, base: BogieParameters, highest_kmh: float = 1000.0) -> float:
+    """The case's linear critical speed (with its delay, by the CTA) [km/h]; ``ValueError`` when it
+    is stable up to ``highest_kmh``."""
+    delay = case.delay_s if case.gains is not None and case.delay_s > 0 else None
+    linear = critical_speed(case.params(base), case.gains, case.configuration, speed_range_kmh=(20.0, highest_kmh),
+                            delay_s=delay)
+    if linear.speed_kmh is None:
+        raise ValueError(f"case {case.name}: no linear critical speed up to {highest_kmh:g} km/h ({linear}); "
+                         "give a start speed")
+    return linear.speed_kmh
 
 
 def classify(status: str, amplitude_m: float, previous_m: float) -> int:
@@ -357,7 +371,7 @@ class RampTest:
 def ramp_test(
     case: NonlinearCase,
     base: BogieParameters | None = None,
-    start_speed_kmh: float = 450.0,
+    start_speed_kmh: float | None = None,
     end_speed_kmh: float = 200.0,
     rate_kmh_per_s: float = -2.0,
     initial_amplitude_m: float = 0.012,
@@ -366,16 +380,19 @@ def ramp_test(
     step_s: float = 5e-4,
     geometry: ContactGeometry | None = None,
 ) -> RampTest:
-    """Settle on the hunting cycle at ``start_speed_kmh`` (from ``initial_amplitude_m``), then let the
-    speed fall at ``rate_kmh_per_s`` (< 0) to ``end_speed_kmh``. Hunting stops at the speed after
-    which ``|y_w1|`` stays below ``threshold_m``."""
+    """Settle on the hunting cycle at ``start_speed_kmh`` (default: ``HUNTING_START_FACTOR`` times the
+    linear critical speed)
+    from ``initial_amplitude_m``, then let the speed fall at ``rate_kmh_per_s`` (< 0) to
+    ``end_speed_kmh``. Hunting stops at the speed after which ``|y_w1|`` stays below ``threshold_m``."""
+    base = base if base is not None else BogieParameters()
+    if start_speed_kmh is None:
+        start_speed_kmh = HUNTING_START_FACTOR * linear_critical_kmh(case, base)
     if not (np.isfinite(rate_kmh_per_s) and rate_kmh_per_s < 0):
         raise ValueError(f"rate_kmh_per_s = {rate_kmh_per_s} is outside the allowed range (-inf, 0)")
     if not (0 < end_speed_kmh < start_speed_kmh):
         raise ValueError(f"speeds must satisfy 0 < end_speed_kmh < start_speed_kmh, got {end_speed_kmh}, {start_speed_kmh}")
     if not (np.isfinite(threshold_m) and threshold_m > 0):
         raise ValueError(f"threshold_m = {threshold_m} is outside the allowed range (0, inf)")
-    base = base if base is not None else BogieParameters()
     params = case.params(base)
     settle = simulate_many(params, start_speed_kmh, initial_state(case.configuration, initial_amplitude_m), case.gains,
                            case.delay_s, geometry=geometry, settings=SimulationSettings(step_s=step_s, duration_s=settle_s, decimation=0,

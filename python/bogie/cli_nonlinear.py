@@ -74,11 +74,12 @@ def _figure_11(args, names):
 
 def _diagrams(args, cases, base, executor):
     """The brute-force diagrams of the bifurcation options (``--quick``, ``--speeds-kmh``, ...)."""
-    from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, bifurcation_diagrams
+    from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, DEFAULT_SPEEDS_KMH, bifurcation_diagrams
 
-    speeds = np.linspace(*args.speeds_kmh[:2], int(args.speeds_kmh[2])) if args.speeds_kmh else None
-    if speeds is None:
-        speeds = np.linspace(200.0, 700.0, 11) if args.quick else np.linspace(150.0, 750.0, 31)
+    if args.speeds_kmh:
+        speeds = np.linspace(*args.speeds_kmh[:2], int(args.speeds_kmh[2]))
+    else:
+        speeds = np.linspace(200.0, 700.0, 11) if args.quick else DEFAULT_SPEEDS_KMH
     amplitudes = (np.asarray(args.amplitudes_mm) / 1000.0 if args.amplitudes_mm
                   else (0.001, 0.006, 0.012) if args.quick else DEFAULT_AMPLITUDES_M)
     duration = args.duration_s or (8.0 if args.quick else DEFAULT_SETTINGS.duration_s)
@@ -193,21 +194,15 @@ def cmd_ramp_test(args) -> None:
 
     matplotlib.use("Agg")
     from bogie.bifurcation import ramp_test
-    from bogie.stability import critical_speed
 
     base, (case,) = _figure_11(args, [args.case])
-    start = args.from_kmh
-    if start is None:  # above the linear critical speed, where the bogie hunts
-        linear = critical_speed(case.params(base), case.gains, case.configuration, delay_s=case.delay_s or None)
-        if linear.speed_kmh is None:
-            raise ValueError(f"case {case.name}: no linear critical speed up to 800 km/h; give --from-kmh")
-        start = 1.1 * linear.speed_kmh
-    result = ramp_test(case, base, start, args.to_kmh, -abs(args.rate_kmh_per_s), args.initial_mm / 1000.0,
+    result = ramp_test(case, base, args.from_kmh, args.to_kmh, -abs(args.rate_kmh_per_s), args.initial_mm / 1000.0,
                        threshold_m=args.threshold_mm / 1000.0, step_s=args.step_ms / 1000.0, geometry=_geometry(args))
     args.out.mkdir(parents=True, exist_ok=True)
     ax = result.plot()
     ax.figure.tight_layout()
     ax.figure.savefig(args.out / f"ramp_{case.name}.png", dpi=110)
+    start = result.start_speed_kmh
     data = {"case": case.name, "start_speed_kmh": start, "end_speed_kmh": args.to_kmh,
             "rate_kmh_per_s": result.rate_kmh_per_s, "threshold_m": result.threshold_m,
             "status": result.status, "stop_speed_kmh": result.stop_speed_kmh}
@@ -218,6 +213,28 @@ def cmd_ramp_test(args) -> None:
     else:
         print(f"{case.name}: {result.status.replace('_', ' ')}")
     print(f"wrote {args.out}/ramp_{case.name}.(png|json)")
+
+
+def _harder_option(parser) -> None:
+    parser.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0],
+                        help="harder oscillator frequencies for Fig. 11 (e, f) (default 7 9: caption and text)")
+
+
+def _diagram_options(parser, cases_help: str) -> None:
+    """The options of the commands that draw the brute-force Fig. 11 diagrams."""
+    cli._common(parser)
+    parser.add_argument("--cases", nargs="+", metavar="NAME", help=cases_help)
+    _harder_option(parser)
+    parser.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
+                        help="brute-force speed grid [km/h] (default 150 750 31)")
+    parser.add_argument("--amplitudes-mm", type=float, nargs="+",
+                        help="brute-force initial y_w1 amplitudes [mm] (default 1 4 8 12)")
+    parser.add_argument("--initial", choices=("mode", "offset"), default="mode",
+                        help="brute-force initial states: along the hunting mode (default) or a front-wheelset offset")
+    parser.add_argument("--quick", action="store_true", help="11 speeds, 3 amplitudes, 8 s runs")
+    parser.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
+    parser.add_argument("--duration-s", type=float, help="run length [s] (default 15; quick 8)")
+    _geometry_option(parser)
 
 
 def add_parsers(sub) -> None:
@@ -239,42 +256,20 @@ def add_parsers(sub) -> None:
     p.set_defaults(run=cmd_simulate)
 
     p = sub.add_parser("bifurcation", help="Fig. 11: hunting bifurcation diagrams, linear and nonlinear critical speeds")
-    cli._common(p)
-    p.add_argument("--cases", nargs="+", metavar="NAME", help="Fig. 11 cases (default all)")
-    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0],
-                   help="harder oscillator frequencies for panels (e, f) (default 7 9: caption and text)")
-    p.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
-                   help="speed grid [km/h] (default 150 750 31)")
-    p.add_argument("--amplitudes-mm", type=float, nargs="+", help="initial y_w1 amplitudes [mm] (default 1 4 8 12)")
-    p.add_argument("--initial", choices=("mode", "offset"), default="mode",
-                   help="brute-force initial states: along the hunting mode (default) or a front-wheelset offset")
-    p.add_argument("--quick", action="store_true", help="11 speeds, 3 amplitudes, 8 s runs")
-    p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
-    p.add_argument("--duration-s", type=float, help="run length [s] (default 15; quick 8)")
-    _geometry_option(p)
+    _diagram_options(p, "Fig. 11 cases (default all)")
     cli._sweep_options(p, "bifurcation")
     p.set_defaults(run=cmd_bifurcation)
 
     p = sub.add_parser("continuation", help="hunting branches by shooting and continuation: folds, Hopf points, "
                                              "stability, over the brute-force diagrams")
-    cli._common(p)
-    p.add_argument("--cases", nargs="+", metavar="NAME", help="Fig. 11 cases (default all; delayed ones: brute force only)")
-    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0], help="as for bifurcation")
-    p.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
-                   help="brute-force speed grid [km/h] (default 150 750 31)")
-    p.add_argument("--amplitudes-mm", type=float, nargs="+", help="brute-force initial amplitudes [mm]")
-    p.add_argument("--initial", choices=("mode", "offset"), default="mode", help="as for bifurcation")
-    p.add_argument("--quick", action="store_true", help="a coarser brute-force diagram under the branches")
-    p.add_argument("--step-ms", type=float, default=0.5, help="brute-force RK4 step [ms] (default 0.5)")
-    p.add_argument("--duration-s", type=float, help="brute-force run length [s]")
-    _geometry_option(p)
+    _diagram_options(p, "Fig. 11 cases (default all; delayed ones: brute force only)")
     cli._sweep_options(p, "continuation")
     p.set_defaults(run=cmd_continuation)
 
     p = sub.add_parser("ramp-test", help="speed falls slowly from a hunting state: where does hunting stop?")
     cli._common(p)
     p.add_argument("--case", default="passive-fault", help="a Fig. 11 case (default passive-fault)")
-    p.add_argument("--harder-hz", type=float, nargs="+", default=[7.0, 9.0], help="as for bifurcation")
+    _harder_option(p)
     p.add_argument("--from-kmh", type=float, help="start speed [km/h] (default 1.1 x the linear critical speed)")
     p.add_argument("--to-kmh", type=float, default=150.0, help="end speed [km/h] (default 150)")
     p.add_argument("--rate-kmh-per-s", type=float, default=2.0, help="deceleration [km/h per s] (default 2)")

@@ -75,8 +75,8 @@ class ShootingProblem:
         self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
         self.gains = case.gains
 
-    def flow(self, state: np.ndarray, period_s: float, speed_kmh: float, derivatives: bool = True):
-        """``Phi``, and with ``derivatives`` also ``M``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's samples."""
+    def flow(self, state: np.ndarray, period_s: float, speed_kmh: float):
+        """``Phi``, ``M = dPhi/dx0``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its samples)."""
         if not (np.isfinite(period_s) and period_s > 0):
             raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
         n = state.size
@@ -84,17 +84,13 @@ class ShootingProblem:
         # state component, +-dv on the speed.
         steps = np.maximum(1e-5 * np.maximum(np.abs(state), 1e-3 * np.max(np.abs(state))), 1e-12)
         dv = 1e-4 * speed_kmh
-        eye = np.eye(n)
-        states = [state] + ([state + steps[j] * eye[j] for j in range(n)] + [state - steps[j] * eye[j] for j in range(n)]
-                            + [state, state] if derivatives else [])
-        speeds = [speed_kmh] * (len(states) - 2 if derivatives else 1) + ([speed_kmh + dv, speed_kmh - dv]
-                                                                          if derivatives else [])
+        perturbations = np.diag(steps)
+        states = np.vstack([state, state + perturbations, state - perturbations, state, state])
+        speeds = np.r_[np.full(2 * n + 1, speed_kmh), speed_kmh + dv, speed_kmh - dv]
         settings = SimulationSettings(step_s=period_s / self.steps, duration_s=period_s, decimation=1,
                                       flange_margin_m=np.inf, divergence_limit=np.inf, window_s=period_s)
-        runs = simulate_many(self.params, speeds, np.array(states), self.gains, 0.0, settings=settings)
+        runs = simulate_many(self.params, speeds, states, self.gains, 0.0, settings=settings)
         phi = runs[0].final_state
-        if not derivatives:
-            return phi, runs[0]
         plus = np.array([r.final_state for r in runs[1:n + 1]])
         minus = np.array([r.final_state for r in runs[n + 1:2 * n + 1]])
         monodromy = ((plus - minus) / (2 * steps[:, None])).T
@@ -111,28 +107,36 @@ def _cycle(problem: ShootingProblem, state, period, speed, monodromy, orbit, res
 
 
 def periodic_orbit(problem: ShootingProblem, speed_kmh: float, state: np.ndarray, period_s: float,
-                   tolerance_m: float = 1e-10, max_iterations: int = 30) -> Cycle:
-    """Newton on ``(x0, T)`` at a fixed speed from a guess near the section ``y_w1 = 0``. A cycle
-    that does not converge comes back with ``converged = False``, its residual and iterations."""
-    x, T = np.array(state, dtype=float), float(period_s)
+                   tolerance_m: float = 1e-10, max_iterations: int = 30,
+                   section_rate_m_per_s: float | None = None) -> Cycle:
+    """Newton on ``(x0, T)`` at a fixed speed from a guess near the section ``y_w1 = 0``; with
+    ``section_rate_m_per_s``, on ``(x0, T, v)`` with ``dy_w1/dt`` on the section fixed instead (a
+    cycle of given size, the speed free: the start next to a Hopf point). A cycle that does not
+    converge comes back with ``converged = False``, its residual and iterations."""
+    x, T, v = np.array(state, dtype=float), float(period_s), float(speed_kmh)
     x[0] = 0.0
-    n = x.size
+    n, free_speed = x.size, section_rate_m_per_s is not None
+    unknowns = n + 2 if free_speed else n + 1
     for iteration in range(1, max_iterations + 1):
-        phi, M, d_period, _, orbit = problem.flow(x, T, speed_kmh)
+        phi, M, d_period, d_speed, orbit = problem.flow(x, T, v)
         residual = phi - x
-        if np.max(np.abs(residual)) <= tolerance_m:
-            return _cycle(problem, x, T, speed_kmh, M, orbit, np.max(np.abs(residual)), iteration, True)
-        J = np.zeros((n + 1, n + 1))
-        J[:n, :n], J[:n, n], J[n, 0] = M - np.eye(n), d_period, 1.0
-        step = np.linalg.lstsq(J, -np.append(residual, x[0]), rcond=None)[0]
-        x, T = x + step[:n], T + step[n]
-        if not (np.all(np.isfinite(x)) and np.isfinite(T) and T > 0):
+        if np.max(np.abs(residual)) <= tolerance_m and (not free_speed or abs(x[n // 2] - section_rate_m_per_s)
+                                                        <= 1e-12):
+            return _cycle(problem, x, T, v, M, orbit, np.max(np.abs(residual)), iteration, True)
+        if iteration == max_iterations:
             break
-    phi, M, _, _, orbit = problem.flow(x, T, speed_kmh) if np.isfinite(T) and T > 0 else (x, np.eye(n), 0, 0, None)
-    residual = float(np.max(np.abs(phi - x)))
-    if orbit is None:
-        return Cycle(float(speed_kmh), float(T), x, float("nan"), np.ones(n), float("inf"), max_iterations, False)
-    return _cycle(problem, x, T, speed_kmh, M, orbit, residual, max_iterations, False)
+        J = np.zeros((unknowns, unknowns))
+        J[:n, :n], J[:n, n], J[n, 0] = M - np.eye(n), d_period, 1.0
+        equations = [residual, [x[0]]]
+        if free_speed:  # dy_w1/dt, the first rate, is fixed on the section
+            J[:n, n + 1], J[n + 1, n // 2] = d_speed, 1.0
+            equations.append([x[n // 2] - section_rate_m_per_s])
+        step = np.linalg.lstsq(J, -np.concatenate(equations), rcond=None)[0]
+        trial = (x + step[:n], T + step[n], v + step[n + 1] if free_speed else v)
+        if not (np.all(np.isfinite(trial[0])) and trial[1] > 0 and trial[2] > 0):
+            break  # the step leaves the physical range: report the last iterate
+        x, T, v = trial
+    return _cycle(problem, x, T, v, M, orbit, np.max(np.abs(residual)), iteration, False)
 
 
 def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np.ndarray,
@@ -368,33 +372,20 @@ def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: f
     return float(best)
 
 
-def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float, max_iterations: int = 30) -> tuple[Cycle, float]:
+def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycle, float]:
     """A small cycle next to the Hopf point, and the linear critical speed: the linear hunting mode
-    at that speed, on the section (y_w1 = 0, rising), is the guess; Newton on (x0, T, v) with the
-    amplitude fixed through the section's dy_w1/dt = A omega."""
+    at that speed, on the section (y_w1 = 0, rising), is the guess for Newton with the amplitude
+    fixed through the section's dy_w1/dt = A omega."""
     from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
 
-    params, gains = problem.params, problem.gains
-    configuration = problem.case.configuration
+    params, gains, configuration = problem.params, problem.gains, problem.case.configuration
     linear = critical_speed(params, gains, configuration)
     if linear.speed_kmh is None:
         raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")
-    speed = linear.speed_kmh
-    omega = modal_analysis(params, speed, gains, configuration).hunting.eigenvalue.imag
-    x = amplitude_m * (-1j * hunting_mode_shape(params, speed, gains, configuration)).real
-    T, n = 2 * np.pi / omega, x.size
-    rate, target = n // 2, amplitude_m * omega  # dy_w1/dt is the first rate
-    for iteration in range(1, max_iterations + 1):
-        phi, M, d_period, d_speed, orbit = problem.flow(x, T, speed)
-        residual = np.concatenate([phi - x, [x[0], x[rate] - target]])
-        if np.max(np.abs(residual[:n])) <= 1e-12 and abs(residual[n + 1]) <= 1e-12:
-            return _cycle(problem, x, T, speed, M, orbit, np.max(np.abs(phi - x)), iteration, True), linear.speed_kmh
-        J = np.zeros((n + 2, n + 2))
-        J[:n, :n], J[:n, n], J[:n, n + 1], J[n, 0], J[n + 1, rate] = M - np.eye(n), d_period, d_speed, 1.0, 1.0
-        step = np.linalg.lstsq(J, -residual, rcond=None)[0]
-        x, T, speed = x + step[:n], T + step[n], speed + step[n + 1]
-    phi, M, _, _, orbit = problem.flow(x, T, speed)
-    return _cycle(problem, x, T, speed, M, orbit, np.max(np.abs(phi - x)), max_iterations, False), linear.speed_kmh
+    omega = modal_analysis(params, linear.speed_kmh, gains, configuration).hunting.eigenvalue.imag
+    guess = amplitude_m * (-1j * hunting_mode_shape(params, linear.speed_kmh, gains, configuration)).real
+    cycle = periodic_orbit(problem, linear.speed_kmh, guess, 2 * np.pi / omega, section_rate_m_per_s=amplitude_m * omega)
+    return cycle, linear.speed_kmh
 
 
 def _hopf_speed(cycles: Sequence[Cycle]) -> float | None:

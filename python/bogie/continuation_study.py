@@ -7,14 +7,11 @@ import functools
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
+from bogie.bifurcation import HUNTING_START_FACTOR, linear_critical_kmh
 from bogie.continuation import Branch, continue_branch
 from bogie.nonlinear_cases import NonlinearCase
 from bogie.parameters import BogieParameters
-from bogie.stability import critical_speed
 from bogie.sweep import Grid, Progress, run_sweep
-
-START_FACTOR = 1.1  # the branch starts on the stable cycle at this multiple of the linear critical speed
-
 
 def _case(data: Mapping[str, Any]) -> NonlinearCase:
     return NonlinearCase(**{**data, "oscillator": tuple(data["oscillator"]) if data["oscillator"] else None,
@@ -25,15 +22,13 @@ def _branch_task(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[
     """Sweep task: one case's branch from a stable cycle above its linear critical speed."""
     case = _case(settings["cases"][point["case"]])
     base = BogieParameters.from_dict(settings["base"])
-    linear = critical_speed(case.params(base), case.gains, case.configuration,
-                            speed_range_kmh=(20.0, settings["speed_range_kmh"][1]))
-    if linear.speed_kmh is None:
-        return {"error": f"no linear critical speed below {settings['speed_range_kmh'][1]} km/h"}
-    start = min(START_FACTOR * linear.speed_kmh, 0.98 * settings["speed_range_kmh"][1])
+    highest = settings["speed_range_kmh"][1]
     try:
-        branch = continue_branch(case, base, start_speed_kmh=start, speed_range_kmh=tuple(settings["speed_range_kmh"]),
-                                 steps_per_period=settings["steps_per_period"], linear_critical_kmh=linear.speed_kmh)
-    except ValueError as error:  # no cycle to start from: reported, not raised
+        linear = linear_critical_kmh(case, base, highest)
+        branch = continue_branch(case, base, start_speed_kmh=min(HUNTING_START_FACTOR * linear, 0.98 * highest),
+                                 speed_range_kmh=tuple(settings["speed_range_kmh"]),
+                                 steps_per_period=settings["steps_per_period"], linear_critical_kmh=linear)
+    except ValueError as error:  # no Hopf point or no cycle to start from: reported, not raised
         return {"error": str(error)}
     return branch.to_dict()
 

@@ -32,6 +32,13 @@ def core_configuration(configuration: str) -> "_core.Configuration":
         raise ValueError(f"configuration must be one of {sorted(_CONFIG)}, got {configuration!r}") from None
 
 
+def state_names(configuration: str) -> tuple[str, ...]:
+    """Names of the states ``x = [y; dy/dt]`` (Eq. 3) of a configuration."""
+    core_configuration(configuration)  # validates the name
+    dofs = DOF_NAMES[:6] if configuration == "passive" else DOF_NAMES
+    return dofs + tuple(f"d{name}/dt" for name in dofs)
+
+
 def gains_array(gains: Sequence[float] | np.ndarray | None) -> np.ndarray:
     """Gains as an ``(n, 4)`` float array (``(0, 4)`` for none); ``ValueError`` for other shapes."""
     if gains is None:
@@ -82,7 +89,7 @@ class LinearModel:
     @property
     def state_names(self) -> tuple[str, ...]:
         """Names of the states x = [y; dy/dt] (Eq. 3)."""
-        return self.dof_names + tuple(f"d{name}/dt" for name in self.dof_names)
+        return state_names(self.configuration)
 
     @property
     def M(self) -> np.ndarray:

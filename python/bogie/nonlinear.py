@@ -20,7 +20,7 @@ import numpy as np
 
 from bogie import _core
 from bogie._units import kmh_to_ms
-from bogie.model import DOF_NAMES, gains_array
+from bogie.model import core_configuration, gains_array, state_names
 from bogie.parameters import BogieParameters
 
 Status = Literal["completed", "diverged", "flange_exceeded"]
@@ -193,11 +193,6 @@ class Simulation:
         np.savetxt(path, data, delimiter=",", header=header, comments="")
 
 
-def state_names(configuration: str) -> tuple[str, ...]:
-    dofs = DOF_NAMES[:6] if configuration == "passive" else DOF_NAMES
-    return dofs + tuple(f"d{name}/dt" for name in dofs)
-
-
 def initial_state(configuration: str, wheelset_lateral_m: float = 0.0, **values: float) -> np.ndarray:
     """A state vector at rest with the front wheelset displaced by ``wheelset_lateral_m`` [m]; other
     states by name (``initial_state("passive", 0.004, y_f=0.001)``)."""
@@ -236,8 +231,7 @@ def simulate_many(
     states = np.atleast_2d(np.asarray(initial_states, dtype=float))
     settings = settings or SimulationSettings()
     raw = _core.simulate_batch(
-        [p._core for p in param_list], kmh_to_ms(speeds), gain_rows,
-        _core.Configuration.passive if configuration == "passive" else _core.Configuration.with_oscillators,
+        [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
         delays, states, geometry.core() if geometry is not None else None,
         (disturbance or Disturbance()).core(), settings.core(), threads)
     names = state_names(configuration)
@@ -278,7 +272,7 @@ def simulate(
 def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
                    geometry: ContactGeometry | None = None) -> np.ndarray:
     """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
-    configuration = _core.Configuration.passive if gains is None else _core.Configuration.with_oscillators
+    configuration = core_configuration("passive" if gains is None else "with_oscillators")
     core_geometry = geometry.core() if geometry is not None else _core.ContactGeometry.from_parameters(params._core)
     g = np.zeros(0) if gains is None else gains_array(gains)[0]
     return np.asarray(_core.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,

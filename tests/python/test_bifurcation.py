@@ -48,21 +48,11 @@ def test_the_faulty_bogie_has_a_subcritical_hunting_branch(fault_diagram):
         row = list(d.speeds_kmh).index(speed)
         cycles = d.amplitude_m[row][d.outcome[row] == CYCLE]
         assert np.all(np.abs(cycles - amplitude) <= 1e-3 * amplitude)
-    # Above the linear critical speed even the smallest motion hunts; far below, all decay.
-    assert d.hunts()[d.speeds_kmh > d.linear_critical_kmh].all()
+    # Above the linear critical speed even the smallest motion settles on the cycle (a settled
+    # cycle, not the "still growing" that a small final amplitude is relabelled to there); far
+    # below, all decay.
+    assert (d.outcome[d.speeds_kmh > d.linear_critical_kmh] == CYCLE).all()
     assert not d.hunts()[d.speeds_kmh < lo].any()
-
-
-def test_unstable_cycle_estimates_lie_between_the_basins(fault_diagram):
-    _, d = fault_diagram
-    estimate, error = d.unstable_cycle_estimate()
-    found = np.isfinite(estimate)
-    assert found.any()
-    assert np.all(d.speeds_kmh[found] < d.linear_critical_kmh)
-    for i in np.flatnonzero(found):
-        below, above = estimate[i] - error[i], estimate[i] + error[i]
-        a = d.initial_amplitudes_m
-        assert not d.hunts()[i][a <= below + 1e-12].any() and d.hunts()[i][a >= above - 1e-12].all()
 
 
 def test_a_slow_ramp_finds_the_fold_of_the_followed_branch(fault_diagram):

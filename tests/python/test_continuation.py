@@ -46,13 +46,15 @@ def test_the_branch_is_subcritical_and_ends_at_the_linear_critical_speed(branch)
 
 
 def test_cycles_integrated_forward_repeat_themselves(branch):
+    # With a step other than the shooting's (T / 1000 against T / 400), so the cycle is one of the
+    # flow and not only of the discrete map: back to the start to RK4's error at T / 400, measured
+    # 1e-7 of the state after one period of the unstable cycle, 1e-6 after 20 of the stable one
+    # (the period's error adds up as a phase drift). Bounds: 10 times those.
     stable = next(c for c in branch.cycles if c.stable and c.speed_kmh < 300)
     unstable = next(c for c in branch.cycles if not c.stable and c.amplitude_m > 0.004)
-    # At the shooting's own step: back to the start to the shooting residual (1e-10 m), which an
-    # unstable cycle amplifies by its largest multiplier (about 2) per period.
-    for cycle, periods, tolerance in ((stable, 20, 1e-8), (unstable, 1, 1e-8)):
+    for cycle, periods, tolerance in ((stable, 20, 1e-5), (unstable, 1, 1e-6)):
         run = simulate(CASE.params(BASE), cycle.speed_kmh, cycle.state,
-                       settings=SimulationSettings(step_s=cycle.period_s / 400, duration_s=periods * cycle.period_s,
+                       settings=SimulationSettings(step_s=cycle.period_s / 1000, duration_s=periods * cycle.period_s,
                                                    decimation=0, flange_margin_m=np.inf))
         assert np.max(np.abs(run.final_state - cycle.state)) <= tolerance * np.max(np.abs(cycle.state))
 
@@ -71,6 +73,16 @@ def test_the_fold_and_the_stable_part_agree_with_the_brute_force(branch, tmp_pat
         on_branch = np.interp(speed, branch.speeds_kmh[stable][::-1], branch.amplitudes_m[stable][::-1])
         # Amplitudes: max |y_w1| of the samples (0.5 ms steps against T / 400): 2e-4 relative.
         assert on_branch == pytest.approx(amplitude, rel=2e-3)
+    # The brute force's unstable-cycle estimates (midpoints between the basins, with half their
+    # distance as the error) bracket the continued unstable cycles (measured at 5 speeds here, and at
+    # 15 more of the no-fault and 7 Hz cases).
+    estimate, error = diagram.unstable_cycle_estimate()
+    assert np.isfinite(estimate).sum() >= 3
+    speeds, amplitudes = branch.speeds_kmh[~stable], branch.amplitudes_m[~stable]
+    order = np.argsort(speeds)
+    for speed, middle, half in zip(diagram.speeds_kmh, estimate, error):
+        if np.isfinite(middle):
+            assert abs(np.interp(speed, speeds[order], amplitudes[order]) - middle) <= half
 
 
 def test_a_cycle_that_does_not_converge_is_reported():

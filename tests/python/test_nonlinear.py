@@ -179,8 +179,7 @@ def test_outcomes_are_reported_with_their_time():
     (lambda: simulate(FAULT, -5.0), "speed"),
     (lambda: ContactGeometry.table([0.0, 0.01, 0.005, 0.02], [0, 1e-3, 2e-3, 3e-3]), "strictly increasing"),
     (lambda: ContactGeometry.polynomial([]), "at least one"),
-    (lambda: Disturbance.sine(0.001, 0.0).core() and simulate(FAULT, 300.0, disturbance=Disturbance.sine(0.001, 0.0)),
-     "frequency"),
+    (lambda: simulate(FAULT, 300.0, disturbance=Disturbance.sine(0.001, 0.0)), "frequency"),
     (lambda: simulate(FAULT, 100.0, settings=SimulationSettings(duration_s=10.0, speed_rate_kmh_per_s=-20.0)),
      "speed_rate"),
 ])
