@@ -22,12 +22,12 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._json import JsonRecord
 from bogie.nonlinear import ContactGeometry, SimulationSettings, initial_state, simulate_many
 from bogie.nonlinear_cases import NonlinearCase
 from bogie.parameters import BogieParameters
@@ -155,7 +155,7 @@ def _follow_branch(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dic
 
 
 @dataclasses.dataclass(frozen=True)
-class BifurcationDiagram:
+class BifurcationDiagram(JsonRecord):
     """One case's diagram: the brute-force runs and the stable branch followed down to its fold."""
 
     case: str
@@ -207,11 +207,6 @@ class BifurcationDiagram:
             "lowest_hunting_grid_kmh": self.lowest_hunting_grid_kmh,
             "paper_nonlinear_critical_kmh": self.paper_nonlinear_critical_kmh,
         }
-
-    def save(self, path: str | Path) -> None:
-        """Every field as JSON (arrays as lists)."""
-        data = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in dataclasses.asdict(self).items()}
-        Path(path).write_text(json.dumps(data, indent=1), encoding="utf-8")
 
     def plot(self, ax=None):
         import matplotlib.pyplot as plt

@@ -24,27 +24,12 @@ import numpy as np
 from bogie import _core
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
-from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, _core_params, _hunting_index, _speeds, plot_locus
+from bogie.stability import (DEFAULT_NEUTRAL_TOLERANCE, _band, _core_params, _delays, _hunting_index, _speeds,
+                             plot_locus)
 
 DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
 DEFAULT_BAND_HZ: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi)
 FORMS = ("reduced", "full")
-
-
-def _delays(delay_s) -> np.ndarray:
-    delays = np.atleast_1d(np.asarray(delay_s, dtype=float))
-    if delays.ndim != 1:
-        raise ValueError(f"delay_s must be a scalar or a 1-D array, got shape {np.shape(delay_s)}")
-    bad = ~(np.isfinite(delays) & (delays >= 0))
-    if bad.any():
-        raise ValueError(f"delay_s = {delays[bad][0]} is outside the allowed range [0, inf) s")
-    return delays
-
-
-def _band(band_hz: float) -> float:
-    if not band_hz > 0:
-        raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
-    return 2 * np.pi * float(band_hz)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -20,15 +20,16 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._json import JsonRecord
 from bogie.delay import delayed_index
 from bogie.design import select_gains
-from bogie.parameters import BogieParameters
+from bogie.optimize import delays_tuple
+from bogie.parameters import BogieParameters, check_conditions
 from bogie.sweep import Grid, Progress, run_sweep
 
 GAIN_CHOICES = ("per-delay", "undelayed")
@@ -37,12 +38,6 @@ PAPER_DELAYS_S = tuple(np.round(np.linspace(0.0, 0.1, 21), 6))
 FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
 FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
-
-
-def _save_json(study, path: str | Path) -> None:
-    """Write a study's fields as JSON (arrays as nested lists)."""
-    data = {k: (v.tolist() if isinstance(v, np.ndarray) else v) for k, v in dataclasses.asdict(study).items()}
-    Path(path).write_text(json.dumps(data, indent=1), encoding="utf-8")
 
 
 def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
@@ -99,7 +94,7 @@ def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> di
 
 
 @dataclasses.dataclass(frozen=True)
-class DelayMap:
+class DelayMap(JsonRecord):
     """Fig. 7: zeta_max (speeds, delays, damping ratios, frequencies) with gains by Eq. 13 at each point."""
 
     speeds_kmh: np.ndarray
@@ -126,9 +121,6 @@ class DelayMap:
         fig.tight_layout()
         return fig
 
-    def save(self, path: str | Path) -> None:
-        _save_json(self, path)
-
 
 def delay_map(
     store: str | Path,
@@ -143,14 +135,9 @@ def delay_map(
     """Fig. 7 on the sweep engine; one task per (speed, delay, damping ratio) row of frequencies."""
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     frequencies = [float(f) for f in frequencies_hz]
-    for f in frequencies:
-        params.replace(oscillator_frequency=f)
-    grid = Grid({"speed_kmh": list(speeds_kmh), "delay_s": list(delays_s),
+    grid = Grid({"speed_kmh": list(speeds_kmh), "delay_s": list(delays_tuple(delays_s)),
                  "oscillator_damping_ratio": list(damping_ratios)})
-    for point in grid.points():
-        params.replace(oscillator_damping_ratio=point["oscillator_damping_ratio"])
-        if point["delay_s"] < 0 or point["speed_kmh"] <= 0:
-            raise ValueError(f"bad grid point {point}: delay_s in [0, inf) s, speed_kmh in (0, inf)")
+    check_conditions(params, [{**p, "oscillator_frequency": f} for p in grid.points() for f in frequencies])
     settings = {"params": params.to_dict(), "frequencies_hz": frequencies}
     result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.map_row", **settings}, executor=executor, progress=progress)
@@ -183,15 +170,9 @@ def robustness(
         raise ValueError(f"parameter must be one of {sorted(ROBUSTNESS_PARAMETERS)}, got {parameter!r}")
     values = [float(v) for v in (values if values is not None else ROBUSTNESS_PARAMETERS[parameter])]
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
-    for v in values:
-        if parameter == "speed_kmh":
-            if not v > 0:
-                raise ValueError(f"speed_kmh = {v} is outside the allowed range (0, inf)")
-        else:
-            params.replace(**{parameter: v})
-    grid = Grid({"delay_s": list(delays_s), "oscillator_frequency": list(frequencies_hz)})
-    for point in grid.points():
-        params.replace(oscillator_frequency=point["oscillator_frequency"])
+    grid = Grid({"delay_s": list(delays_tuple(delays_s)), "oscillator_frequency": list(frequencies_hz)})
+    varied = [{"speed_kmh": nominal_speed_kmh, parameter: v} for v in values]  # speed_kmh may be the varied one
+    check_conditions(params, [{**p, **change} for p in grid.points() for change in varied])
     settings = {"params": params.to_dict(), "parameter": parameter, "values": values,
                 "nominal_speed_kmh": float(nominal_speed_kmh)}
     result = run_sweep(functools.partial(_robustness_row, settings=settings), grid, store,
@@ -202,7 +183,7 @@ def robustness(
 
 
 @dataclasses.dataclass(frozen=True)
-class Robustness:
+class Robustness(JsonRecord):
     """Fig. 8: zeta_max (delays, frequencies, values of the varied parameter) of fixed designs."""
 
     parameter: str
@@ -227,12 +208,9 @@ class Robustness:
         fig.tight_layout()
         return fig
 
-    def save(self, path: str | Path) -> None:
-        _save_json(self, path)
-
 
 @dataclasses.dataclass(frozen=True)
-class DelayStudy:
+class DelayStudy(JsonRecord):
     """zeta_max against delay: ``zeta_max`` has the grid's shape followed by the delays."""
 
     axes: dict[str, list[float]]  #: speed_kmh first, then the oscillator axes
@@ -268,9 +246,6 @@ class DelayStudy:
         fig.tight_layout()
         return fig
 
-    def save(self, path: str | Path) -> None:
-        _save_json(self, path)
-
 
 def delay_study(
     store: str | Path,
@@ -290,9 +265,7 @@ def delay_study(
         raise ValueError(f"figure must be '5' or '6', got {figure!r}")
     if gains not in GAIN_CHOICES:
         raise ValueError(f"gains must be one of {GAIN_CHOICES}, got {gains!r}")
-    delays = [float(d) for d in delays_s]
-    if not delays or any(not np.isfinite(d) or d < 0 for d in delays):
-        raise ValueError(f"delays_s must be delays in [0, inf) s, got {delays_s}")
+    delays = list(delays_tuple(delays_s))
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     if figure == "5":
         axes = {"speed_kmh": list(speeds_kmh), "oscillator_mass": list(masses_kg or FIG5_MASSES_KG)}
@@ -300,10 +273,7 @@ def delay_study(
         axes = {"speed_kmh": list(speeds_kmh), "oscillator_frequency": list(frequencies_hz or FIG6_FREQUENCIES_HZ),
                 "oscillator_damping_ratio": list(damping_ratios or FIG6_DAMPING_RATIOS)}
     grid = Grid(axes)
-    for point in grid.points():  # every condition is valid before any work starts
-        params.replace(**{k: v for k, v in point.items() if k != "speed_kmh"})
-        if point["speed_kmh"] <= 0:
-            raise ValueError(f"speed_kmh = {point['speed_kmh']} is outside the allowed range (0, inf)")
+    check_conditions(params, grid.points())
     settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains}
     result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.delay_row", **settings}, executor=executor,

@@ -14,14 +14,14 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import json
 from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._json import JsonRecord
 from bogie.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds, optimize_gains, stability_index
-from bogie.parameters import BogieParameters, field_names
+from bogie.parameters import BogieParameters, check_conditions, field_names
 from bogie.sweep import Grid, Progress, run_sweep
 
 METHODS = ("de", "nsga2")
@@ -183,17 +183,14 @@ def design_sweep(
                 "bounds": list(map(float, bounds)), "seed": int(seed), "population": int(population),
                 "generations": int(generations)}
     gain_bounds(bounds)
-    # Check every point's parameters before any work starts.
-    for point in grid.points():
-        values = {k: v for k, v in point.items() if k != "speed_kmh"}
-        params.replace(**values)
+    check_conditions(params, grid.points())
     task = functools.partial(_design_point, settings=settings)
     header = {"task": "bogie.design.minimum_zeta_max", **settings}
     return run_sweep(task, grid, store, header=header, executor=executor, progress=progress)
 
 
 @dataclasses.dataclass(frozen=True)
-class OscillatorStudy:
+class OscillatorStudy(JsonRecord):
     """Minimum zeta_max on a grid of oscillator mass, frequency and damping ratio."""
 
     masses_kg: np.ndarray  #: (m,)
@@ -201,14 +198,6 @@ class OscillatorStudy:
     damping_ratios: np.ndarray  #: (d,)
     zeta_max: np.ndarray  #: (m, f, d)
     method: str
-
-    def to_dict(self) -> dict[str, Any]:
-        return {"masses_kg": self.masses_kg.tolist(), "frequencies_hz": self.frequencies_hz.tolist(),
-                "damping_ratios": self.damping_ratios.tolist(), "zeta_max": self.zeta_max.tolist(),
-                "method": self.method}
-
-    def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
 
     @classmethod
     def run(cls, store: str | Path, masses_kg: Sequence[float], frequencies_hz: Sequence[float],

@@ -24,7 +24,7 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 
 from bogie.parameters import BogieParameters
-from bogie.stability import zeta_max
+from bogie.stability import _delays, zeta_max
 
 #: The paper's NSGA-II settings (section 3.1).
 PAPER_POPULATION = 500
@@ -53,10 +53,7 @@ def delays_tuple(delays_s: float | Sequence[float] | None) -> tuple[float, ...]:
     """Design delays as a tuple [s] (empty: no delay); ``ValueError`` for negative or non-finite ones."""
     if delays_s is None:
         return ()
-    values = tuple(float(d) for d in np.atleast_1d(np.asarray(delays_s, dtype=float)))
-    if not values or not all(np.isfinite(d) and d >= 0 for d in values):
-        raise ValueError(f"delays_s must be one or more delays in [0, inf) s, got {delays_s}")
-    return values
+    return tuple(float(d) for d in _delays(delays_s, "delays_s"))
 
 
 def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray,

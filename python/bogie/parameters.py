@@ -182,6 +182,19 @@ def field_names() -> tuple[str, ...]:
     return tuple(f.name for f in dataclasses.fields(BogieParameters))
 
 
+def check_conditions(params: BogieParameters, points) -> None:
+    """``ValueError`` for the first grid point that is not a valid condition: its parameter values
+    (every key but ``speed_kmh`` and ``delay_s``) over ``params``, ``speed_kmh > 0``, ``delay_s >= 0``.
+    The studies call it so that bad input fails before any work starts."""
+    for point in points:
+        speed, delay = point.get("speed_kmh", 1.0), point.get("delay_s", 0.0)
+        if not (math.isfinite(speed) and speed > 0):
+            raise ValueError(f"speed_kmh = {speed} is outside the allowed range (0, inf) km/h (grid point {point})")
+        if not (math.isfinite(delay) and delay >= 0):
+            raise ValueError(f"delay_s = {delay} is outside the allowed range [0, inf) s (grid point {point})")
+        params.replace(**{k: v for k, v in point.items() if k not in ("speed_kmh", "delay_s")})
+
+
 #: Named scenarios of the paper.
 SCENARIOS = {
     "design": "the built-in bogie, yaw dampers at their design value",

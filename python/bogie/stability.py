@@ -48,6 +48,24 @@ def _speeds(speed_kmh) -> np.ndarray:
     return kmh_to_ms(speeds)
 
 
+def _delays(delay_s, name: str = "delay_s") -> np.ndarray:
+    """Delays [s] as a 1-D array; ``ValueError`` naming ``name`` for negative or non-finite ones."""
+    delays = np.atleast_1d(np.asarray(delay_s, dtype=float))
+    if delays.ndim != 1 or delays.size == 0:
+        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got shape {np.shape(delay_s)}")
+    bad = ~(np.isfinite(delays) & (delays >= 0))
+    if bad.any():
+        raise ValueError(f"{name} = {delays[bad][0]} is outside the allowed range [0, inf) s")
+    return delays
+
+
+def _band(band_hz: float) -> float:
+    """The frequency band of the delayed index, Hz to rad/s; ``ValueError`` unless positive."""
+    if not band_hz > 0:
+        raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
+    return 2 * np.pi * float(band_hz)
+
+
 def _batch_args(params, speed_kmh, gains, configuration):
     return _core_params(params), _speeds(speed_kmh), gains_array(gains), core_configuration(configuration)
 
@@ -265,12 +283,10 @@ def critical_speed(
     else:
         if gains is None or configuration != "with_oscillators":
             raise ValueError("delay_s acts in the feedback: give gains (configuration 'with_oscillators')")
-        if not (np.isfinite(delay_s) and delay_s >= 0):
-            raise ValueError(f"delay_s = {delay_s} is outside the allowed range [0, inf) s")
-        if not band_hz > 0:
-            raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
-        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(delay_s), int(nodes),
-                                              2 * np.pi * float(band_hz), "reduced", *search, 0)
+        if np.ndim(delay_s) != 0:
+            raise ValueError(f"delay_s must be one delay [s], got shape {np.shape(delay_s)}")
+        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(_delays(delay_s)[0]), int(nodes),
+                                              _band(band_hz), "reduced", *search, 0)
     status = result.status.name
     return CriticalSpeed(
         status=status, speed_kmh=float(ms_to_kmh(result.speed)) if status == "found" else None,

@@ -6,7 +6,7 @@ import pytest
 from bogie import BogieParameters
 from bogie.cli import main
 from bogie.delay import delayed_zeta_max
-from bogie.delay_study import delay_study
+from bogie.delay_study import delay_map, delay_study, robustness
 from bogie.design import select_gains
 
 FAULT = BogieParameters().with_yaw_damper_fault()
@@ -37,6 +37,10 @@ def test_delay_study_bad_input(tmp_path):
         delay_study(tmp_path / "a.jsonl", gains="random")
     with pytest.raises(ValueError, match="delays_s"):
         delay_study(tmp_path / "a.jsonl", delays_s=(-0.01,))
+    with pytest.raises(ValueError, match="delays_s"):
+        delay_map(tmp_path / "b.jsonl", delays_s=(0.0, -0.01))
+    with pytest.raises(ValueError, match="delays_s"):
+        robustness(tmp_path / "c.jsonl", "speed_kmh", delays_s=(-0.01,))
     with pytest.raises(ValueError, match="oscillator_mass"):
         delay_study(tmp_path / "a.jsonl", masses_kg=(-1.0,))
     assert not any(tmp_path.iterdir())

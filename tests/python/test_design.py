@@ -1,6 +1,7 @@
 import numpy as np
 import pytest
 
+import bogie
 from bogie import BogieParameters
 from bogie.design import design_map, design_sweep, mass_effect, minimum_zeta_max
 from bogie.sweep import Grid
@@ -48,17 +49,23 @@ def test_bad_grids_fail_before_any_work(tmp_path):
 
 @pytest.mark.parametrize("speed, delays", [(350.0, None), (500.0, None), (350.0, 0.015)])
 def test_fast_selection_matches_the_eq_13_choice_from_the_nsga2_front(speed, delays):
+    from bogie.delay import delayed_index
     from bogie.design import select_gains
-    from bogie.optimize import optimize_gains, stability_index
+    from bogie.numpy_reference import zeta_max as numpy_zeta_max
+    from bogie.optimize import optimize_gains
 
     budget = {"population": 40, "generations": 150} if delays else {}
     fast = select_gains(FAULT, speed, delays_s=delays, **budget)
     front = optimize_gains(FAULT, speed, population=100, generations=150, seed=1, delays_s=delays).select()
-    # Both meet their own zeta_set; the fast one may set it lower (it finds a lower minimum).
-    assert fast["zeta_max"] <= fast["zeta_set"] + 1e-6
+    # The fast design's index, recomputed by another path (NumPy's eigvals; the full-form CTA with
+    # delay), meets its zeta_set; the fast zeta_set may be lower (it finds a lower minimum).
+    if delays:
+        check = delayed_index(FAULT, speed, fast["gains"], delays, form="full").zeta_max
+    else:
+        check = numpy_zeta_max(bogie.LinearModel(FAULT, speed), np.array([fast["gains"]]))[0]
+    assert check == pytest.approx(fast["zeta_max"], abs=1e-8)
+    assert check <= fast["zeta_set"] + 1e-6
     assert fast["zeta_set"] <= front.zeta_set + 5e-4
-    assert stability_index(FAULT, speed, np.array([fast["gains"]]), (delays,) if delays else ())[0] == pytest.approx(
-        fast["zeta_max"], abs=1e-12)
     if fast["zeta_set"] == pytest.approx(front.zeta_set, abs=1e-9):
         # Same constraint: the least effort agrees within 3 %.
         assert fast["effort"] <= front.effort * 1.03

@@ -43,17 +43,17 @@ class NumpyGainProblem(Problem):
         out["F"] = np.column_stack([numpy_reference.zeta_max(self.model, X), np.sum(X**2, axis=1)])
 
 
-def test_front_quality_at_least_that_of_pymoo_over_a_numpy_model():
-    model = LinearModel(FAULT, 350.0)
-    ours, theirs = [], []
-    for seed in (1, 2, 3):
-        front = optimize_gains(FAULT, population=40, generations=40, seed=seed)
-        ours.append(front.hypervolume())
-        res = minimize(NumpyGainProblem(model), NSGA2(pop_size=40), ("n_gen", 40), seed=seed, verbose=False)
-        plain = ParetoFront(res.X, res.F[:, 0], res.F[:, 1], front.settings)
-        theirs.append(plain.hypervolume())
-    assert np.mean(ours) >= np.mean(theirs) - 1e-9 * abs(np.mean(theirs))
-    assert min(ours) > 0
+def test_the_front_is_that_of_pymoo_over_a_numpy_model():
+    # Same NSGA-II, same seed, the objective by the C++ batch or by NumPy's eigvals: the fronts agree
+    # (a wrong or biased C++ index, or gains passed in another order, would change them).
+    front = optimize_gains(FAULT, population=40, generations=40, seed=2)
+    res = minimize(NumpyGainProblem(LinearModel(FAULT, 350.0)), NSGA2(pop_size=40), ("n_gen", 40), seed=2,
+                   verbose=False)
+    order = np.lexsort((res.F[:, 1], res.F[:, 0]))
+    ours = np.lexsort((front.effort, front.zeta_max))
+    np.testing.assert_allclose(front.zeta_max[ours], res.F[order, 0], atol=1e-10)
+    np.testing.assert_allclose(front.gains[ours], res.X[order], rtol=1e-9)
+    assert front.hypervolume() > 0
 
 
 def test_selected_design_at_350_kmh_meets_the_limit_with_least_effort():

@@ -57,12 +57,13 @@ def test_bad_gain_shapes_and_values_are_rejected():
 
 def test_free_oscillator_is_neutral_not_a_division_by_zero():
     p = FAULT.replace(oscillator_frequency=0.0)
-    modes = bogie.modal_analysis(p, 200.0, gains=(1000.0, 20000.0, 1000.0, 20000.0))
+    gains = (1000.0, 20000.0, 1000.0, 20000.0)
+    modes = bogie.modal_analysis(p, 200.0, gains=gains)
     neutral = [m for m in modes.modes if m.neutral]
     assert neutral and all(m.damping_ratio == 0.0 for m in neutral)
     assert np.isfinite(modes.zeta_max) and modes.zeta_max < 0
     # Counting the neutral modes (tolerance 0) puts zeta_max at their numerical noise, near 0 or above.
-    assert bogie.zeta_max(p, 200.0, neutral_tolerance=0.0) > modes.zeta_max
+    assert bogie.zeta_max(p, 200.0, gains, neutral_tolerance=0.0) > modes.zeta_max
 
 
 def test_paper_numbers_for_the_faulty_bogie():
