@@ -3,6 +3,7 @@
 #include <pybind11/stl.h>
 
 #include <optional>
+#include <stdexcept>
 #include <vector>
 
 #include "bindings.hpp"
@@ -14,10 +15,11 @@ using namespace bogie;
 namespace {
 const char* status_name(SimulationStatus s) {
     switch (s) {
+        case SimulationStatus::completed: return "completed";
         case SimulationStatus::diverged: return "diverged";
         case SimulationStatus::flange_exceeded: return "flange_exceeded";
-        default: return "completed";
     }
+    throw std::logic_error("unknown simulation status");
 }
 }  // namespace
 

@@ -4,11 +4,13 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/delay.hpp"
 #include "bogie/eigenvalues.hpp"
 #include "bogie/parallel.hpp"
 
 namespace bogie {
 long long broadcast_size(long long current, long long n, const char* name) {
+    if (n == 0) throw std::invalid_argument(std::string(name) + " must hold at least one entry");
     if (n == 1 || n == current) return current;
     if (current == 1) return n;
     std::ostringstream msg;
@@ -25,8 +27,8 @@ public:
     explicit CaseMatrices(const CaseBatch& cases) : cases_(cases) {}
 
     const Eigen::MatrixXd& system_matrix(long long i) {
-        const long long pi = cases_.params.size() == 1 ? 0 : i;
-        const long long si = cases_.speeds.size() == 1 ? 0 : i;
+        const long long pi = broadcast_index(static_cast<long long>(cases_.params.size()), i);
+        const long long si = broadcast_index(cases_.speeds.size(), i);
         if (pi != param_index_ || si != speed_index_) {
             ss_ = state_space(cases_.params[pi], cases_.speeds(si), cases_.config);
             if (cases_.gains.rows() > 0) full_output_ = output_matrix_full_state(cases_.params[pi]);
@@ -35,7 +37,7 @@ public:
             gain_index_ = -1;
         }
         if (cases_.gains.rows() == 0) return ss_.A;
-        const long long gi = cases_.gains.rows() == 1 ? 0 : i;
+        const long long gi = broadcast_index(cases_.gains.rows(), i);
         if (gi != gain_index_) {
             const Eigen::Vector4d k = cases_.gains.row(gi).transpose();
             closed_.noalias() = ss_.A - ss_.B * gain_matrix(k) * full_output_;
@@ -67,7 +69,6 @@ private:
 
 long long CaseBatch::size() const {
     if (params.empty()) throw std::invalid_argument("params must hold at least one parameter set");
-    if (speeds.size() == 0) throw std::invalid_argument("speeds must hold at least one speed");
     if (gains.rows() > 0 && gains.cols() != 4) {
         std::ostringstream msg;
         msg << "gains must have shape (n, 4), got (" << gains.rows() << ", " << gains.cols() << ")";
@@ -121,20 +122,10 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
 namespace {
 void validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options) {
     if (cases.gains.rows() == 0) throw std::invalid_argument("a delay acts in the feedback: give gains");
-    if (delays.size() == 0) throw std::invalid_argument("delays must hold at least one delay");
     for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
     validate_nodes(options.nodes);
     validate_band(options.band);
     validate_neutral_tolerance(options.neutral_tolerance);
-}
-
-long long delayed_case_count(const CaseBatch& cases, const Eigen::VectorXd& delays) {
-    const long long n = cases.size();
-    if (delays.size() == 1 || delays.size() == n) return n;
-    if (n == 1) return delays.size();
-    std::ostringstream msg;
-    msg << "delays has " << delays.size() << " entries, which does not broadcast against " << n << " cases";
-    throw std::invalid_argument(msg.str());
 }
 
 Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, const DelayOptions& options) {
@@ -145,36 +136,31 @@ Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, 
     return cta_reduced(ss.A, -ss.B, G, tau, options.nodes);
 }
 
-// A single-case view of a batch, for the per-case entry points.
-long long source_index(long long count, long long i) { return count == 1 ? 0 : i; }
 }  // namespace
 
 Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
                                       const DelayOptions& options) {
     validate_delays(cases, delays, options);
-    const long long n = delayed_case_count(cases, delays);
+    const long long base = cases.size();
+    const long long n = broadcast_size(base, delays.size(), "delays");
     if (i < 0 || i >= n) throw std::invalid_argument("case index out of range");
     CaseMatrices matrices(cases);
-    return delayed_matrix(matrices, source_index(cases.size(), i), delays(source_index(delays.size(), i)), options);
+    return delayed_matrix(matrices, broadcast_index(base, i), delays(broadcast_index(delays.size(), i)), options);
 }
 
-Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
-                                     const DelayOptions& options) {
-    return eigenvalues(delayed_system_matrix(cases, delays, i, options));
-}
 
 std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                        const DelayOptions& options, int threads) {
     validate_delays(cases, delays, options);
-    const long long n = delayed_case_count(cases, delays);
     const long long base = cases.size();
+    const long long n = broadcast_size(base, delays.size(), "delays");
     const Eigen::Index states = 2 * dof_count(cases.config);
     std::vector<Modes> result(n);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         for (long long i = begin; i < end; ++i) {
-            const double tau = delays(source_index(delays.size(), i));
-            Modes all = modes(delayed_matrix(matrices, source_index(base, i), tau, options));
+            const double tau = delays(broadcast_index(delays.size(), i));
+            Modes all = modes(delayed_matrix(matrices, broadcast_index(base, i), tau, options));
             Eigen::MatrixXcd top = all.vectors.topRows(states);
             for (Eigen::Index j = 0; j < top.cols(); ++j) {
                 const double norm = top.col(j).norm();
@@ -189,16 +175,16 @@ std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::Vect
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads) {
     validate_delays(cases, delays, options);
-    const long long n = delayed_case_count(cases, delays);
     const long long base = cases.size();
+    const long long n = broadcast_size(base, delays.size(), "delays");
     Eigen::MatrixXd result(n, 3);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         EigenvalueSolver solver;
         for (long long i = begin; i < end; ++i) {
-            const double tau = delays(source_index(delays.size(), i));
+            const double tau = delays(broadcast_index(delays.size(), i));
             const DelayIndex index = band_limited_index(
-                solver.compute(delayed_matrix(matrices, source_index(base, i), tau, options)), options.band,
+                solver.compute(delayed_matrix(matrices, broadcast_index(base, i), tau, options)), options.band,
                 options.neutral_tolerance);
             result.row(i) << index.zeta_max, index.spectral_abscissa, index.roots_in_band;
         }

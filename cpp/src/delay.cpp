@@ -5,6 +5,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/parameters.hpp"
+
 namespace bogie {
 
 void validate_delay(double tau) {
@@ -35,7 +37,7 @@ Eigen::MatrixXd chebyshev_differentiation(int N) {
     validate_nodes(N);
     Eigen::VectorXd x(N + 1), c(N + 1);
     for (int j = 0; j <= N; ++j) {
-        x(j) = std::cos(M_PI * j / N);
+        x(j) = std::cos(kPi * j / N);
         c(j) = ((j == 0 || j == N) ? 2.0 : 1.0) * ((j % 2) ? -1.0 : 1.0);
     }
     Eigen::MatrixXd D(N + 1, N + 1);

@@ -39,6 +39,8 @@ Eigen::VectorXd balance(Eigen::Ref<Eigen::MatrixXd> h) {
     // Parlett-Reinsch: scale row i by 1/f and column i by f (f a power of 2, so exact) until row
     // and column norms match. The bogie's A mixes entries of 1 and 1e4, its CTA matrices 1 and 1e8:
     // balancing makes the QR deflation test relative to comparable magnitudes (as LAPACK's dgebal).
+    // A non-finite entry would make the scaling loops below run forever.
+    if (!h.allFinite()) throw std::invalid_argument("the matrix to balance has non-finite entries");
     const Eigen::Index n = h.rows();
     Eigen::VectorXd scale = Eigen::VectorXd::Ones(n);
     for (bool converged = false; !converged;) {

@@ -4,13 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/delay.hpp"
 #include "bogie/delay_line.hpp"
 #include "bogie/parallel.hpp"
 
 namespace bogie {
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 [[noreturn]] void bad(const char* name, double value, const char* range, const char* why = "") {
     std::ostringstream msg;
@@ -27,9 +26,10 @@ double Disturbance::value(double t) const {
         case DisturbanceKind::impulse: return amplitude;
         case DisturbanceKind::sine: return amplitude * std::sin(2.0 * kPi * frequency * local);
         case DisturbanceKind::sampled: {
-            const double position = local / sample_interval;
-            const auto k = static_cast<Eigen::Index>(std::floor(position));
-            if (k + 1 >= samples.size()) return k + 1 == samples.size() && position == k ? samples(k) : 0.0;
+            // Compared as doubles before the conversion, so a huge position is never cast.
+            const double position = local / sample_interval, last = static_cast<double>(samples.size() - 1);
+            if (position >= last) return position == last ? samples(samples.size() - 1) : 0.0;
+            const auto k = static_cast<Eigen::Index>(position);
             const double f = position - static_cast<double>(k);
             return (1.0 - f) * samples(k) + f * samples(k + 1);
         }
@@ -68,7 +68,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
                                const Eigen::VectorXd& gains, double delay)
     : params_(p), geometry_(std::move(geometry)) {
     validate(p);
-    if (!std::isfinite(delay) || delay < 0.0) bad("delay", delay, "[0, inf) s");
+    validate_delay(delay);
     if (gains.size() != 0) validate_gains(gains);
     if (gains.size() != 0 && config == Configuration::passive)
         throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
@@ -79,15 +79,15 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     m.wheel_rail_damping.setZero();
     const StateSpace ss = state_space(m);
     const int n = dof_count(config);
-    linear_ = ss.A;
     inverse_mass_ = m.mass.diagonal().cwiseInverse();
     input_ = ss.B.bottomRows(n);
+    disturbance_ = ss.F.tail(n);  // M^-1 w: d(t) acts through the primary lateral springs (Eq. 1)
     feedback_ = Eigen::MatrixXd::Zero(2, 2 * n);
     if (gains.size() != 0) feedback_ = gain_matrix(gains) * output_matrix_full_state(p);
     delay_ = delay;
     delayed_ = gains.size() != 0 && delay > 0.0;
-    if (gains.size() != 0 && !delayed_) linear_ -= ss.B * feedback_;
-    dynamics_ = linear_.bottomRows(n);
+    dynamics_ = ss.A.bottomRows(n);
+    if (gains.size() != 0 && !delayed_) dynamics_ -= input_ * feedback_;
 }
 
 Eigen::Vector2d NonlinearModel::control_force(const State& x) const { return -(feedback_ * x); }
@@ -122,16 +122,13 @@ void NonlinearModel::derivative(const State& x, double speed, const Eigen::Vecto
     dx.tail(n).noalias() = dynamics_ * x;
     for (int k = 0; k < 2; ++k) {
         const Eigen::Vector2d q = wheel_rail_forces(k, x, speed);
-        // w d(t) acts through the primary lateral springs (Eq. 1).
-        dx(n + 2 * k) += inverse_mass_(2 * k) * (q(0) + params_.primary_lateral_stiffness * d);
+        dx(n + 2 * k) += inverse_mass_(2 * k) * q(0);
         dx(n + 2 * k + 1) += inverse_mass_(2 * k + 1) * q(1);
     }
+    if (d != 0.0) dx.tail(n) += d * disturbance_;
     if (delayed_) dx.tail(n).noalias() += input_ * u_delayed;
 }
 
-}  // namespace bogie
-
-namespace bogie {
 namespace {
 
 // max |y_w1| over the last two windows [T - 2w, T - w) and [T - w, T].
@@ -206,7 +203,7 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
     AmplitudeWindows windows{duration - options.window, duration - 2.0 * options.window};
 
     State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
-    DelayLine history(h, model.delay(), model.control_force(x));
+    DelayLine history(h, std::min(model.delay(), duration), model.control_force(x));
     const Eigen::Vector2d none = Eigen::Vector2d::Zero();
     long long row = 0;
     const double tau = model.delay();
@@ -302,24 +299,22 @@ std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen
     n = broadcast_size(n, initial_states.rows(), "initial_states");
     validate(options);
     validate(disturbance);
-    for (Eigen::Index i = 0; i < delays.size(); ++i)
-        if (!std::isfinite(delays(i)) || delays(i) < 0.0) bad("delay", delays(i), "[0, inf) s");
+    for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
     if (cases.gains.rows() == 0)
         for (Eigen::Index i = 0; i < delays.size(); ++i)
             if (delays(i) != 0.0) bad("delay", delays(i), "{0} s", " without gains (open loop)");
 
     std::vector<SimulationResult> results(static_cast<std::size_t>(n));
-    auto pick = [](long long count, long long i) { return count == 1 ? 0 : i; };
     parallel_for(n, threads, [&](long long begin, long long end) {
         for (long long i = begin; i < end; ++i) {
-            const BogieParameters& p = cases.params[pick(static_cast<long long>(cases.params.size()), i)];
+            const BogieParameters& p = cases.params[broadcast_index(static_cast<long long>(cases.params.size()), i)];
             Eigen::VectorXd gains;
-            if (cases.gains.rows() > 0) gains = cases.gains.row(pick(cases.gains.rows(), i)).transpose();
+            if (cases.gains.rows() > 0) gains = cases.gains.row(broadcast_index(cases.gains.rows(), i)).transpose();
             const NonlinearModel model(p, cases.config, geometry ? *geometry : ContactGeometry::from_parameters(p),
-                                       gains, delays(pick(delays.size(), i)));
+                                       gains, delays(broadcast_index(delays.size(), i)));
             results[static_cast<std::size_t>(i)] =
-                simulate(model, cases.speeds(pick(cases.speeds.size(), i)),
-                         initial_states.row(pick(initial_states.rows(), i)).transpose(), disturbance, options);
+                simulate(model, cases.speeds(broadcast_index(cases.speeds.size(), i)),
+                         initial_states.row(broadcast_index(initial_states.rows(), i)).transpose(), disturbance, options);
         }
     });
     return results;

@@ -9,7 +9,6 @@ namespace bogie {
 namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
-constexpr double kPi = 3.14159265358979323846;
 
 using P = BogieParameters;
 

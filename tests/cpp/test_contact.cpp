@@ -19,7 +19,7 @@ TEST_CASE("the default geometry is lambda(y) = lambda_e + lambda_2 y^2, odd in y
 }
 
 TEST_CASE("a rolling-radius difference table is interpolated by a smooth spline") {
-    // Sampled from the default polynomial every 1 mm: the natural spline's error is O(h^4) inside.
+    // Sampled from the default polynomial every 1 mm (a cubic, which not-a-knot reproduces).
     const int n = 31;
     Eigen::VectorXd y(n), dr(n);
     for (int i = 0; i < n; ++i) {

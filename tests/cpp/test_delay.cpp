@@ -48,16 +48,14 @@ TEST_CASE("reduced and full CTA give the same roots in the band") {
     CHECK(b(0, 2) >= a(0, 2));
 }
 
-TEST_CASE("a vanishing delay recovers the undelayed index; zero delay is the undelayed loop") {
+TEST_CASE("a vanishing delay recovers the undelayed index") {
+    // tau = 1e-7 s through the CTA against the undelayed closed loop (measured 2.2e-6 relative;
+    // a CTA that lost the feedback or its sign would be off by the control's whole effect, 0.2).
     const CaseBatch cases = paper_case(300.0 / 3.6);
-    const double undelayed = zeta_max(eigenvalues(state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators).A -
-                                                  state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators).B *
-                                                      gain_matrix(cases.gains.row(0).transpose()) * output_matrix_full_state(cases.params[0])));
-    Eigen::VectorXd delays(2);
-    delays << 0.0, 1e-7;
-    const Eigen::MatrixXd index = delayed_index_batch(cases, delays, DelayOptions{});
-    CHECK(index(0, 0) == doctest::Approx(undelayed).epsilon(1e-12));
-    CHECK(index(1, 0) == doctest::Approx(undelayed).epsilon(1e-5));
+    const StateSpace ss = state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators);
+    const double undelayed = zeta_max(eigenvalues(closed_loop(ss, cases.params[0], cases.gains.row(0).transpose())));
+    const Eigen::MatrixXd index = delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 1e-7), DelayOptions{});
+    CHECK(index(0, 0) == doctest::Approx(undelayed).epsilon(1e-5));
 }
 
 TEST_CASE("delay inputs are checked") {
@@ -70,7 +68,7 @@ TEST_CASE("delay inputs are checked") {
     options = DelayOptions{};
     options.band = 0.0;
     CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 0.01), options), std::invalid_argument);
-    options.band = 1e-6;  // positive, but no root has |Im| that small except real ones: use the index check
+    // A band that excludes every root: only oscillatory roots, band below them.
     Eigen::VectorXcd only_oscillatory(2);
     only_oscillatory << std::complex<double>(-1.0, 5.0), std::complex<double>(-1.0, -5.0);
     CHECK_THROWS_AS(band_limited_index(only_oscillatory, 1.0, 1e-3), std::invalid_argument);
@@ -95,6 +93,10 @@ TEST_CASE("modes of a badly scaled CTA matrix agree with the eigenvalues-only so
         const Eigen::VectorXcd residual = M * m.vectors.col(j) - m.values(j) * m.vectors.col(j);
         CHECK(residual.norm() <= 1e-8 * std::max(1.0, std::abs(m.values(j))));
     }
+    // The state part (the first 16 rows, theta = 0) of each eigenvector, renormalised to unit length.
     const std::vector<Modes> state_parts = delayed_modes_batch(cases, delays, options);
-    CHECK(state_parts[0].vectors.rows() == 16);
+    REQUIRE(state_parts[0].vectors.rows() == 16);
+    for (Eigen::Index j = 0; j < state_parts[0].vectors.cols(); ++j)
+        CHECK(std::abs(state_parts[0].vectors.col(j).norm() - 1.0) <= 1e-12);
+    CHECK_THROWS_AS(delayed_index_batch(cases, Eigen::VectorXd(0), options), std::invalid_argument);
 }

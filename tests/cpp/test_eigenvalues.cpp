@@ -1,10 +1,13 @@
 #include <doctest/doctest.h>
 
+#include <limits>
 #include <random>
 #include <stdexcept>
 
 #include "bogie/eigenvalues.hpp"
 #include "bogie/model.hpp"
+#include "bogie/parameters.hpp"
+#include "bogie/stability.hpp"
 #include "helpers.hpp"
 
 using namespace bogie;
@@ -70,10 +73,30 @@ TEST_CASE("structured matrices: zero, diagonal, triangular, Jordan block, rotati
     for (int r = 1; r <= 5; ++r) CHECK(std::abs(bogie_test::nearest(roots, {double(r), 0.0}) - double(r)) <= 1e-8);
 }
 
+TEST_CASE("cyclic permutations need the exceptional shifts: their eigenvalues are the roots of unity") {
+    // The standard Francis shift stalls on a cyclic permutation (all |lambda| = 1, no deflation):
+    // only the exceptional shifts after 10 and 30 iterations make QR converge.
+    EigenvalueSolver solver;
+    for (int n = 3; n <= 12; ++n) {
+        Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n);
+        for (int i = 0; i < n; ++i) P((i + 1) % n, i) = 1.0;
+        const Eigen::VectorXcd values = solver.compute(P);
+        for (int k = 0; k < n; ++k) {
+            const std::complex<double> root = std::polar(1.0, 2.0 * kPi * k / n);
+            CHECK(std::abs(bogie_test::nearest(values, root) - root) <= 1e-12);
+        }
+    }
+}
+
 TEST_CASE("bad matrices are refused") {
     EigenvalueSolver solver;
     CHECK_THROWS_AS(solver.compute(Eigen::MatrixXd::Zero(3, 4)), std::invalid_argument);
     Eigen::MatrixXd A = Eigen::MatrixXd::Identity(3, 3);
     A(1, 2) = std::nan("");
     CHECK_THROWS_AS(solver.compute(A), std::invalid_argument);
+    // An infinite entry once made the balancing loop run forever (modes() balances first).
+    Eigen::MatrixXd B(2, 2);
+    B << 1.0, 1.0, std::numeric_limits<double>::infinity(), 1.0;
+    CHECK_THROWS_AS(balance(B), std::invalid_argument);
+    CHECK_THROWS_AS(modes(B), std::invalid_argument);
 }

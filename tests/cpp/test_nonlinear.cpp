@@ -91,7 +91,8 @@ TEST_CASE("small motions along a linear mode follow it: growth rate and frequenc
         const SimulationResult r = simulate(model, speed, x0, Disturbance{}, options(T));
         REQUIRE(r.status == SimulationStatus::completed);
         const Eigen::VectorXd expected = eps * (mode * std::exp(lambda * T)).real();
-        // RK4 at h = 5e-4 s: (h |lambda|)^4 / 120 per unit time, about 1e-9 for the hunting mode.
+        // RK4 at h = 5e-4 s over 2 s, all modes of the initial state: measured 3.6e-8, 1.5e-8 and
+        // 2.4e-7 of the motion for the three cases.
         CHECK((r.final_state - expected).cwiseAbs().maxCoeff() <= 1e-6 * expected.cwiseAbs().maxCoeff());
     }
 }
@@ -258,4 +259,9 @@ TEST_CASE("a batch over threads equals the runs one by one") {
     }
     CHECK_THROWS_WITH_AS(simulate_batch(cases, Eigen::Vector2d(0.0, 0.01), x0, std::nullopt, Disturbance{}, options(1.0)),
                          doctest::Contains("delays"), std::invalid_argument);
+    // Empty inputs are refused, not answered with no runs.
+    CHECK_THROWS_WITH_AS(simulate_batch(cases, Eigen::VectorXd(0), x0, std::nullopt, Disturbance{}, options(1.0)),
+                         doctest::Contains("at least one"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(simulate_batch(cases, delays, Eigen::MatrixXd(0, 16), std::nullopt, Disturbance{}, options(1.0)),
+                         doctest::Contains("initial_states"), std::invalid_argument);
 }

@@ -6,7 +6,6 @@
 
 #include <Eigen/Dense>
 
-#include "bogie/delay.hpp"
 #include "bogie/model.hpp"
 #include "bogie/stability.hpp"
 
@@ -27,6 +26,8 @@ struct CaseBatch {
 // The case count after broadcasting an input of n entries against `current` cases (1 broadcasts);
 // throws std::invalid_argument naming the input otherwise.
 long long broadcast_size(long long current, long long n, const char* name);
+// The entry of an input of `count` entries that case i uses (a single entry serves every case).
+inline long long broadcast_index(long long count, long long i) { return count == 1 ? 0 : i; }
 
 // threads <= 0: all hardware threads.
 Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance = kDefaultNeutralTolerance,
@@ -40,7 +41,7 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads = 0);
 enum class CtaForm { reduced, full };
 struct DelayOptions {
     int nodes = 20;                            // Chebyshev nodes N (the paper: 20 points)
-    double band = 2.0 * 3.14159265358979323846 * 60.0;  // |Im lambda| limit of the index [rad/s]
+    double band = 2.0 * kPi * 60.0;  // |Im lambda| limit of the index [rad/s]
     CtaForm form = CtaForm::reduced;
     double neutral_tolerance = kDefaultNeutralTolerance;
 };
@@ -56,10 +57,6 @@ Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorX
 // theta = 0) of each unit eigenvector.
 std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                        const DelayOptions& options, int threads = 0);
-// Every eigenvalue of the approximation of case i (unsorted).
-Eigen::VectorXcd delayed_eigenvalues(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
-                                     const DelayOptions& options);
-
 enum class CriticalSpeedStatus { found, stable_throughout, unstable_at_lowest_speed };
 
 struct CriticalSpeedResult {

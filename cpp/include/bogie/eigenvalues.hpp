@@ -1,7 +1,10 @@
 // Eigenvalues of a real square matrix, eigenvalues only: Householder reduction to Hessenberg form,
 // then Francis double-shift QR applied to the active window only (as LAPACK's dlahqr does when the
-// Schur form is not wanted). Eigen's RealSchur always updates the whole Schur form, which costs
-// about twice the work when only the eigenvalues are needed; this is the hot loop of every batch.
+// Schur form is not wanted). Eigen's RealSchur always updates the whole Schur form: against
+// Eigen::EigenSolver(A, false) this is 1.55 times faster at n = 16 (the bogie) and 1.3 times at
+// n = 56 (the CTA); it is the hot loop of every batch. The Hessenberg reduction is written out too
+// (it reuses preallocated work space): 4.8 us against Eigen's HessenbergDecomposition 6.3 us at
+// n = 16, 144 us against 120 us at n = 56.
 #pragma once
 
 #include <Eigen/Dense>

@@ -18,7 +18,6 @@ namespace bogie {
 // States are those of the linear model, [y; y'] with y the DOF of `Configuration`: at most 16, so
 // they live on the stack.
 using State = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 16, 1>;
-using StateMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 16, 16>;
 
 // d(t) of Eq. 1, entering through w (a lateral track displacement [m] acting through k_py).
 enum class DisturbanceKind { none, impulse, sine, sampled };
@@ -66,7 +65,7 @@ public:
     NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
                    const Eigen::VectorXd& gains, double delay);
 
-    int state_count() const { return static_cast<int>(linear_.rows()); }
+    int state_count() const { return static_cast<int>(2 * inverse_mass_.size()); }
     bool delayed_control() const { return delayed_; }
     double delay() const { return delay_; }
     const BogieParameters& parameters() const { return params_; }
@@ -81,8 +80,9 @@ public:
 private:
     BogieParameters params_;
     ContactGeometry geometry_;
-    StateMatrix linear_;                          // A_s
-    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 16> dynamics_;  // its lower half rows
+    // A_s = [[0, I], [dynamics_]]: the suspension's (and, without delay, the control's) linear part.
+    Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, 8, 16> dynamics_;
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> disturbance_;  // M^-1 w
     Eigen::Matrix<double, 2, Eigen::Dynamic, 0, 2, 16> feedback_;  // K_c D T_1 (zero in open loop)
     Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 8, 2> input_;      // M^-1 E
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> inverse_mass_;

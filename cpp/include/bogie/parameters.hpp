@@ -7,6 +7,8 @@
 
 namespace bogie {
 
+inline constexpr double kPi = 3.14159265358979323846;
+
 struct BogieParameters {
     double wheelset_mass = 1900.0;                     // m_w [kg]
     double wheelset_yaw_inertia = 1000.0;              // I_w [kg m^2]
