@@ -24,8 +24,8 @@ import numpy as np
 from bogie import _core
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
-from bogie.stability import (DEFAULT_NEUTRAL_TOLERANCE, _band, _core_params, _delays, _hunting_index, _speeds,
-                             plot_locus)
+from bogie.stability import (DEFAULT_NEUTRAL_TOLERANCE, _band, _core_params, _delays, _hunting_index,
+                             _is_scalar_call, _speeds, plot_locus)
 
 DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
 DEFAULT_BAND_HZ: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi)
@@ -60,9 +60,7 @@ def delayed_index(
         raise ValueError(f"form must be one of {FORMS}, got {form!r}")
     table = _core.delayed_index_batch(_core_params(params), _speeds(speed_kmh), gains_array(gains), _delays(delay_s),
                                       int(nodes), _band(band_hz), form, neutral_tolerance, threads)
-    scalar = (params is None or isinstance(params, BogieParameters)) and np.ndim(speed_kmh) == 0 \
-        and np.ndim(gains) == 1 and np.ndim(delay_s) == 0
-    if scalar:
+    if _is_scalar_call(params, speed_kmh, gains) and gains is not None and np.ndim(delay_s) == 0:
         return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]))
     return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int))
 
@@ -220,10 +218,12 @@ def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), d
                      nodes: Sequence[int] = (5, 10, 15, 20, 30, 40), band_hz: float = DEFAULT_BAND_HZ,
                      form: str = "reduced") -> dict[str, np.ndarray]:
     """The band-limited index and the unrestricted zeta_max against the number of nodes N."""
+    # One eigen-solve per N; the two indices are two filters of the same roots.
     limited, unrestricted = [], []
     for n in nodes:
-        limited.append(delayed_index(params, speed_kmh, gains, delay_s, n, band_hz, form).zeta_max)
-        unrestricted.append(delayed_index(params, speed_kmh, gains, delay_s, n, np.inf, form).zeta_max)
+        values = delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form)
+        limited.append(_core.band_limited_index(values, _band(band_hz), DEFAULT_NEUTRAL_TOLERANCE)[0])
+        unrestricted.append(_core.band_limited_index(values, np.inf, DEFAULT_NEUTRAL_TOLERANCE)[0])
     return {"nodes": np.asarray(nodes), "band_limited": np.asarray(limited), "unrestricted": np.asarray(unrestricted)}
 
 

@@ -20,7 +20,8 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from bogie._json import JsonRecord
-from bogie.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds, optimize_gains, stability_index
+from bogie.optimize import (DEFAULT_GAIN_BOUND, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort, optimize_gains,
+                            stability_index)
 from bogie.parameters import BogieParameters, check_conditions, field_names
 from bogie.sweep import Grid, Progress, run_sweep
 
@@ -65,21 +66,32 @@ def minimum_zeta_max(
         best = int(np.argmin(front.zeta_max))
         return {"zeta_max": float(front.zeta_max[best]), "gains": front.gains[best].tolist(), "method": method,
                 "evaluations": int(front.settings["evaluations"])}
+    x, fun, evaluations = _differential_evolution(
+        lambda gains: stability_index(params, speed_kmh, gains, delays, threads), low, high, population,
+        generations, seed, warm_start)
+    return {"zeta_max": fun, "gains": x.tolist(), "method": method, "evaluations": evaluations}
+
+
+def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, population: int, generations: int,
+                            seed: int, warm_start: Sequence[float] | None) -> tuple[np.ndarray, float, int]:
+    """scipy's DE over the gain box, vectorised: ``objective`` takes gains ``(n, 4)`` and returns
+    ``(n,)``. Starts from ``warm_population`` around ``warm_start`` when given. Returns the best
+    gains, their value and the number of evaluations."""
     from scipy.optimize import differential_evolution
 
-    count = {"n": 0}
+    count = 0
 
-    def objective(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
-        count["n"] += X.shape[1]
-        return stability_index(params, speed_kmh, X.T, delays, threads)
+    def batch(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
+        nonlocal count
+        count += X.shape[1]
+        return objective(X.T)
 
     init = "latinhypercube" if warm_start is None else warm_population(warm_start, low, high, population, seed)
     result = differential_evolution(
-        objective, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
+        batch, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
         seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
     )
-    return {"zeta_max": float(result.fun), "gains": [float(x) for x in result.x], "method": method,
-            "evaluations": count["n"]}
+    return np.asarray(result.x, dtype=float), float(result.fun), count
 
 
 def warm_population(center: Sequence[float], low: np.ndarray, high: np.ndarray, population: int,
@@ -101,7 +113,7 @@ def select_gains(
     params: BogieParameters,
     speed_kmh: float = 350.0,
     bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
-    zeta_limit: float = -0.15,
+    zeta_limit: float = PAPER_ZETA_LIMIT,
     seed: int = 1,
     population: int = 60,
     generations: int = 300,
@@ -119,34 +131,25 @@ def select_gains(
     neighbouring condition; both solves then start around its designs (a smaller budget suffices).
     Returns ``{"gains", "zeta_max", "effort", "zeta_set", "zeta_min", "gains_min", "evaluations"}``.
     """
-    from scipy.optimize import differential_evolution
-
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
     best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None,
                             warm_start=warm_start["gains_min"] if warm_start else None)
     zeta_set = max(best["zeta_max"], float(zeta_limit))
-    gains, evaluations = np.asarray(best["gains"]), best["evaluations"]
+    gains, zeta, evaluations = np.asarray(best["gains"]), best["zeta_max"], best["evaluations"]
     if zeta_set > best["zeta_max"]:
-        max_effort = float(np.sum(np.maximum(low**2, high**2)))
-        count = {"n": 0}
+        scale = max_effort(low, high)
 
-        def penalised_effort(X: np.ndarray) -> np.ndarray:
-            count["n"] += X.shape[1]
-            zeta = stability_index(params, speed_kmh, X.T, delays, threads)
-            return np.sum(X.T**2, axis=1) / max_effort + 1e3 * np.maximum(0.0, zeta - zeta_set)
+        def penalised_effort(G: np.ndarray) -> np.ndarray:
+            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
+            return np.sum(G**2, axis=1) / scale + 1e3 * excess
 
-        init = ("latinhypercube" if warm_start is None
-                else warm_population(warm_start["gains"], low, high, population, seed))
-        result = differential_evolution(
-            penalised_effort, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations,
-            tol=1e-10, seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
-        )
-        candidate = np.asarray(result.x)
-        if stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0] <= zeta_set + 1e-6:
-            gains = candidate  # else keep the minimum-zeta design, which meets zeta_set by construction
-        evaluations += count["n"]
-    zeta = float(stability_index(params, speed_kmh, gains[np.newaxis], delays, threads)[0])
+        candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
+                                                      warm_start["gains"] if warm_start else None)
+        candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
+        if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
+            gains, zeta = candidate, candidate_zeta
+        evaluations += count
     return {"gains": gains.tolist(), "zeta_max": zeta, "effort": float(np.sum(gains**2)), "zeta_set": zeta_set,
             "zeta_min": best["zeta_max"], "gains_min": best["gains"], "evaluations": int(evaluations)}
 

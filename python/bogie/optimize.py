@@ -49,6 +49,11 @@ def gain_bounds(bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFA
     return low, high
 
 
+def max_effort(low: np.ndarray, high: np.ndarray) -> float:
+    """The largest effort ``sum k_i^2`` in the gain box, the scale of the normalised effort."""
+    return float(np.sum(np.maximum(low**2, high**2)))
+
+
 def delays_tuple(delays_s: float | Sequence[float] | None) -> tuple[float, ...]:
     """Design delays as a tuple [s] (empty: no delay); ``ValueError`` for negative or non-finite ones."""
     if delays_s is None:
@@ -213,7 +218,7 @@ def optimize_gains(
     settings = {
         "speed_kmh": float(speed_kmh), "params": params.to_dict(), "lower": low.tolist(), "upper": high.tolist(),
         "population": int(population), "generations": int(generations), "seed": int(seed),
-        "max_effort": float(np.sum(np.maximum(low**2, high**2))), "algorithm": f"{driver} NSGA-II (defaults)",
+        "max_effort": max_effort(low, high), "algorithm": f"{driver} NSGA-II (defaults)",
         "checkpoint_every": int(checkpoint_every), "delays_s": list(delays),
     }
     problem = GainDesignProblem(params, speed_kmh, low, high, threads, delays)

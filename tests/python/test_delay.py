@@ -132,3 +132,12 @@ def test_cta_accuracy_figure_data_converges_spectrally(tmp_path):
     assert main(["delay-accuracy", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "cta_accuracy.png").stat().st_size > 10_000
     assert len((tmp_path / "cta_accuracy.csv").read_text().splitlines()) == 10
+
+
+def test_the_docs_node_convergence_table():
+    # docs/delay.md: the band-limited index stays at -0.060666 from N = 10 to 160, the unrestricted
+    # one drifts onto spurious kHz roots from N = 80 on.
+    result = delay.node_convergence(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=(10, 20, 40, 80, 120, 160))
+    np.testing.assert_allclose(result["band_limited"], -0.060666, atol=5e-7)
+    np.testing.assert_allclose(result["unrestricted"], [-0.060666, -0.060666, -0.060666, -0.038997, -0.028279,
+                                                        -0.021859], atol=5e-7)
