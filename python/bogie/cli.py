@@ -200,6 +200,12 @@ class _ProgressBar:
         if self.bar is not None:
             self.bar.close()
 
+    def __enter__(self) -> "_ProgressBar":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
 
 def cmd_optimize(args) -> None:
     import matplotlib
@@ -216,13 +222,10 @@ def cmd_optimize(args) -> None:
     fig, axes = plt.subplots(1, len(masses), figsize=(6.5 * len(masses), 4.5), squeeze=False)
     for ax, mass in zip(axes[0], masses):
         tag = f"m{mass:g}kg"
-        bar = _ProgressBar(f"NSGA-II, m_o = {mass:g} kg")
-        try:
+        with _ProgressBar(f"NSGA-II, m_o = {mass:g} kg") as bar:
             front = optimize_gains(base.replace(oscillator_mass=mass), args.speed_kmh, tuple(args.bounds), population,
                                    generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.pkl",
                                    driver=args.driver, delays_s=_delays_s(args))
-        finally:
-            bar.close()
         stem = front.save(args.out / f"pareto_front_{tag}")
         chosen = front.select(args.zeta_limit)
         front.plot(ax=ax, zeta_limit=args.zeta_limit)
@@ -252,21 +255,14 @@ def cmd_design_map(args) -> None:
     else:
         frequencies, ratios = design.PAPER_FREQUENCIES_HZ, design.PAPER_DAMPING_RATIOS
         masses_fig4, budget = design.MASS_EFFECT_MASSES_KG, {"population": 60, "generations": 300}
-    options = dict(params=_params(args), speed_kmh=args.speed_kmh, method=args.method, executor=None, **budget)
     args.out.mkdir(parents=True, exist_ok=True)
     with _executor(args) as executor:
-        options["executor"] = executor
-        bar = _ProgressBar("Fig. 2 points")
-        try:
+        options = dict(params=_params(args), speed_kmh=args.speed_kmh, method=args.method, executor=executor, **budget)
+        with _ProgressBar("Fig. 2 points") as bar:
             fig2 = design.design_map(args.out / "fig2_store.jsonl", masses_kg=tuple(args.masses),
                                      frequencies_hz=frequencies, damping_ratios=ratios, progress=bar, **options)
-        finally:
-            bar.close()
-        bar = _ProgressBar("Fig. 4 points")
-        try:
+        with _ProgressBar("Fig. 4 points") as bar:
             fig4 = design.mass_effect(args.out / "fig4_store.jsonl", masses_kg=masses_fig4, progress=bar, **options)
-        finally:
-            bar.close()
     fig2.save(args.out / "fig2_design_map.json")
     fig4.save(args.out / "fig4_mass_effect.json")
     axes = fig2.plot()
@@ -293,24 +289,20 @@ def cmd_delay_study(args) -> None:
     options: dict = {}
     if args.speeds_kmh:
         options["speeds_kmh"] = tuple(args.speeds_kmh)
+    if args.delays_ms:
+        options["delays_s"] = tuple(np.asarray(args.delays_ms) / 1000.0)
     if args.figure in ("5", "6"):
         if args.quick:
-            options["delays_s"] = np.linspace(0.0, 0.1, 11)
+            options.setdefault("delays_s", tuple(np.linspace(0.0, 0.1, 11)))
             options.update({"masses_kg": (10.0, 850.0)} if args.figure == "5"
                            else {"frequencies_hz": (3.0, 5.0, 9.0), "damping_ratios": (0.5,)})
-        if args.delays_ms:
-            options["delays_s"] = np.asarray(args.delays_ms) / 1000.0
         run = functools.partial(studies.delay_study, figure=args.figure, gains=args.gains)
     elif args.figure == "7":
         if args.quick:
             options.update(frequencies_hz=np.linspace(1.0, 10.0, 6), damping_ratios=(0.2, 0.5, 0.8))
-        if args.delays_ms:
-            options["delays_s"] = tuple(np.asarray(args.delays_ms) / 1000.0)
         run = studies.delay_map
     else:
         options.pop("speeds_kmh", None)
-        if args.delays_ms:
-            options["delays_s"] = tuple(np.asarray(args.delays_ms) / 1000.0)
         if args.quick:
             options["frequencies_hz"] = (3.0, 5.0, 9.0)
             options["values"] = studies.ROBUSTNESS_PARAMETERS[args.vary][::2]
@@ -318,12 +310,9 @@ def cmd_delay_study(args) -> None:
     tag = f"fig{args.figure}" + (f"_{args.vary}" if args.figure == "8" else "")
     args.out.mkdir(parents=True, exist_ok=True)
     with _executor(args) as executor:
-        bar = _ProgressBar(f"Fig. {args.figure} rows")
-        try:
+        with _ProgressBar(f"Fig. {args.figure} rows") as bar:
             study = run(args.out / f"{tag}_store.jsonl", params=_params(args), executor=executor, progress=bar,
                         **options)
-        finally:
-            bar.close()
     study.save(args.out / f"{tag}.json")
     study.plot().savefig(args.out / f"{tag}.png", dpi=110)
     zeta = study.zeta_max

@@ -86,13 +86,10 @@ def _diagrams(args, cases, base, executor):
     settings = SimulationSettings(step_s=args.step_ms / 1000.0, duration_s=duration, decimation=0,
                                   window_s=min(2.0, duration / 4))
     args.out.mkdir(parents=True, exist_ok=True)
-    bar = cli._ProgressBar("bifurcation points")
-    try:
+    with cli._ProgressBar("bifurcation points") as bar:
         return bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
                                     refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
                                     initial=args.initial, executor=executor, progress=bar)
-    finally:
-        bar.close()
 
 
 def _table(rows, columns) -> None:
@@ -159,12 +156,9 @@ def cmd_continuation(args) -> None:
     base, cases = _figure_11(args, args.cases)
     with cli._executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
-        bar = cli._ProgressBar("branches")
-        try:
+        with cli._ProgressBar("branches") as bar:
             branches = continuation_study(cases, args.out / "continuation_store.jsonl", base, executor=executor,
                                           progress=bar)
-        finally:
-            bar.close()
     _panels(diagrams, branches).savefig(args.out / "continuation.png", dpi=100)
     rows = []
     for diagram in diagrams:
