@@ -13,6 +13,7 @@ from _timing import best_time
 
 from bogie import PAPER_GAINS, BogieParameters
 from bogie import delay
+from bogie.numpy_reference import zeta_max_of_matrices
 
 
 def main() -> None:
@@ -26,9 +27,7 @@ def main() -> None:
     band = 2 * np.pi * delay.DEFAULT_BAND_HZ
 
     def numpy_full() -> float:  # the same band-limited index, from NumPy's eigenvalues
-        values = np.linalg.eigvals(full)
-        values = values[(np.abs(values.imag) <= band) & (np.abs(values) > 1e-3)]
-        return float(np.max(values.real / np.abs(values)))
+        return float(zeta_max_of_matrices(full, band=band))
 
     t_numpy = best_time(numpy_full, args.repeat)
     t_full_cpp = best_time(lambda: delay.delayed_index(params, speed, PAPER_GAINS, tau, N, form="full", threads=1),

@@ -13,23 +13,11 @@ import time
 import numpy as np
 import pygmo as pg
 from pymoo.algorithms.moo.nsga2 import NSGA2
-from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 
 from bogie import BogieParameters, LinearModel, numpy_reference
 from bogie.optimize import ParetoFront, optimize_gains
-from bogie.numpy_reference import NumpyModel
-
-
-class NumpyProblem(Problem):
-    def __init__(self, model: NumpyModel) -> None:
-        super().__init__(n_var=4, n_obj=2, xl=-1e5, xu=1e5)
-        self.model, self.seconds = model, 0.0
-
-    def _evaluate(self, X, out, *args, **kwargs):
-        start = time.perf_counter()
-        out["F"] = np.column_stack([numpy_reference.zeta_max(self.model, X), np.sum(X**2, axis=1)])
-        self.seconds += time.perf_counter() - start
+from bogie.numpy_reference import NumpyGainProblem, NumpyModel
 
 
 class NumpyPygmoProblem:
@@ -90,7 +78,7 @@ def main() -> None:
     settings = rows[0][3].settings
 
     start = time.perf_counter()
-    problem = NumpyProblem(model)
+    problem = NumpyGainProblem(model)
     res = minimize(problem, NSGA2(pop_size=n), ("n_gen", g), seed=seed, verbose=False)
     rows.append(("pymoo NSGA-II + NumPy model", time.perf_counter() - start, problem.seconds,
                  ParetoFront(res.X, res.F[:, 0], res.F[:, 1], settings)))

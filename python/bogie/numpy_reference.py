@@ -4,8 +4,10 @@ and the "obvious alternative" a user would write, for the benchmarks and tests."
 from __future__ import annotations
 
 import dataclasses
+import time
 
 import numpy as np
+from pymoo.core.problem import Problem
 
 from bogie import _core
 from bogie.model import LinearModel
@@ -34,17 +36,35 @@ def closed_loops(model: LinearModel | NumpyModel, gains: np.ndarray) -> np.ndarr
     return arrays.A[np.newaxis] - arrays.B[np.newaxis] @ (Kc @ arrays.DT1[np.newaxis])
 
 
-def zeta_max_of_matrices(matrices: np.ndarray, neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE) -> np.ndarray:
-    """zeta_max of a stack of system matrices by ``numpy.linalg.eigvals``."""
+def zeta_max_of_matrices(matrices: np.ndarray, neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
+                         band: float = np.inf) -> np.ndarray:
+    """zeta_max of a stack of system matrices by ``numpy.linalg.eigvals``, over the roots with
+    ``|Im| <= band`` [rad/s] (all by default; the delayed index uses a band)."""
     values = np.linalg.eigvals(matrices)
     modulus = np.abs(values)
-    ratio = np.where(modulus > neutral_tolerance, values.real / np.maximum(modulus, 1e-300), -np.inf)
+    counted = (modulus > neutral_tolerance) & (np.abs(values.imag) <= band)
+    ratio = np.where(counted, values.real / np.maximum(modulus, 1e-300), -np.inf)
     return ratio.max(axis=-1)
 
 
 def zeta_max(model: LinearModel | NumpyModel, gains: np.ndarray) -> np.ndarray:
     """zeta_max of the closed loops of ``model`` for gains ``(n, 4)``, all in NumPy."""
     return zeta_max_of_matrices(closed_loops(model, gains))
+
+
+class NumpyGainProblem(Problem):
+    """The gain design of Eq. 12 as a pymoo problem over the NumPy model (what a user without the
+    C++ batch would write): objectives zeta_max and effort; ``seconds`` sums the evaluation time."""
+
+    def __init__(self, model: LinearModel | NumpyModel, bound: float = 1e5) -> None:
+        super().__init__(n_var=4, n_obj=2, xl=-bound, xu=bound)
+        self.model = model if isinstance(model, NumpyModel) else NumpyModel.of(model)
+        self.seconds = 0.0
+
+    def _evaluate(self, X, out, *args, **kwargs):
+        start = time.perf_counter()
+        out["F"] = np.column_stack([zeta_max(self.model, X), np.sum(X**2, axis=1)])
+        self.seconds += time.perf_counter() - start
 
 
 @dataclasses.dataclass(frozen=True)

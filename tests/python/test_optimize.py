@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 from pymoo.algorithms.moo.nsga2 import NSGA2
-from pymoo.core.problem import Problem
 from pymoo.optimize import minimize
 
 import bogie
-from bogie import PAPER_GAINS, BogieParameters, LinearModel, numpy_reference
+from bogie import PAPER_GAINS, BogieParameters, LinearModel
+from bogie.numpy_reference import NumpyGainProblem
 from bogie.optimize import ParetoFront, optimize_gains, select_design
 
 FAULT = BogieParameters().with_yaw_damper_fault()
@@ -30,17 +30,6 @@ def test_runs_are_reproducible_by_seed():
     c = optimize_gains(FAULT, population=20, generations=10, seed=6)
     assert np.array_equal(a.gains, b.gains) and not np.array_equal(a.gains, c.gains)
     assert a.settings["evaluations"] == 200
-
-
-class NumpyGainProblem(Problem):
-    """The plain alternative: the same objectives with the closed loops and eigvals in NumPy."""
-
-    def __init__(self, model):
-        super().__init__(n_var=4, n_obj=2, xl=-1e5, xu=1e5)
-        self.model = model
-
-    def _evaluate(self, X, out, *args, **kwargs):
-        out["F"] = np.column_stack([numpy_reference.zeta_max(self.model, X), np.sum(X**2, axis=1)])
 
 
 def test_the_front_is_that_of_pymoo_over_a_numpy_model():
