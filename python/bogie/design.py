@@ -6,7 +6,7 @@ gains in the box can reach. Two methods give it:
 
 - ``"de"`` (default, the fast path): differential evolution on zeta_max alone over the gain box
   (scipy, one batch call per generation). Validated against NSGA-II in the tests: it reaches the
-  NSGA-II front's minimum or a lower one.
+  NSGA-II front's minimum to 5e-4, or a lower one.
 - ``"nsga2"``: the paper's NSGA-II (population and generations settable), the front's minimum.
 """
 

@@ -45,6 +45,7 @@ def test_newton_refinement_converges_and_cta_converges_to_it():
     guesses = in_band[np.argsort(-in_band.real / np.abs(in_band))][:6]
     refined = delay.refine_roots(A0, A1, tau, guesses)
     assert refined.converged.all() and refined.residuals.max() < 1e-14
+    assert refined.iterations.max() <= 2  # from the N = 40 CTA, already accurate (measured: 1 step)
     errors = {}
     for nodes in (4, 8, 20):
         cta = delay.delayed_eigenvalues(FAULT, 350.0, PAPER_GAINS, tau, nodes=nodes)

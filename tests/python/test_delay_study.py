@@ -100,5 +100,6 @@ def test_warm_started_fig_7_row_matches_cold_selection(tmp_path):
     result = delay_map(tmp_path / "row.jsonl", speeds_kmh=(350.0,), delays_s=(0.015,), frequencies_hz=frequencies,
                        damping_ratios=(0.5,))
     cold = [select_gains(FAULT.replace(oscillator_frequency=f), 350.0, delays_s=0.015)["zeta_max"] for f in frequencies]
-    # The warm start keeps the fast path's quality along the row (2e-3: a tenth of Fig. 7's contour step).
+    # The warm start keeps the fast path's quality along the row, to 2e-3 (the two budgets' agreement
+    # at 99.2 % of the full Fig. 7 map, docs/delay.md).
     assert np.allclose(result.zeta_max[0, 0, 0], cold, atol=2e-3)

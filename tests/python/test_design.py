@@ -14,8 +14,7 @@ def test_fast_path_reaches_the_nsga2_front_minimum(mass, frequency, ratio):
     params = FAULT.replace(oscillator_mass=mass, oscillator_frequency=frequency, oscillator_damping_ratio=ratio)
     fast = minimum_zeta_max(params, method="de")
     full = minimum_zeta_max(params, method="nsga2", population=100, generations=100)
-    # The fast path must be at least as good as NSGA-II's front extreme (5e-4: a tenth of the
-    # contour spacing of Fig. 2).
+    # The fast path must be as good as NSGA-II's front extreme, to 5e-4.
     assert fast["zeta_max"] <= full["zeta_max"] + 5e-4
     assert fast["method"] == "de" and full["method"] == "nsga2"
 
