@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "bogie/delay_line.hpp"
 #include "bogie/nonlinear.hpp"
 
 namespace py = pybind11;
@@ -62,13 +63,15 @@ void bind_nonlinear(py::module_& m) {
     m.def("simulate_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Configuration config,
              Eigen::VectorXd delays, Eigen::MatrixXd initial_states, std::optional<ContactGeometry> geometry,
-             const Disturbance& disturbance, const SimulationOptions& options, int threads) {
+             const Disturbance& disturbance, const SimulationOptions& options, int threads,
+             Eigen::MatrixXd initial_histories) {
               if (gains.size() == 0) gains.resize(0, 4);
               const CaseBatch cases{std::move(params), std::move(speeds), std::move(gains), config};
               std::vector<SimulationResult> results;
               {
                   py::gil_scoped_release release;
-                  results = simulate_batch(cases, delays, initial_states, geometry, disturbance, options, threads);
+                  results = simulate_batch(cases, delays, initial_states, geometry, disturbance, options, threads,
+                                           initial_histories);
               }
               py::list out;
               for (auto& r : results) {
@@ -80,13 +83,17 @@ void bind_nonlinear(py::module_& m) {
                   d["final_state"] = std::move(r.final_state);
                   d["amplitude"] = r.amplitude;
                   d["previous_amplitude"] = r.previous_amplitude;
+                  d["final_history"] = std::move(r.final_history);
                   out.append(d);
               }
               return out;
           },
           py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("config"), py::arg("delays"),
           py::arg("initial_states"), py::arg("geometry"), py::arg("disturbance"), py::arg("options"),
-          py::arg("threads") = 0, "RK4 runs of the nonlinear model, one per case; GIL released.");
+          py::arg("threads") = 0, py::arg("initial_histories") = Eigen::MatrixXd(),
+          "RK4 runs of the nonlinear model, one per case; GIL released.");
+    m.def("history_nodes", &history_nodes, py::arg("delay"), py::arg("count"),
+          "The Chebyshev points theta_j on [-delay, 0] of a control history, from 0 down to -delay [s].");
 
     m.def("nonlinear_derivative",
           [](const BogieParameters& p, Configuration config, const ContactGeometry& geometry, Eigen::VectorXd gains,

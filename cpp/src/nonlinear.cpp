@@ -177,7 +177,8 @@ void check_speed_range(double speed, const SimulationOptions& o) {
 }  // namespace
 
 SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen::VectorXd& x0,
-                          const Disturbance& disturbance, const SimulationOptions& options) {
+                          const Disturbance& disturbance, const SimulationOptions& options,
+                          const Eigen::MatrixXd& initial_history) {
     validate(options);
     validate(disturbance);
     check_speed_range(speed, options);
@@ -203,7 +204,15 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
     AmplitudeWindows windows{duration - options.window, duration - 2.0 * options.window};
 
     State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
-    DelayLine history(h, std::min(model.delay(), duration), model.control_force(x));
+    std::optional<ChebyshevHistory> prehistory;
+    if (initial_history.size() > 0) {
+        if (!model.delayed_control()) bad("delay", model.delay(), "(0, inf) s", " for an initial history");
+        if (initial_history.cols() != 2 || initial_history.rows() < 2)
+            throw std::invalid_argument("initial history must have 2 columns (u1, u2) and at least 2 rows (nodes)");
+        if (!initial_history.allFinite()) throw std::invalid_argument("initial history must be finite");
+        prehistory.emplace(model.delay(), initial_history);
+    }
+    DelayLine history(h, std::min(model.delay(), duration), model.control_force(x), prehistory);
     const Eigen::Vector2d none = Eigen::Vector2d::Zero();
     long long row = 0;
     const double tau = model.delay();
@@ -258,6 +267,12 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
         result.states.conservativeResize(row, ns);
         result.amplitude = windows.last;
         result.previous_amplitude = windows.previous;
+        if (prehistory) {  // the force of the end state joins the samples, then the nodes before t
+            history.push(model.control_force(x));
+            const Eigen::VectorXd theta = history_nodes(model.delay(), static_cast<int>(initial_history.rows()));
+            result.final_history.resize(theta.size(), 2);
+            for (Eigen::Index j = 0; j < theta.size(); ++j) result.final_history.row(j) = history.at(t + theta(j)).transpose();
+        }
         return result;
     };
 
@@ -293,10 +308,17 @@ std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen
                                              const Eigen::MatrixXd& initial_states,
                                              const std::optional<ContactGeometry>& geometry,
                                              const Disturbance& disturbance, const SimulationOptions& options,
-                                             int threads) {
+                                             int threads, const Eigen::MatrixXd& initial_histories) {
     long long n = cases.size();
     n = broadcast_size(n, delays.size(), "delays");
     n = broadcast_size(n, initial_states.rows(), "initial_states");
+    const bool given_history = initial_histories.rows() > 0;
+    if (given_history) {
+        n = broadcast_size(n, initial_histories.rows(), "initial_histories");
+        if (initial_histories.cols() < 4 || initial_histories.cols() % 2 != 0)
+            throw std::invalid_argument("initial_histories must have 2 (N + 1) columns with N >= 1, got " +
+                                        std::to_string(initial_histories.cols()));
+    }
     validate(options);
     validate(disturbance);
     for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
@@ -312,9 +334,16 @@ std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen
             if (cases.gains.rows() > 0) gains = cases.gains.row(broadcast_index(cases.gains.rows(), i)).transpose();
             const NonlinearModel model(p, cases.config, geometry ? *geometry : ContactGeometry::from_parameters(p),
                                        gains, delays(broadcast_index(delays.size(), i)));
+            Eigen::MatrixXd history;
+            if (given_history) {  // the row [u1, u2 at theta_0, u1, u2 at theta_1, ...] as nodes x 2
+                const Eigen::VectorXd row = initial_histories.row(broadcast_index(initial_histories.rows(), i));
+                history = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
+                    row.data(), row.size() / 2, 2);
+            }
             results[static_cast<std::size_t>(i)] =
                 simulate(model, cases.speeds(broadcast_index(cases.speeds.size(), i)),
-                         initial_states.row(broadcast_index(initial_states.rows(), i)).transpose(), disturbance, options);
+                         initial_states.row(broadcast_index(initial_states.rows(), i)).transpose(), disturbance, options,
+                         history);
         }
     });
     return results;

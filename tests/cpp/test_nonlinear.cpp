@@ -126,6 +126,71 @@ TEST_CASE("the delay line interpolates to fourth order and holds the initial his
     CHECK((line.at(0.405) - u(0.405)).norm() <= 1e-12);
 }
 
+TEST_CASE("a Chebyshev history is exact for polynomials of its degree and spectral for smooth forces") {
+    const double tau = 0.015;
+    const Eigen::VectorXd theta = history_nodes(tau, 6);
+    CHECK(theta(0) == 0.0);
+    CHECK(theta(5) == doctest::Approx(-tau).epsilon(1e-15));
+    auto quintic = [](double t) { return 3.0 - 2e3 * t + 4e6 * std::pow(t, 3) - 1e10 * std::pow(t, 5); };
+    Eigen::MatrixXd values(6, 2);
+    for (int j = 0; j < 6; ++j) values.row(j) << quintic(theta(j)), std::cos(300.0 * theta(j));
+    const ChebyshevHistory quintic_history(tau, values);
+    // A force at 48 Hz (300 rad/s, ten times the hunting frequency) on 13 nodes: the Chebyshev bound
+    // 2 (omega tau / 4)^13 / 13! = 3.0e-9; measured 1.5e-9.
+    const Eigen::VectorXd theta13 = history_nodes(tau, 13);
+    Eigen::MatrixXd cosine(13, 2);
+    for (int j = 0; j < 13; ++j) cosine.row(j) << std::cos(300.0 * theta13(j)), std::sin(300.0 * theta13(j));
+    const ChebyshevHistory cosine_history(tau, cosine);
+    for (const double s : {0.0, -0.001, -0.0042, -0.0075, -0.0133, -0.015}) {
+        CHECK(quintic_history.at(s)(0) == doctest::Approx(quintic(s)).epsilon(1e-12));
+        CHECK(std::abs(cosine_history.at(s)(0) - std::cos(300.0 * s)) <= 3e-9);
+        CHECK(std::abs(cosine_history.at(s)(1) - std::sin(300.0 * s)) <= 3e-9);
+    }
+    CHECK_THROWS_AS(history_nodes(tau, 1), std::invalid_argument);
+    CHECK_THROWS_AS(history_nodes(0.0, 5), std::invalid_argument);
+}
+
+TEST_CASE("a run continued from its final state and history is the run in one piece") {
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);
+    x0(0) = 0.004;
+    const double tau = 0.015;
+    const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                               tau);
+    const Eigen::MatrixXd constant = model.control_force(x0).transpose().replicate(13, 1);
+    // The constant history given as nodes is the default history.
+    const SimulationResult plain = simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(0.6, 1e-4, 0));
+    const SimulationResult whole = simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(0.6, 1e-4, 0), constant);
+    CHECK((plain.final_state - whole.final_state).cwiseAbs().maxCoeff() <= 1e-12 * plain.final_state.cwiseAbs().maxCoeff());
+    const SimulationResult first = simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(0.3, 1e-4, 0), constant);
+    REQUIRE(first.final_history.rows() == 13);
+    const Eigen::Vector2d end_force = model.control_force(first.final_state);
+    CHECK((first.final_history.row(0).transpose() - end_force).norm() <= 1e-12 * end_force.norm());
+    const SimulationResult second =
+        simulate(model, 350.0 / 3.6, first.final_state, Disturbance{}, options(0.3, 1e-4, 0), first.final_history);
+    // The restart differs from the run in one piece only by the history's interpolation (degree 12
+    // over 15 ms of a motion at a few Hz): measured 1e-13 of the state; forgetting the history
+    // (constant from the restart's state) is wrong by 3 % of it.
+    const double error = (second.final_state - whole.final_state).cwiseAbs().maxCoeff();
+    CAPTURE(error);
+    CHECK(error <= 1e-11 * whole.final_state.cwiseAbs().maxCoeff());
+    const SimulationResult forgetful = simulate(model, 350.0 / 3.6, first.final_state, Disturbance{}, options(0.3, 1e-4, 0));
+    CHECK((forgetful.final_state - whole.final_state).cwiseAbs().maxCoeff() >= 1e-2 * whole.final_state.cwiseAbs().maxCoeff());
+
+    const NonlinearModel undelayed(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
+                                   0.0);
+    CHECK_THROWS_WITH_AS(simulate(undelayed, 350.0 / 3.6, x0, Disturbance{}, options(0.3), constant),
+                         doctest::Contains("delay"), std::invalid_argument);
+    CHECK_THROWS_WITH_AS(simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(0.3), Eigen::MatrixXd::Zero(5, 3)),
+                         doctest::Contains("2 columns"), std::invalid_argument);
+    CaseBatch cases{{p}, Eigen::VectorXd::Constant(1, 350.0 / 3.6), paper_gains().transpose(),
+                    Configuration::with_oscillators};
+    CHECK_THROWS_WITH_AS(simulate_batch(cases, Eigen::VectorXd::Constant(1, tau), x0.transpose(), std::nullopt,
+                                        Disturbance{}, options(0.3), 1, Eigen::MatrixXd::Zero(1, 5)),
+                         doctest::Contains("initial_histories"), std::invalid_argument);
+}
+
 TEST_CASE("a delay far below the step reproduces the undelayed run") {
     const BogieParameters p = [] { BogieParameters q; q.yaw_damper_fault = true; return q; }();
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);

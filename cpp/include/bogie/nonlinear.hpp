@@ -55,6 +55,7 @@ struct SimulationResult {
     Eigen::VectorXd final_state;  // the state at end_time
     double amplitude = 0.0;           // max |y_w1| over the last window [m]
     double previous_amplitude = 0.0;  // max |y_w1| over the window before it [m]
+    Eigen::MatrixXd final_history;    // u(end_time + theta_j) [N] at the initial history's nodes (rows)
 };
 
 // One case's equations of motion: x' = A_s x + M^-1 [Q(x, v) + E u + w d], A_s the suspension's
@@ -90,17 +91,23 @@ private:
     bool delayed_ = false;
 };
 
-// Integrates one case from x0 (the history before t = 0 is x0) at speed v(t) = speed + rate t.
+// Integrates one case from x0 at speed v(t) = speed + rate t. The delayed control's history before
+// t = 0 is the force of x0, or, given initial_history (rows: u [N] at history_nodes(delay, rows),
+// 2 columns; delayed models only), its Chebyshev interpolant; then the result's final_history is
+// the force at the same nodes before the end.
 SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen::VectorXd& x0,
-                          const Disturbance& disturbance, const SimulationOptions& options);
+                          const Disturbance& disturbance, const SimulationOptions& options,
+                          const Eigen::MatrixXd& initial_history = Eigen::MatrixXd());
 
 // Many cases in one call over threads: the cases of `cases` (params, speeds, gains broadcast) with
 // delays (1 or n entries [s]) and initial states (1 or n rows). Without a geometry each case uses
-// the conicity polynomial of its parameters.
+// the conicity polynomial of its parameters. initial_histories: 0 rows (the force of x0 before
+// t = 0), or 1 or n rows [u1, u2 at theta_0, u1, u2 at theta_1, ...] (2 (N + 1) columns, N >= 1).
 std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                              const Eigen::MatrixXd& initial_states,
                                              const std::optional<ContactGeometry>& geometry,
                                              const Disturbance& disturbance, const SimulationOptions& options,
-                                             int threads = 0);
+                                             int threads = 0,
+                                             const Eigen::MatrixXd& initial_histories = Eigen::MatrixXd());
 
 }  // namespace bogie
