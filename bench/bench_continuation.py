@@ -2,8 +2,9 @@
 
     python bench/bench_continuation.py
 
-The branch (passive bogie with fault, from 1.1 times the linear critical speed down through the
-fold and up the unstable part to the Hopf point) and the brute-force diagram over the branch's
+The branch (passive bogie with fault, 7 Hz undelayed, 5 Hz with 15 ms delay: from 1.1 times the
+linear critical speed down through the fold and up the unstable part to the Hopf point; the
+delayed one with its control history among the unknowns) and the brute-force diagram over the branch's
 speed range (31 speeds x 4 amplitudes x 15 s, plus the followed branch and its fold bisection),
 timed in one run; both give the fold, only the continuation the unstable branch and the Hopf point.
 """
@@ -17,17 +18,16 @@ from pathlib import Path
 import numpy as np
 
 from bogie import BogieParameters
-from bogie.bifurcation import bifurcation_diagrams
+from bogie.bifurcation import bifurcation_diagrams, linear_critical_kmh
 from bogie.continuation import continue_branch
 from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
-from bogie.stability import critical_speed
 
 
 def main() -> None:
     base = BogieParameters()
-    for name in ("passive-fault", "7hz-0.5-0ms"):
+    for name in ("passive-fault", "7hz-0.5-0ms", "5hz-0.5-15ms"):
         case = with_gains(select_cases(figure_11_cases(), [name]), base)[0]
-        linear = critical_speed(case.params(base), case.gains, case.configuration).speed_kmh
+        linear = linear_critical_kmh(case, base)
         start = time.perf_counter()
         branch = continue_branch(case, base, start_speed_kmh=1.1 * linear, linear_critical_kmh=linear)
         continuation = time.perf_counter() - start

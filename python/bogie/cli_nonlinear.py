@@ -256,7 +256,7 @@ def add_parsers(sub) -> None:
 
     p = sub.add_parser("continuation", help="hunting branches by shooting and continuation: folds, Hopf points, "
                                              "stability, over the brute-force diagrams")
-    _diagram_options(p, "Fig. 11 cases (default all; delayed ones: brute force only)")
+    _diagram_options(p, "Fig. 11 cases (default all)")
     cli._sweep_options(p, "continuation")
     p.set_defaults(run=cmd_continuation)
 

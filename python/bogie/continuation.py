@@ -1,14 +1,19 @@
 """Hunting limit cycles by shooting, and their branch by pseudo-arclength continuation in speed.
 
-A cycle is a zero of ``G(x0, T) = Phi(x0, T; v) - x0`` with the phase condition ``y_w1(0) = 0`` (a
-Poincare section; the orbit crosses it upwards). ``Phi`` is the C++ RK4 flow over one period with
-the step ``T / steps_per_period``. Each Newton step makes one batch call of ``2 n + 3`` runs: the
-orbit, one run per perturbed state component (the monodromy matrix ``M = dPhi/dx0`` by forward
-differences, central) and two at perturbed speeds (``dPhi/dv``); ``dPhi/dT`` is the vector field
-at the end point. The Floquet multipliers are the eigenvalues of ``M``; one of them is 1 (the trivial one,
-the orbit's own direction), reported as a check.
+A cycle is a zero of ``G(p, T) = Phi(p, T; v) - p`` with the phase condition ``y_w1(0) = 0`` (a
+Poincare section; the orbit crosses it upwards). The point ``p`` is the state ``x0``; with a delay
+``tau`` in the control the loop's state also holds the past actuator forces, so ``p`` is ``x0``
+followed by the forces ``u(theta_j)`` at the Chebyshev nodes on ``[-tau, 0]`` (their interpolant is
+the history the C++ run starts from, and the run returns the forces at the same nodes before its
+end). ``Phi`` is the C++ RK4 flow over one period with the step ``T / steps_per_period``. Each
+Newton step makes one batch call of ``2 m + 3`` runs (``m`` unknowns in ``p``): the orbit, one run
+per perturbed component (the monodromy matrix ``M = dPhi/dp`` by central differences) and two at
+perturbed speeds (``dPhi/dv``); two more runs at ``T +- dT`` give ``dPhi/dT``. The Floquet
+multipliers are the eigenvalues of ``M`` (with a delay, those of the discretised monodromy
+operator: the dominant ones converge with the nodes, see ``docs/continuation.md``); one of them is
+1 (the trivial one, the orbit's own direction), reported as a check.
 
-The branch is followed in speed by pseudo-arclength continuation (unknowns ``x0, T, v``, scaled),
+The branch is followed in speed by pseudo-arclength continuation (unknowns ``p, T, v``, scaled),
 through folds, which are located where the tangent's speed component changes sign (bisection on
 the step). Started from a stable cycle of a direct integration, it runs down to the fold and back
 up along the unstable branch until the amplitude vanishes at the Hopf point, whose speed is then
@@ -18,7 +23,7 @@ Nonsmooth parts: the flange force is continuous with a kink at ``|y| = delta`` (
 saltation matrix is the identity and the flow is C1); the integrator splits every step where the
 motion meets the kink, so the flow map and its finite-difference derivative keep RK4's fourth
 order. The saturation law is C1 at ``beta = 3`` (a jump in the fourth derivative of the motion
-only). The undelayed model only: with a delay the state includes the history (see the notes).
+only).
 """
 
 from __future__ import annotations
@@ -30,7 +35,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from bogie.nonlinear import SimulationSettings, simulate_many, wheel_rail_rhs
+from bogie.model import state_names
+from bogie.nonlinear import Simulation, SimulationSettings, simulate_many
 from bogie.nonlinear_cases import NonlinearCase
 from bogie.parameters import BogieParameters
 
@@ -47,9 +53,16 @@ class Cycle:
     state: np.ndarray         # on the section y_w1 = 0, rising
     amplitude_m: float        # max |y_w1| over the orbit
     multipliers: np.ndarray   # Floquet multipliers, by decreasing modulus
-    residual_m: float         # max |Phi(x0, T) - x0| at convergence
+    residual_m: float         # max |Phi(p, T) - p| over the state at convergence
     iterations: int
     converged: bool
+    #: With a delay: the actuator forces u1, u2 [N] at the history nodes before the section (rows).
+    history: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))
+
+    @property
+    def point(self) -> np.ndarray:
+        """The shooting unknowns: the state, then the history's forces (flattened)."""
+        return np.concatenate([self.state, self.history.ravel()])
 
     @property
     def trivial_multiplier_error(self) -> float:
@@ -64,87 +77,149 @@ class Cycle:
 
 
 class ShootingProblem:
-    """The flow of one case's undelayed nonlinear model over one period, and its derivatives."""
+    """The flow of one case's nonlinear model over one period, and its derivatives.
 
-    def __init__(self, case: NonlinearCase, base: BogieParameters, steps_per_period: int = 400):
-        if case.gains is not None and case.delay_s > 0:
-            raise ValueError(f"case {case.name}: shooting needs the undelayed model (delay_s = 0); "
-                             "the delayed loop's state includes its history")
+    The shooting point is the state, then, for a delayed case, the actuator forces at
+    ``history_intervals + 1`` Chebyshev nodes on ``[-tau, 0]`` (``[u1, u2]`` per node, flattened).
+    """
+
+    def __init__(self, case: NonlinearCase, base: BogieParameters, steps_per_period: int = 400,
+                 history_intervals: int = 8):
         if steps_per_period < 50:
             raise ValueError(f"steps_per_period = {steps_per_period} is outside the allowed range [50, inf)")
+        if history_intervals < 2:
+            raise ValueError(f"history_intervals = {history_intervals} is outside the allowed range [2, inf)")
         self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
         self.gains = case.gains
+        self.delay_s = case.delay_s if case.gains is not None else 0.0
+        self.delayed = self.delay_s > 0
+        self.state_count = len(state_names(case.configuration))
+        self.history_count = history_intervals + 1 if self.delayed else 0
+        self.size = self.state_count + 2 * self.history_count
+        self.rate_index = self.state_count // 2  # dy_w1/dt
 
-    def flow(self, state: np.ndarray, period_s: float, speed_kmh: float):
-        """``Phi``, ``M = dPhi/dx0``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its samples)."""
+    def split(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The state and the history (rows: nodes; columns u1, u2 [N]) of a shooting point."""
+        return point[:self.state_count], point[self.state_count:].reshape(-1, 2)
+
+    def point(self, run: Simulation) -> np.ndarray:
+        """The shooting point at the end of a run (made with an initial history when delayed)."""
+        return np.concatenate([run.final_state, run.final_history.ravel()]) if self.delayed else run.final_state
+
+    def magnitudes(self, point: np.ndarray) -> np.ndarray:
+        """Each unknown's typical size: the largest entry of its block (state, or history forces)."""
+        sizes = np.empty(point.size)
+        for block in (slice(0, self.state_count), slice(self.state_count, point.size)):
+            sizes[block] = np.max(np.abs(point[block]), initial=0.0)
+        return sizes
+
+    def runs(self, points: np.ndarray, speeds_kmh, duration_s: float, step_s: float,
+             settings: SimulationSettings | None = None) -> list[Simulation]:
+        """One batch of runs from shooting points (state, and history when delayed)."""
+        states, histories = points[:, :self.state_count], None
+        if self.delayed:
+            histories = points[:, self.state_count:].reshape(len(points), self.history_count, 2)
+        # No samples kept: the one window over the whole run gives the amplitude max |y_w1|.
+        settings = settings or SimulationSettings(decimation=0, flange_margin_m=np.inf, divergence_limit=np.inf,
+                                                  window_s=duration_s)
+        settings = dataclasses.replace(settings, step_s=step_s, duration_s=duration_s)
+        return simulate_many(self.params, speeds_kmh, states, self.gains, self.delay_s, settings=settings,
+                             initial_histories=histories)
+
+    def flow(self, point: np.ndarray, period_s: float, speed_kmh: float):
+        """``Phi``, ``M = dPhi/dp``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its amplitude)."""
         if not (np.isfinite(period_s) and period_s > 0):
             raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
-        n = state.size
-        # Central differences (error O(step^2)), all runs in one batch: the orbit, +-step on each
-        # state component, +-dv on the speed.
-        steps = np.maximum(1e-5 * np.maximum(np.abs(state), 1e-3 * np.max(np.abs(state))), 1e-12)
+        m = point.size
+        # Central differences (error O(step^2)), in one batch: the orbit, +-step on each component,
+        # +-dv on the speed; then the period's +-dT (another step length, so another call).
+        sizes = self.magnitudes(point)
+        steps = np.maximum(1e-5 * np.maximum(np.abs(point), 1e-3 * sizes), 1e-12)
         dv = 1e-4 * speed_kmh
         perturbations = np.diag(steps)
-        states = np.vstack([state, state + perturbations, state - perturbations, state, state])
-        speeds = np.r_[np.full(2 * n + 1, speed_kmh), speed_kmh + dv, speed_kmh - dv]
-        settings = SimulationSettings(step_s=period_s / self.steps, duration_s=period_s, decimation=1,
-                                      flange_margin_m=np.inf, divergence_limit=np.inf, window_s=period_s)
-        runs = simulate_many(self.params, speeds, states, self.gains, 0.0, settings=settings)
-        phi = runs[0].final_state
-        plus = np.array([r.final_state for r in runs[1:n + 1]])
-        minus = np.array([r.final_state for r in runs[n + 1:2 * n + 1]])
-        monodromy = ((plus - minus) / (2 * steps[:, None])).T
-        d_speed = (runs[2 * n + 1].final_state - runs[2 * n + 2].final_state) / (2 * dv)
-        d_period = wheel_rail_rhs(self.params, speed_kmh, phi, self.gains)
-        return phi, monodromy, d_period, d_speed, runs[0]
+        points = np.vstack([point, point + perturbations, point - perturbations, point, point])
+        speeds = np.r_[np.full(2 * m + 1, speed_kmh), speed_kmh + dv, speed_kmh - dv]
+        runs = self.runs(points, speeds, period_s, period_s / self.steps)
+        ends = np.array([self.point(r) for r in runs])
+        monodromy = ((ends[1:m + 1] - ends[m + 1:2 * m + 1]) / (2 * steps[:, None])).T
+        d_speed = (ends[2 * m + 1] - ends[2 * m + 2]) / (2 * dv)
+        dT = 1e-6 * period_s
+        longer, shorter = (self.point(self.runs(point[None], speed_kmh, T, T / self.steps)[0])
+                           for T in (period_s + dT, period_s - dT))
+        return ends[0], monodromy, (longer - shorter) / (2 * dT), d_speed, runs[0]
 
 
-def _cycle(problem: ShootingProblem, state, period, speed, monodromy, orbit, residual, iterations, ok) -> Cycle:
+def _cycle(problem: ShootingProblem, point, period, speed, monodromy, orbit, residual, iterations, ok) -> Cycle:
     multipliers = np.linalg.eigvals(monodromy)
     multipliers = multipliers[np.argsort(-np.abs(multipliers))]
-    amplitude = float(np.max(np.abs(orbit.state("y_w1"))))
-    return Cycle(float(speed), float(period), state.copy(), amplitude, multipliers, float(residual), iterations, ok)
+    amplitude = orbit.amplitude_m
+    state, history = problem.split(np.array(point, dtype=float))
+    return Cycle(float(speed), float(period), state, amplitude, multipliers, float(residual), iterations, ok, history)
 
 
-def periodic_orbit(problem: ShootingProblem, speed_kmh: float, state: np.ndarray, period_s: float,
+def periodic_orbit(problem: ShootingProblem, speed_kmh: float, point: np.ndarray, period_s: float,
                    tolerance_m: float = 1e-10, max_iterations: int = 30,
                    section_rate_m_per_s: float | None = None) -> Cycle:
-    """Newton on ``(x0, T)`` at a fixed speed from a guess near the section ``y_w1 = 0``; with
-    ``section_rate_m_per_s``, on ``(x0, T, v)`` with ``dy_w1/dt`` on the section fixed instead (a
-    cycle of given size, the speed free: the start next to a Hopf point). A cycle that does not
-    converge comes back with ``converged = False``, its residual and iterations."""
-    x, T, v = np.array(state, dtype=float), float(period_s), float(speed_kmh)
+    """Newton on ``(p, T)`` at a fixed speed from a guess ``point`` (the state near the section
+    ``y_w1 = 0``, then the history when delayed: see :class:`ShootingProblem`); with
+    ``section_rate_m_per_s``, on ``(p, T, v)`` with ``dy_w1/dt`` on the section fixed instead (a
+    cycle of given size, the speed free: the start next to a Hopf point). The tolerance applies to
+    the state's residual (m, rad, m/s, rad/s), and to the history's in newtons scaled as the state.
+    A cycle that does not converge comes back with ``converged = False``, its residual and
+    iterations."""
+    x, T, v = np.array(point, dtype=float), float(period_s), float(speed_kmh)
+    if x.size != problem.size:
+        raise ValueError(f"point has {x.size} entries; case {problem.case.name} has {problem.size} unknowns "
+                         f"({problem.state_count} states, {problem.history_count} history nodes x 2)")
     x[0] = 0.0
-    n, free_speed = x.size, section_rate_m_per_s is not None
-    unknowns = n + 2 if free_speed else n + 1
+    m, free_speed, rate = x.size, section_rate_m_per_s is not None, problem.rate_index
+    unknowns = m + 2 if free_speed else m + 1
     for iteration in range(1, max_iterations + 1):
         phi, M, d_period, d_speed, orbit = problem.flow(x, T, v)
-        residual = phi - x
-        if np.max(np.abs(residual)) <= tolerance_m and (not free_speed or abs(x[n // 2] - section_rate_m_per_s)
-                                                        <= 1e-12):
-            return _cycle(problem, x, T, v, M, orbit, np.max(np.abs(residual)), iteration, True)
+        residual = _residual(problem, phi - x, x)
+        if residual <= tolerance_m and (not free_speed or abs(x[rate] - section_rate_m_per_s) <= 1e-12):
+            return _cycle(problem, x, T, v, M, orbit, residual, iteration, True)
         if iteration == max_iterations:
             break
         J = np.zeros((unknowns, unknowns))
-        J[:n, :n], J[:n, n], J[n, 0] = M - np.eye(n), d_period, 1.0
-        equations = [residual, [x[0]]]
+        J[:m, :m], J[:m, m], J[m, 0] = M - np.eye(m), d_period, 1.0
+        equations = [phi - x, [x[0]]]
         if free_speed:  # dy_w1/dt, the first rate, is fixed on the section
-            J[:n, n + 1], J[n + 1, n // 2] = d_speed, 1.0
-            equations.append([x[n // 2] - section_rate_m_per_s])
-        step = np.linalg.lstsq(J, -np.concatenate(equations), rcond=None)[0]
-        trial = (x + step[:n], T + step[n], v + step[n + 1] if free_speed else v)
+            J[:m, m + 1], J[m + 1, rate] = d_speed, 1.0
+            equations.append([x[rate] - section_rate_m_per_s])
+        scale = _scales(problem, x, T)
+        rows = np.r_[scale[:m], scale[0], scale[rate]][:unknowns]
+        step = _scaled_solve(J, -np.concatenate(equations), rows, scale[:unknowns])
+        trial = (x + step[:m], T + step[m], v + step[m + 1] if free_speed else v)
         if not (np.all(np.isfinite(trial[0])) and trial[1] > 0 and trial[2] > 0):
             break  # the step leaves the physical range: report the last iterate
         x, T, v = trial
-    return _cycle(problem, x, T, v, M, orbit, np.max(np.abs(residual)), iteration, False)
+    return _cycle(problem, x, T, v, M, orbit, residual, iteration, False)
+
+
+def _scaled_solve(J: np.ndarray, rhs: np.ndarray, rows: np.ndarray, columns: np.ndarray) -> np.ndarray:
+    """``J d = rhs`` with equations and unknowns scaled to order one first: the history's forces
+    (N) and the states (m) differ by 1e6, and an unscaled least-squares solve drops the small
+    singular values that this alone creates."""
+    return np.linalg.lstsq(rows[:, None] * J / columns[None, :], rows * rhs, rcond=None)[0] / columns
+
+
+def _residual(problem: ShootingProblem, difference: np.ndarray, point: np.ndarray) -> float:
+    """max |Phi - p| in the state's units: the history's forces scaled by (state size / force size)."""
+    sizes = problem.magnitudes(point)
+    ratio = sizes[0] / sizes[-1] if problem.delayed and sizes[-1] > 0 else 1.0
+    state, history = difference[:problem.state_count], difference[problem.state_count:]
+    return float(max(np.max(np.abs(state)), np.max(np.abs(history), initial=0.0) * ratio))
 
 
 def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np.ndarray,
                            settle_s: float = 10.0) -> tuple[np.ndarray, float]:
-    """A guess for Newton: integrate from ``state``, then take the state at the last upward crossing
-    of ``y_w1 = 0`` and the time between the last two crossings."""
-    settings = SimulationSettings(step_s=5e-4, duration_s=settle_s, decimation=1, window_s=min(2.0, settle_s / 2))
-    run = simulate_many(problem.params, speed_kmh, state, problem.gains, 0.0, settings=settings)[0]
+    """A guess for Newton: integrate from ``state`` (with a delay, from a zero force history), then
+    integrate again up to the last upward crossing of ``y_w1 = 0``, whose end is the guess (the
+    shooting point), and take the time between the last two crossings as the period."""
+    point = np.concatenate([state, np.zeros(2 * problem.history_count)])
+    settings = SimulationSettings(decimation=1, window_s=min(2.0, settle_s / 2))
+    run = problem.runs(point[None], speed_kmh, settle_s, 5e-4, settings)[0]
     if run.status != "completed":
         raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: the run {run.status.replace('_', ' ')} "
                          f"at {run.end_time_s:.2f} s; no cycle to start from")
@@ -153,10 +228,10 @@ def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np
     if up.size < 3 or run.amplitude_m < 1e-4:
         raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: no hunting cycle after {settle_s} s "
                          f"(amplitude {run.amplitude_m:.2e} m); start above the nonlinear critical speed")
-    k = up[-1]
-    f = -y[k] / (y[k + 1] - y[k])
     crossing = lambda i: run.times_s[i] - y[i] / (y[i + 1] - y[i]) * (run.times_s[i + 1] - run.times_s[i])  # noqa: E731
-    return (1 - f) * run.states[k] + f * run.states[k + 1], float(crossing(up[-1]) - crossing(up[-2]))
+    end = crossing(up[-1])
+    again = problem.runs(point[None], speed_kmh, end, end / round(end / 5e-4), settings)[0]
+    return problem.point(again), float(end - crossing(up[-2]))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -203,13 +278,14 @@ class Branch:
         data = {f.name: getattr(self, f.name) for f in dataclasses.fields(self) if f.name != "cycles"}
         data["folds_kmh"] = list(self.folds_kmh)
         data["cycles"] = [{**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
-                           "state": c.state.tolist(),
+                           "state": c.state.tolist(), "history": c.history.tolist(),
                            "multipliers": [[m.real, m.imag] for m in c.multipliers]} for c in self.cycles]
         return data
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "Branch":
         cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
+                                "history": np.asarray(c.get("history", []), dtype=float).reshape(-1, 2),
                                 "multipliers": np.array([complex(*m) for m in c["multipliers"]])})
                        for c in data["cycles"])
         return cls(**{**data, "cycles": cycles, "folds_kmh": tuple(data["folds_kmh"])})
@@ -234,8 +310,9 @@ class Branch:
         return ax
 
 
-def _scales(state: np.ndarray, period: float) -> np.ndarray:
-    return np.append(np.full(state.size, 1.0 / max(np.max(np.abs(state)), 1e-6)), [1.0 / period, 1.0 / SPEED_SCALE_KMH])
+def _scales(problem: ShootingProblem, point: np.ndarray, period: float) -> np.ndarray:
+    """Scales of the unknowns ``p, T, v`` in the arclength norm: each block of ``p`` by its largest entry."""
+    return np.append(1.0 / np.maximum(problem.magnitudes(point), 1e-6), [1.0 / period, 1.0 / SPEED_SCALE_KMH])
 
 
 def continue_branch(
@@ -275,10 +352,10 @@ def continue_branch(
         return Branch(case.name, case.title, (first,), (), None, linear_critical_kmh,
                       f"no convergence at the start: residual {first.residual_m:.2e} m after {first.iterations} "
                       "iterations", case.paper_nonlinear_critical_kmh)
-    n = first.state.size
-    z = np.append(first.state, [first.period_s, first.speed_kmh])
+    n = problem.size  # the shooting point's unknowns; then the period z[n] and the speed z[n + 1]
+    z = np.append(first.point, [first.period_s, first.speed_kmh])
     # Scaled as a cycle of 10 mm (the size of the flange-bound ones), whatever the start's size.
-    scale = _scales(first.state * max(1.0, 0.01 / first.amplitude_m), first.period_s)
+    scale = _scales(problem, first.point * max(1.0, 0.01 / first.amplitude_m), first.period_s)
     cycles, folds = [first], []
     tangent = None
     ds = step
@@ -295,7 +372,7 @@ def continue_branch(
         # Null vector of the scaled Jacobian: the branch's direction in scaled unknowns.
         t = np.linalg.svd(J / scale[None, :])[2][-1]
         if previous is None:  # from the Hopf point: growing amplitude (dy_w1/dt at the section); else slower
-            return t if (t[n // 2] > 0 if from_hopf else t[-1] < 0) else -t
+            return t if (t[problem.rate_index] > 0 if from_hopf else t[-1] < 0) else -t
         return t if t @ previous >= 0 else -t
 
     def correct(z_pred, t, max_iterations=8):
@@ -305,10 +382,12 @@ def continue_branch(
                 return None
             residual, J, M, orbit = jacobian(z_new)
             arclength = (scale * (z_new - z_pred)) @ t
-            if np.max(np.abs(residual)) <= 1e-10 and abs(z_new[0]) <= 1e-12:
-                return z_new, J, M, orbit, iteration, np.max(np.abs(residual))
+            size = _residual(problem, residual, z_new[:n])
+            if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
+                return z_new, J, M, orbit, iteration, size
             system = np.vstack([J, (t * scale)[None, :]])
-            delta = np.linalg.lstsq(system, -np.concatenate([residual, [z_new[0], arclength]]), rcond=None)[0]
+            delta = _scaled_solve(system, -np.concatenate([residual, [z_new[0], arclength]]),
+                                  np.r_[scale[:n], scale[0], 1.0], scale)
             z_new = z_new + delta
             if not np.all(np.isfinite(z_new)):
                 return None
@@ -378,6 +457,9 @@ def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycl
     fixed through the section's dy_w1/dt = A omega."""
     from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
 
+    if problem.delayed:
+        raise ValueError(f"case {problem.case.name}: the start from the Hopf point needs the undelayed model; "
+                         "start from a stable cycle instead (start_speed_kmh = a speed above the fold)")
     params, gains, configuration = problem.params, problem.gains, problem.case.configuration
     linear = critical_speed(params, gains, configuration)
     if linear.speed_kmh is None:

@@ -42,18 +42,13 @@ def continuation_study(
     executor=None,
     progress: Progress | None = None,
 ) -> dict[str, Branch | str]:
-    """Each undelayed case's branch (a :class:`Branch`), or why there is none (a message)."""
+    """Each case's branch (a :class:`Branch`), or why there is none (a message)."""
     base = base if base is not None else BogieParameters()
-    delayed = [c.name for c in cases if c.gains is not None and c.delay_s > 0]
-    runnable = [c for c in cases if c.name not in delayed]
-    out: dict[str, Branch | str] = {name: "continuation of delayed cases is not available yet (the state would "
-                                          "include the delay's history); see the brute-force branch" for name in delayed}
-    if runnable:
-        settings = {"cases": {c.name: dataclasses.asdict(c) for c in runnable}, "base": base.to_dict(),
-                    "speed_range_kmh": [float(v) for v in speed_range_kmh], "steps_per_period": int(steps_per_period)}
-        result = run_sweep(functools.partial(_branch_task, settings=settings), Grid({"case": [c.name for c in runnable]}),
-                           store, header={"task": "bogie.continuation_study.branch", **settings}, executor=executor,
-                           progress=progress)
-        for case, data in zip(runnable, result.results):
-            out[case.name] = data["error"] if "error" in data else Branch.from_dict(data)
+    settings = {"cases": {c.name: dataclasses.asdict(c) for c in cases}, "base": base.to_dict(),
+                "speed_range_kmh": [float(v) for v in speed_range_kmh], "steps_per_period": int(steps_per_period)}
+    result = run_sweep(functools.partial(_branch_task, settings=settings), Grid({"case": [c.name for c in cases]}),
+                       store, header={"task": "bogie.continuation_study.branch", **settings}, executor=executor,
+                       progress=progress)
+    out = {case.name: data["error"] if "error" in data else Branch.from_dict(data)
+           for case, data in zip(cases, result.results)}
     return {c.name: out[c.name] for c in cases}

@@ -173,6 +173,7 @@ class Simulation:
     previous_amplitude_m: float   # max |y_w1| over the window before it
     state_names: tuple[str, ...]
     speed_rate_kmh_per_s: float = 0.0
+    final_history: np.ndarray | None = None  # u [N] at history_nodes before end_time_s (given an initial history)
 
     def state(self, name: str) -> np.ndarray:
         """The kept samples of one state, by name (``"y_w1"``, ``"dy_f/dt"``, ...)."""
@@ -216,12 +217,16 @@ def simulate_many(
     disturbance: Disturbance | None = None,
     settings: SimulationSettings | None = None,
     threads: int = 0,
+    initial_histories: np.ndarray | None = None,
 ) -> list[Simulation]:
     """Many runs in one C++ call over all cores (GIL released).
 
     ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: the passive bogie
     without oscillators), ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n,
-    n_states)``) broadcast against each other. Bad input raises ``ValueError`` naming it.
+    n_states)``) broadcast against each other. The delayed control's history before ``t = 0`` is
+    the force of the initial state, or ``initial_histories``: the actuator forces ``u1, u2`` [N] at
+    :func:`history_nodes` (``(nodes, 2)`` or ``(n, nodes, 2)``); each run then returns its
+    ``final_history`` at the same nodes. Bad input raises ``ValueError`` naming it.
     """
     param_list = [params] if isinstance(params, BogieParameters) else list(params)
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
@@ -230,10 +235,16 @@ def simulate_many(
     delays = np.atleast_1d(np.asarray(delays_s, dtype=float))
     states = np.atleast_2d(np.asarray(initial_states, dtype=float))
     settings = settings or SimulationSettings()
+    histories = np.zeros((0, 4))
+    if initial_histories is not None:
+        histories = np.asarray(initial_histories, dtype=float)
+        if histories.ndim not in (2, 3) or histories.shape[-1] != 2:
+            raise ValueError(f"initial_histories must have shape (nodes, 2) or (n, nodes, 2), got {histories.shape}")
+        histories = histories.reshape(-1 if histories.ndim == 3 else 1, 2 * histories.shape[-2])
     raw = _core.simulate_batch(
         [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
         delays, states, geometry.core() if geometry is not None else None,
-        (disturbance or Disturbance()).core(), settings.core(), threads)
+        (disturbance or Disturbance()).core(), settings.core(), threads, histories)
     names = state_names(configuration)
     out = []
     for i, r in enumerate(raw):
@@ -244,8 +255,15 @@ def simulate_many(
             status=r["status"], end_time_s=float(r["end_time"]), times_s=np.asarray(r["times"]),
             states=np.asarray(r["states"]), final_state=np.asarray(r["final_state"]),
             amplitude_m=float(r["amplitude"]), previous_amplitude_m=float(r["previous_amplitude"]),
-            state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s))
+            state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s,
+            final_history=np.asarray(r["final_history"]) if initial_histories is not None else None))
     return out
+
+
+def history_nodes(delay_s: float, count: int) -> np.ndarray:
+    """The times ``theta_j = -tau (1 - cos(j pi / (count - 1))) / 2`` [s] of a control history,
+    from 0 down to ``-delay_s`` (Chebyshev points; the values between are their interpolant)."""
+    return np.asarray(_core.history_nodes(float(delay_s), int(count)))
 
 
 def simulate(
@@ -280,5 +298,5 @@ def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray,
                                                  np.zeros(2), 0.0))
 
 
-__all__ = ["ContactGeometry", "Disturbance", "Simulation", "SimulationSettings", "initial_state", "simulate",
-           "simulate_many", "state_names", "wheel_rail_rhs"]
+__all__ = ["ContactGeometry", "Disturbance", "Simulation", "SimulationSettings", "history_nodes", "initial_state",
+           "simulate", "simulate_many", "state_names", "wheel_rail_rhs"]

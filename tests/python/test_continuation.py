@@ -5,11 +5,10 @@ import numpy as np
 import pytest
 
 from bogie import BogieParameters
-from bogie.bifurcation import bifurcation_diagrams
+from bogie.bifurcation import bifurcation_diagrams, linear_critical_kmh
 from bogie.cli import main
-from bogie.continuation import ShootingProblem, continue_branch, periodic_orbit
-from bogie.continuation_study import continuation_study
-from bogie.nonlinear import SimulationSettings, simulate
+from bogie.continuation import Branch, ShootingProblem, continue_branch, periodic_orbit
+from bogie.nonlinear import SimulationSettings, simulate, simulate_many
 from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
 from bogie.stability import critical_speed
 
@@ -95,11 +94,60 @@ def test_a_cycle_that_does_not_converge_is_reported():
         continue_branch(CASE, BASE, start_speed_kmh=200.0)
 
 
-def test_delayed_cases_are_refused_with_the_reason(tmp_path):
-    delayed = with_gains(select_cases(figure_11_cases(), ["5hz-0.5-15ms"]), BASE)
+DELAYED = with_gains(select_cases(figure_11_cases(), ["5hz-0.5-15ms"]), BASE)[0]
+
+
+@pytest.fixture(scope="module")
+def delayed_branch():
+    linear = linear_critical_kmh(DELAYED, BASE)
+    return continue_branch(DELAYED, BASE, start_speed_kmh=1.1 * linear, linear_critical_kmh=linear)
+
+
+def test_a_delayed_branch_runs_from_its_fold_to_the_hopf_point_of_the_cta(delayed_branch, tmp_path):
+    # The shooting point holds the control history (9 Chebyshev nodes on [-15 ms, 0]); the branch
+    # ends where the CTA's rightmost root crosses the axis (measured 0.001 km/h apart).
+    branch = delayed_branch
+    assert branch.status.startswith("amplitude vanished")
+    assert branch.hopf_kmh == pytest.approx(branch.linear_critical_kmh, abs=0.05)
+    assert all(c.converged and c.history.shape == (9, 2) for c in branch.cycles)
+    assert max(c.trivial_multiplier_error for c in branch.cycles) <= 1e-4  # measured 1.5e-5
+    diagram = bifurcation_diagrams([DELAYED], tmp_path / "bf.jsonl", BASE, np.linspace(370.0, 420.0, 6),
+                                   settings=SimulationSettings(duration_s=15.0, decimation=0))[0]
+    assert diagram.nonlinear_critical_kmh == pytest.approx(branch.nonlinear_critical_kmh, abs=1.0)  # 0.17 apart
+    again = Branch.from_dict(branch.to_dict())
+    assert np.array_equal(again.cycles[5].history, branch.cycles[5].history)
+
+
+def test_delayed_cycles_integrated_forward_with_their_history_repeat_themselves(delayed_branch):
+    # At T / 1000 against the shooting's T / 400: measured 9e-8 of the state after 20 periods of
+    # the stable cycle, 8e-9 after one of an unstable one; the history the same. Bounds 10x.
+    stable = delayed_branch.cycles[0]
+    unstable = next(c for c in delayed_branch.cycles if not c.stable and c.amplitude_m < 0.006)
+    problem = ShootingProblem(DELAYED, BASE)
+    for cycle, periods, tolerance in ((stable, 20, 1e-6), (unstable, 1, 1e-7)):
+        run = simulate_many(problem.params, cycle.speed_kmh, cycle.state, problem.gains, problem.delay_s,
+                            settings=SimulationSettings(step_s=cycle.period_s / 1000, duration_s=periods * cycle.period_s,
+                                                        decimation=0, flange_margin_m=np.inf),
+                            initial_histories=cycle.history)[0]
+        assert np.max(np.abs(run.final_state - cycle.state)) <= tolerance * np.max(np.abs(cycle.state))
+        assert np.max(np.abs(run.final_history - cycle.history)) <= tolerance * np.max(np.abs(cycle.history))
+
+
+def test_the_delayed_cycle_converges_with_the_history_nodes(delayed_branch):
+    # Spectral convergence: amplitude 3e-7 (relative) off with 4 intervals, 2e-10 with 8, against 12;
+    # the dominant multipliers agree to the finite differences' noise (4e-8 measured).
+    start = delayed_branch.cycles[0]
+    cycles = {}
+    for intervals in (4, 8, 12):
+        problem = ShootingProblem(DELAYED, BASE, history_intervals=intervals)
+        guess = np.concatenate([start.state, np.repeat(start.history[:1], intervals + 1, axis=0).ravel()])
+        cycles[intervals] = periodic_orbit(problem, start.speed_kmh, guess, start.period_s)
+        assert cycles[intervals].converged
+    error = {k: abs(cycles[k].amplitude_m / cycles[12].amplitude_m - 1) for k in (4, 8)}
+    assert error[8] <= 1e-8 and error[4] >= 30 * error[8]
+    assert np.allclose(np.abs(cycles[8].multipliers[:3]), np.abs(cycles[12].multipliers[:3]), atol=1e-5)
     with pytest.raises(ValueError, match="undelayed"):
-        ShootingProblem(delayed[0], BASE)
-    assert "not available" in continuation_study(delayed, tmp_path / "c.jsonl", BASE)["5hz-0.5-15ms"]
+        continue_branch(DELAYED, BASE, start_speed_kmh="hopf")
 
 
 def test_continuation_command(tmp_path, capsys):

@@ -182,6 +182,12 @@ def test_outcomes_are_reported_with_their_time():
     (lambda: simulate(FAULT, 300.0, disturbance=Disturbance.sine(0.001, 0.0)), "frequency"),
     (lambda: simulate(FAULT, 100.0, settings=SimulationSettings(duration_s=10.0, speed_rate_kmh_per_s=-20.0)),
      "speed_rate"),
+    (lambda: simulate_many(FAULT, 350.0, np.zeros(16), PAPER_GAINS, 0.015, initial_histories=np.zeros((5, 3))),
+     "initial_histories"),
+    (lambda: simulate_many(FAULT, 350.0, np.zeros(16), PAPER_GAINS, 0.015, initial_histories=np.zeros((1, 2))),
+     "initial_histories"),
+    (lambda: simulate_many(FAULT, 350.0, np.zeros(16), PAPER_GAINS, 0.0, initial_histories=np.zeros((5, 2))),
+     "delay"),
 ])
 def test_bad_input_is_refused_naming_it(call, message):
     with pytest.raises(ValueError, match=message):
