@@ -1,5 +1,7 @@
 from pathlib import Path
 
+import pytest
+
 from bogie.parameters import markdown_table
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
@@ -24,3 +26,120 @@ def test_the_readme_python_example_runs(tmp_path, monkeypatch, capsys):
     out = capsys.readouterr().out
     assert "333.2 km/h" in out and "517.0 km/h" in out and "completed 0.0129" in out
     assert (tmp_path / "root_locus.png").exists()
+
+
+# --- the user guide ------------------------------------------------------------------------------
+
+GUIDE = DOCS / "user-guide.md"
+
+
+def test_parameter_table_in_the_user_guide_is_the_generated_one():
+    assert markdown_table() in GUIDE.read_text(encoding="utf-8"), (
+        "docs/user-guide.md is out of date: paste the output of `bogie params --markdown`"
+    )
+
+
+def test_the_user_guide_lists_every_command():
+    import argparse
+
+    from bogie.cli import build_parser
+
+    subparsers = next(a for a in build_parser()._actions if isinstance(a, argparse._SubParsersAction))
+    guide = GUIDE.read_text(encoding="utf-8")
+    missing = [name for name in subparsers.choices if f"`bogie {name}" not in guide]
+    assert not missing, f"docs/user-guide.md does not describe: {missing}"
+
+
+def test_the_user_guide_links_resolve_and_its_prose_lines_are_short():
+    import re
+
+    guide = GUIDE.read_text(encoding="utf-8")
+    for target in re.findall(r"\]\(([^)#:]+\.md)(?:#[^)]*)?\)", guide):
+        assert (DOCS / target).is_file(), f"docs/user-guide.md links to a missing {target}"
+    long = [n for n, line in enumerate(guide.splitlines(), 1) if len(line) > 100 and not line.startswith("|")]
+    assert not long, f"docs/user-guide.md: lines longer than 100 characters: {long}"
+
+
+def test_the_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
+    import re
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    section = GUIDE.read_text(encoding="utf-8").split("## In Python", 1)[1].split("\n## ", 1)[0]
+    blocks = re.findall(r"```python\n(.*?)```", section, re.S)
+    assert len(blocks) >= 8
+    monkeypatch.chdir(tmp_path)
+    namespace: dict = {}
+    for block in blocks:  # one namespace: the examples build on each other
+        exec(compile(block, "docs/user-guide.md", "exec"), namespace)
+    out = capsys.readouterr().out
+    # the numbers quoted in the guide's comments
+    for expected in ["125000.0", "333.2 km/h", "found 517.0", "zeta_max = -0.1577", "6.46 True",
+                     "[-0.2057 -0.1577 -0.0113]", "(30, 16)", "-0.1504 1.41e+09", "-0.0607 -2.6",
+                     "[-0.158 -0.096 -0.061 -0.027]", "401.5 km/h", "30 0.129", "completed 0.0129",
+                     "completed 4.9e-07", "amplitude vanished (Hopf point) 45", "245.97 333.2"]:
+        assert expected in out, f"the user guide's example no longer prints {expected!r}"
+    assert (tmp_path / "root_locus.png").exists() and (tmp_path / "my_bogie.toml").exists()
+
+
+# --- the API reference (pdoc) --------------------------------------------------------------------
+
+def _public_modules() -> list[str]:
+    """``bogie`` and every submodule without a leading underscore (what the API reference shows)."""
+    import pkgutil
+
+    import bogie
+
+    names = sorted(m.name for m in pkgutil.iter_modules(bogie.__path__) if not m.name.startswith("_"))
+    return ["bogie"] + [f"bogie.{name}" for name in names]
+
+
+def test_the_api_reference_builds_and_shows_the_main_entry_points(tmp_path):
+    import os
+    import subprocess
+    import sys
+
+    pytest.importorskip("pdoc", reason="the docs extra: pip install '.[docs]'")
+    out = tmp_path / "api"
+    script = DOCS.parent / "scripts" / "build-api-docs.sh"
+    subprocess.run(["bash", str(script), str(out)], check=True, capture_output=True, text=True,
+                   env={**os.environ, "PYTHON": sys.executable})
+    assert (out / "index.html").is_file()
+    for module in _public_modules():
+        assert (out / (module.replace(".", "/") + ".html")).is_file(), f"no page for {module}"
+    entry_points = {
+        "bogie": ["BogieParameters", "LinearModel", "critical_speed", "modal_analysis", "zeta_max",
+                  "root_locus"],
+        "bogie.delay": ["delayed_index", "delayed_root_locus"],
+        "bogie.optimize": ["optimize_gains"],
+        "bogie.nonlinear": ["simulate", "simulate_many", "ContactGeometry"],
+        "bogie.continuation": ["continue_branch", "periodic_orbit"],
+    }
+    for module, names in entry_points.items():
+        page = (out / (module.replace(".", "/") + ".html")).read_text(encoding="utf-8")
+        for name in names:
+            assert f'id="{name}"' in page, f"{module}.{name} is not in the API reference"
+
+
+def test_every_public_function_and_class_has_a_docstring():
+    """What the API reference shows: the names in a module's ``__all__``, or else its public names
+    defined in it (pdoc's rule). A class needs a docstring of its own: not inherited, and not the
+    signature that ``dataclasses`` writes in place of a missing one."""
+    import importlib
+
+    pdoc_doc = pytest.importorskip("pdoc.doc", reason="the docs extra: pip install '.[docs]'")
+    missing = []
+    checked = 0
+    for name in _public_modules():
+        importlib.import_module(name)
+        module = pdoc_doc.Module.from_name(name)
+        for member in module.members.values():
+            if member.name.startswith("_") or not isinstance(member, (pdoc_doc.Function, pdoc_doc.Class)):
+                continue
+            checked += 1
+            own = member.obj.__dict__.get("__doc__") if isinstance(member, pdoc_doc.Class) else member.obj.__doc__
+            if not member.docstring.strip() or not (own or "").strip():
+                missing.append(f"{name}.{member.name}")
+    assert checked > 100
+    assert not missing, f"public objects without a docstring ({len(missing)}): {', '.join(missing)}"
