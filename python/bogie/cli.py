@@ -13,6 +13,7 @@ from typing import Sequence
 import numpy as np
 
 from bogie.model import PAPER_GAINS
+from bogie.nonlinear_cases import DESIGN_SPEED_KMH
 from bogie.parameters import BogieParameters, markdown_table
 
 
@@ -31,12 +32,14 @@ def _parse_assignment(text: str) -> tuple[str, object]:
         raise argparse.ArgumentTypeError(f"--set {name}: {value!r} is not a number") from None
 
 
-def _common(parser: argparse.ArgumentParser, fault_by_default: bool = False) -> None:
+def _common(parser: argparse.ArgumentParser, fault_by_default: bool = False, fault_option: bool = True) -> None:
     group = parser.add_argument_group("bogie parameters")
     group.add_argument("--params", type=Path, help="TOML parameter file (names not given keep the defaults)")
     group.add_argument("--set", dest="overrides", action="append", default=[], type=_parse_assignment,
                        metavar="NAME=VALUE", help="override one parameter (SI units); repeatable")
-    if fault_by_default:  # the paper's design studies run at the faulty state
+    if not fault_option:  # the command sets the fault per study, as the paper does
+        parser.set_defaults(fault=False)
+    elif fault_by_default:  # the paper's design studies run at the faulty state
         group.add_argument("--no-fault", dest="fault", action="store_false",
                            help="design yaw damping instead of the paper's faulty state (the default here)")
         parser.set_defaults(fault=True)
@@ -91,6 +94,7 @@ def _write_json(path: Path | None, data) -> None:
 
 
 def cmd_params(args) -> None:
+    """`bogie params`: print the parameters with units and meanings, or write them to TOML."""
     if args.markdown:
         print(markdown_table())
         return
@@ -102,6 +106,7 @@ def cmd_params(args) -> None:
 
 
 def cmd_stability(args) -> None:
+    """`bogie stability`: the modes, damping ratios and zeta_max at one speed."""
     from bogie.stability import modal_analysis
 
     gains = _gains(args)
@@ -112,6 +117,7 @@ def cmd_stability(args) -> None:
 
 
 def cmd_critical_speed(args) -> None:
+    """`bogie critical-speed`: linear critical speeds with and without the fault."""
     from bogie.stability import critical_speed
 
     base = _params(args)
@@ -147,6 +153,7 @@ def cmd_critical_speed(args) -> None:
 
 
 def cmd_root_locus(args) -> None:
+    """`bogie root-locus`: the root locus over speed (CSV, JSON, figure), with delay by the CTA."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -155,8 +162,14 @@ def cmd_root_locus(args) -> None:
     from bogie.stability import root_locus
 
     gains = _gains(args)
+    if args.design_gains:
+        from bogie.design import select_gains
+
+        if gains is not None:
+            raise ValueError("--design-gains chooses the gains: drop --gains/--paper-gains")
+        gains = tuple(float(g) for g in select_gains(_params(args), DESIGN_SPEED_KMH)["gains"])
     lo, hi, n = args.speeds_kmh
-    label = f"{'fault' if args.fault else 'design'}, {'gains ' + str(list(gains)) if gains else 'no control'}"
+    label = f"{'fault' if args.fault else 'design'}, {'gains ' + str([round(g) for g in gains]) if gains else 'no control'}"
     speeds = np.linspace(lo, hi, int(n))
     if args.delay_ms is not None:
         from bogie.delay import delayed_root_locus
@@ -175,10 +188,16 @@ def cmd_root_locus(args) -> None:
     fig.tight_layout()
     fig.savefig(args.out / "root_locus.png", dpi=120)
     h = locus.hunting
+    summary = {"label": label, "gains": list(gains) if gains else None, "delay_ms": args.delay_ms,
+               "speeds_kmh": locus.speeds_kmh.tolist(), "hunting_frequency_hz": (h.imag / (2 * np.pi)).tolist(),
+               "hunting_damping_ratio": (h.real / np.abs(h)).tolist()}
+    if args.delay_ms is not None:
+        summary["zeta_max"] = locus.zeta_max.tolist()
+    (args.out / "root_locus.json").write_text(json.dumps(summary, indent=1), encoding="utf-8")
     print(f"{'speed [km/h]':>12}{'hunting [Hz]':>14}{'damping ratio':>15}")
     for speed, lam in zip(locus.speeds_kmh, h):
         print(f"{speed:>12.1f}{lam.imag / (2 * np.pi):>14.3f}{lam.real / abs(lam):>15.4f}")
-    print(f"wrote {args.out / 'root_locus.csv'} and {args.out / 'root_locus.png'}")
+    print(f"wrote {args.out / 'root_locus.csv'}, root_locus.json and root_locus.png")
 
 
 class _ProgressBar:
@@ -208,6 +227,7 @@ class _ProgressBar:
 
 
 def cmd_optimize(args) -> None:
+    """`bogie optimize`: NSGA-II Pareto fronts (Fig. 3) and the Eq. 13 gains; resumable."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -242,6 +262,7 @@ def cmd_optimize(args) -> None:
 
 
 def cmd_design_map(args) -> None:
+    """`bogie design-map`: the oscillator design maps of Figs. 2 and 4; resumable."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -280,6 +301,7 @@ def cmd_design_map(args) -> None:
 
 
 def cmd_delay_study(args) -> None:
+    """`bogie delay-study`: Figs. 5-8, zeta_max against delay, delay maps, robustness; resumable."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -307,6 +329,15 @@ def cmd_delay_study(args) -> None:
             options["frequencies_hz"] = (3.0, 5.0, 9.0)
             options["values"] = studies.ROBUSTNESS_PARAMETERS[args.vary][::2]
         run = functools.partial(studies.robustness, parameter=args.vary)
+    if args.frequencies_hz:
+        if args.figure == "5":
+            raise ValueError("--frequencies-hz: Fig. 5 varies the mass at one suspension; use --set oscillator_frequency=F")
+        options["frequencies_hz"] = tuple(args.frequencies_hz)
+    if args.damping_ratios:
+        if args.figure in ("5", "8"):
+            raise ValueError(f"--damping-ratios: Fig. {args.figure} has no damping-ratio axis; "
+                             "use --set oscillator_damping_ratio=X")
+        options["damping_ratios"] = tuple(args.damping_ratios)
     tag = f"fig{args.figure}" + (f"_{args.vary}" if args.figure == "8" else "")
     args.out.mkdir(parents=True, exist_ok=True)
     with _executor(args) as executor:
@@ -321,6 +352,7 @@ def cmd_delay_study(args) -> None:
 
 
 def cmd_delay_accuracy(args) -> None:
+    """`bogie delay-accuracy`: the CTA's root error against Newton-refined roots."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -349,6 +381,7 @@ def _executor(args):
 
 
 def cmd_report(args) -> None:
+    """`bogie report`: the linear analyses of the bogie with figures and a summary."""
     from bogie.report import linear_report, summary_table
 
     summary = linear_report(_params(args), args.out, progress=lambda line: print(line, flush=True))
@@ -356,7 +389,29 @@ def cmd_report(args) -> None:
     print(f"wrote {args.out}/summary.json, summary.md, root_loci.png, zeta_max_vs_speed.png")
 
 
+def cmd_reproduce(args) -> None:
+    """`bogie reproduce`: every study of the paper and the HTML report (see :mod:`bogie.reproduce`)."""
+    from bogie.reproduce import reproduce
+
+    level = "smoke" if args.smoke else "quick" if args.quick else "paper"
+    summary = reproduce(args.out, _params(args), level=level, only=args.only,
+                        progress=lambda line: print(line, flush=True))
+    rows = summary["headline"]
+    width = max((len(r["claim"]) for r in rows), default=10)
+    print(f"\n{'claim':<{min(width, 90)}}  {'paper':>22}  {'ours':>12}  verdict")
+    for r in rows:
+        ours = "-" if r["ours"] is None else f"{r['ours']:.4g}"
+        print(f"{r['claim'][:90]:<{min(width, 90)}}  {r['paper_text'][:22]:>22}  {ours:>12}  "
+              f"{'agrees' if r['agrees'] else 'differs'}")
+    failed = [s["name"] for s in summary["steps"] if "error" in s]
+    print(f"{sum(r['agrees'] for r in rows)} of {len(rows)} agree; {summary['seconds'] / 60:.1f} min; "
+          f"wrote {args.out}/report.html, summary.json and steps/")
+    if failed:
+        raise ValueError(f"steps failed: {', '.join(failed)}; rerun the same command to retry them")
+
+
 def build_parser() -> argparse.ArgumentParser:
+    """The ``bogie`` argument parser with every subcommand."""
     parser = argparse.ArgumentParser(prog="bogie", description=__doc__.strip() if __doc__ else None)
     sub = parser.add_subparsers(dest="command", required=True)
 
@@ -389,6 +444,9 @@ def build_parser() -> argparse.ArgumentParser:
     _gains_options(p)
     p.add_argument("--speeds-kmh", type=float, nargs=3, default=(20.0, 600.0, 30), metavar=("LOW", "HIGH", "N"),
                    help="N speeds from LOW to HIGH [km/h] (default: the paper's 20 600 30)")
+    p.add_argument("--design-gains", action="store_true",
+                   help=f"gains by Eq. 13 at {DESIGN_SPEED_KMH:g} km/h without delay for the parameters' oscillator "
+                        "(Fig. 9 e, f: --set oscillator_frequency=9 --set oscillator_damping_ratio=0.9)")
     p.add_argument("--passive", action="store_true", help="the bogie without the oscillators")
     p.add_argument("--delay-ms", type=float, help="control delay [ms] (Fig. 9 c-f): roots of the CTA in the band")
     p.add_argument("--max-frequency-hz", type=float, default=40.0, help="frequency axis limit of the full view")
@@ -426,7 +484,7 @@ def build_parser() -> argparse.ArgumentParser:
     _sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map)
 
-    p = sub.add_parser("delay-study", help="Figs. 5 and 6: zeta_max against the control delay, gains by Eq. 13")
+    p = sub.add_parser("delay-study", help="Figs. 5-8: zeta_max against the control delay, delay maps, robustness; gains by Eq. 13")
     _common(p, fault_by_default=True)
     p.add_argument("--figure", choices=("5", "6", "7", "8"), default="5",
                    help="5: delays x masses; 6: delays x suspension; 7: f_o x xi_o maps at 0 and 15 ms; "
@@ -438,6 +496,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
     p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500)")
     p.add_argument("--delays-ms", type=float, nargs="+", help="delays [ms] (default 0 to 100 in steps of 5)")
+    p.add_argument("--frequencies-hz", type=float, nargs="+", help="Figs. 6-8: oscillator frequencies f_o [Hz]")
+    p.add_argument("--damping-ratios", type=float, nargs="+", help="Figs. 6, 7: oscillator damping ratios xi_o [-]")
     _sweep_options(p, "delay-study")
     p.set_defaults(run=cmd_delay_study)
 
@@ -453,7 +513,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     add_nonlinear_parsers(sub)
 
-    p = sub.add_parser("report", help="the main job: linear analyses of the bogie, figures and summary")
+    p = sub.add_parser("reproduce", help="every study of the paper (Figs. 2-11 and its numbers) and an HTML "
+                                          "report of ours against the paper's; resumes after an interruption")
+    _common(p, fault_option=False)
+    level = p.add_mutually_exclusive_group()
+    level.add_argument("--quick", action="store_true", help="reduced grids and budgets: minutes instead of hours")
+    level.add_argument("--smoke", action="store_true",
+                       help="the smallest grids that give every number: checks the pipeline (what CI runs)")
+    p.add_argument("--only", nargs="+", metavar="STEP", help="run only these steps (names as in the report)")
+    p.add_argument("--out", type=Path, default=Path("bogie-reproduce"),
+                   help="output folder (default bogie-reproduce); rerun the same command to resume")
+    p.set_defaults(run=cmd_reproduce)
+
+    p = sub.add_parser("report", help="the linear analyses of the bogie, figures and summary")
     _common(p)
     p.add_argument("--out", type=Path, default=Path("bogie-report"), help="output folder (default bogie-report)")
     p.set_defaults(run=cmd_report)
@@ -461,6 +533,7 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    """Run ``bogie`` with ``argv``; returns 0, 2 for bad input (the message on stderr), 130 when interrupted."""
     parser = build_parser()
     args = parser.parse_args(argv)
     from bogie.sweep import SweepInterrupted

@@ -43,6 +43,7 @@ def _custom_case(args) -> NonlinearCase | None:
 
 
 def cmd_simulate(args) -> None:
+    """`bogie simulate`: the nonlinear time histories of Fig. 10 (CSV per case, figure, summary)."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -123,6 +124,7 @@ def _panels(diagrams, branches=None):
 
 
 def cmd_bifurcation(args) -> None:
+    """`bogie bifurcation`: the brute-force bifurcation diagrams of Fig. 11; resumable."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -148,6 +150,7 @@ def cmd_bifurcation(args) -> None:
 
 
 def cmd_continuation(args) -> None:
+    """`bogie continuation`: limit-cycle branches by shooting and continuation over the Fig. 11 diagrams."""
     import matplotlib
 
     matplotlib.use("Agg")
@@ -184,6 +187,7 @@ def cmd_continuation(args) -> None:
 
 
 def cmd_ramp_test(args) -> None:
+    """`bogie ramp-test`: the speed falls slowly from a hunting state; where hunting stops."""
     import matplotlib
 
     matplotlib.use("Agg")

@@ -111,11 +111,17 @@ class DelayMap(JsonRecord):
         for i, speed in enumerate(self.speeds_kmh):
             for j, tau in enumerate(self.delays_s):
                 ax = axes[i, j]
+                ax.set_title(f"{speed:g} km/h, {tau * 1e3:g} ms")
+                ax.set_xlabel("f_o [Hz]")
+                if min(len(self.frequencies_hz), len(self.damping_ratios)) < 2:  # no area to contour: lines
+                    for ratio, row in zip(self.damping_ratios, self.zeta_max[i, j]):
+                        ax.plot(self.frequencies_hz, row, "o-", markersize=3, label=f"xi_o = {ratio:g}")
+                    ax.set_ylabel("zeta_max [-]")
+                    ax.legend(fontsize=7)
+                    continue
                 contour = ax.contourf(self.frequencies_hz, self.damping_ratios, self.zeta_max[i, j], levels=15,
                                       cmap="viridis_r")
                 fig.colorbar(contour, ax=ax, label="zeta_max [-]")
-                ax.set_title(f"{speed:g} km/h, {tau * 1e3:g} ms")
-                ax.set_xlabel("f_o [Hz]")
                 ax.set_ylabel("xi_o [-]")
         fig.suptitle("Fig. 7: zeta_max with Eq. 13 gains at every point")
         fig.tight_layout()

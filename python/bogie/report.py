@@ -29,6 +29,8 @@ OPERATING_SPEED_KMH = 350.0
 
 @dataclasses.dataclass(frozen=True)
 class Case:
+    """One of the report's four cases: design or faulty yaw damping, passive or with the paper's gains."""
+
     name: str
     fault: bool
     controlled: bool
@@ -38,6 +40,7 @@ class Case:
         return ("fault" if self.fault else "design", "controlled" if self.controlled else "passive")
 
     def arguments(self, params: BogieParameters) -> dict[str, Any]:
+        """The keyword arguments of the stability functions for this case."""
         p = params.with_yaw_damper_fault(self.fault)
         if self.controlled:
             return {"params": p, "gains": PAPER_GAINS, "configuration": "with_oscillators"}

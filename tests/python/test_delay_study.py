@@ -103,3 +103,9 @@ def test_warm_started_fig_7_row_matches_cold_selection(tmp_path):
     # The warm start keeps the fast path's quality along the row, to 2e-3 (the two budgets' agreement
     # at 99.2 % of the full Fig. 7 map, docs/delay.md).
     assert np.allclose(result.zeta_max[0, 0, 0], cold, atol=2e-3)
+    # One damping ratio has no area to contour: the figure draws zeta_max against f_o instead.
+    import matplotlib
+
+    matplotlib.use("Agg")
+    line = result.plot().axes[0].get_lines()[0]
+    assert np.allclose(line.get_ydata(), result.zeta_max[0, 0, 0])

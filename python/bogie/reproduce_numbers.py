@@ -1,0 +1,271 @@
+"""The headline numbers of ``bogie reproduce``: what the paper states, against ours.
+
+One function per step reads the files its command wrote and returns rows. A row names the claim
+and where the paper makes it, the paper's value (a number, or a statement with the test that
+decides it), ours, the difference, whether they agree (within a tolerance written in the row),
+and, where they differ, the reason. The reasons are the findings recorded in the method notes
+(``docs/``), phrased for the default bogie; with another parameter file they say what to check.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+from pathlib import Path
+from typing import Any, Callable
+
+import numpy as np
+
+#: Why a number may differ, by cause.
+REPRESENTATIVE = ("the default bogie is representative: the paper's parameter table is incomplete "
+                  "(docs/parameters.md)")
+CONTACT = ("the paper's conicity polynomial and flange data (its reference [21]) are not available; the "
+           "default contact is representative (docs/nonlinear.md)")
+UNKNOWN_GAINS = "the paper does not give its gains for this oscillator; ours are the Eq. 13 design at 350 km/h"
+
+
+def _row(key: str, where: str, claim: str, unit: str, ours: float | None, paper: float | None = None,
+         tolerance: float | None = None, agrees: bool | None = None, paper_text: str = "",
+         reason: str = "") -> dict[str, Any]:
+    """One headline row; ``agrees`` is decided by ``|ours - paper| <= tolerance`` unless given."""
+    ours = None if ours is None or not np.isfinite(ours) else float(ours)
+    difference = ours - paper if ours is not None and paper is not None else None
+    if agrees is None:
+        agrees = difference is not None and abs(difference) <= tolerance
+    return {"key": key, "where": where, "claim": claim, "unit": unit, "paper": paper,
+            "paper_text": paper_text or (f"{paper:g}" + (f" {unit}" if unit != "-" else "") if paper is not None else ""),
+            "ours": ours,
+            "difference": difference, "tolerance": tolerance, "agrees": bool(agrees),
+            "reason": "" if agrees else reason}
+
+
+def _json(folder: Path, name: str) -> Any:
+    return json.loads((folder / name).read_text(encoding="utf-8"))
+
+
+def _linear(folder: Path) -> list[dict[str, Any]]:
+    cases = {c["case"]: c for c in _json(folder, "summary.json")["cases"]}
+    controlled, passive = cases["fault, paper gains"], cases["fault, passive"]
+    return [
+        _row("critical-5hz-0ms", "Fig. 9 b", "linear critical speed, 5 Hz / 0.5, the paper's gains, no delay",
+             "km/h", controlled["critical_speed_kmh"], 520.0, 0.05 * 520.0, reason=REPRESENTATIVE),
+        _row("zeta-paper-gains", "section 4.1", "zeta_max at 350 km/h with the gains 1858 N/m, 40,630 N s/m",
+             "-", controlled["zeta_max_350"], -0.15, 0.01, reason=REPRESENTATIVE),
+        _row("zeta-passive-fault", "section 3.2", "the faulty bogie without control at 350 km/h: critically stable",
+             "-", passive["zeta_max_350"], 0.0, 0.03, paper_text="about 0 (critically stable)",
+             reason=REPRESENTATIVE),
+    ]
+
+
+def _design_maps(folder: Path) -> list[dict[str, Any]]:
+    fig2, fig4 = _json(folder, "fig2_design_map.json"), _json(folder, "fig4_mass_effect.json")
+    frequencies, ratios = np.asarray(fig2["frequencies_hz"]), np.asarray(fig2["damping_ratios"])
+    zeta = np.asarray(fig2["zeta_max"])[int(np.argmin(fig2["masses_kg"]))]
+    i, j = np.unravel_index(np.argmin(zeta), zeta.shape)
+    corner = (i == len(frequencies) - 1) and (j == len(ratios) - 1)
+    masses, mass_zeta = np.asarray(fig4["masses_kg"]), np.asarray(fig4["zeta_max"])[..., 0]
+    five = int(np.argmin(np.abs(np.asarray(fig4["frequencies_hz"]) - 5.0)))
+    gain = mass_zeta[np.argmax(masses), five] - mass_zeta[np.argmin(masses), five]
+    return [
+        _row("fig2-best-suspension", "Fig. 2, section 3.2", "the larger f_o and xi_o, the more stable "
+             f"({masses.min():g} kg): f_o of the least zeta_max (at xi_o = {ratios[j]:g})", "Hz", frequencies[i],
+             paper_text=f"the largest of the map, {frequencies[-1]:g} Hz / {ratios[-1]:g}", agrees=corner,
+             reason="the optimum lies inside the map on this bogie"),
+        _row("fig4-mass", "Fig. 4, section 3.2", f"a larger oscillator mass improves stability: zeta_max at "
+             f"{masses.max():g} kg minus at {masses.min():g} kg (5 Hz / 0.5)", "-", gain, paper_text="< 0",
+             agrees=gain < 0, reason=REPRESENTATIVE),
+    ]
+
+
+def _fronts(folder: Path) -> list[dict[str, Any]]:
+    rows = []
+    for mass, paper, tolerance in ((10, -0.16, 0.02), (850, -0.21, 0.02)):
+        zeta = np.load(folder / f"pareto_front_m{mass}kg.npz")["zeta_max"]
+        rows.append(_row(f"front-min-{mass}kg", "Fig. 3, section 3.2", f"least zeta_max on the Pareto front, "
+                         f"{mass} kg", "-", zeta.min(), paper, tolerance,
+                         reason=REPRESENTATIVE + "; the heavier oscillator helps more on it"))
+    chosen = _json(folder, "pareto_front_m10kg.json")["selected"]
+    flat = ("the front is flat near zeta_max = -0.15: many gain vectors meet Eq. 13 with about the same effort, so "
+            "the chosen one is not unique (docs/optimization.md); the paper's gains meet the limit here too")
+    rows += [
+        _row("eq13-zeta", "section 3.2, Eq. 13", "zeta_max of the Eq. 13 design (10 kg)", "-", chosen["zeta_max"],
+             -0.15, 0.005, reason=REPRESENTATIVE),
+        _row("eq13-k1", "section 4.1", "Eq. 13 gain k1, relative displacement (10 kg)", "N/m", chosen["gains"][0],
+             1858.0, 0.1 * 1858.0, reason=flat),
+        _row("eq13-k2", "section 4.1", "Eq. 13 gain k2, absolute velocity (10 kg)", "N s/m", chosen["gains"][1],
+             40630.0, 0.1 * 40630.0, reason=flat),
+    ]
+    return rows
+
+
+def _delay_curves(folder: Path, figure: str):
+    data = _json(folder, f"fig{figure}.json")
+    return data["axes"], np.asarray(data["delays_s"]), np.asarray(data["zeta_max"])
+
+
+def _fig5(folder: Path) -> list[dict[str, Any]]:
+    axes, delays, zeta = _delay_curves(folder, "5")
+    speeds, masses = np.asarray(axes["speed_kmh"]), np.asarray(axes["oscillator_mass"])
+    at = lambda speed, mass: zeta[int(np.argmin(np.abs(speeds - speed))), int(np.argmin(np.abs(masses - mass)))]  # noqa: E731
+    better = float(np.mean(at(500, masses.max()) - at(500, masses.min())))
+    early = delays <= 0.020 + 1e-12
+    flat = float(np.max(np.abs(at(350, masses.min())[early] + 0.15)))
+    return [
+        _row("fig5-mass-500", "Fig. 5, section 4.1", f"at 500 km/h a large mass is much better: mean zeta_max "
+             f"difference {masses.max():g} kg minus {masses.min():g} kg over 0-100 ms", "-", better,
+             paper_text="< 0", agrees=better < 0, reason=REPRESENTATIVE),
+        _row("fig5-350-flat", "section 4.1", "with Eq. 13 gains, delays below 20 ms have basically no effect at "
+             "350 km/h: largest |zeta_max - zeta_set| (10 kg)", "-", flat, 0.0, 0.01, paper_text="about 0",
+             reason="the Eq. 13 design cannot reach zeta_set = -0.15 at some delays on this bogie"),
+    ]
+
+
+def _fig6(folder: Path) -> list[dict[str, Any]]:
+    axes, delays, zeta = _delay_curves(folder, "6")
+    speeds, frequencies = np.asarray(axes["speed_kmh"]), np.asarray(axes["oscillator_frequency"])
+    ratios = np.asarray(axes["oscillator_damping_ratio"])
+    curve = zeta[int(np.argmin(np.abs(speeds - 200))), int(np.argmin(np.abs(frequencies - 5))),
+                 int(np.argmin(np.abs(ratios - 0.5)))]
+    window = (delays > 0) & (delays <= 0.040 + 1e-12)
+    worst = float(delays[window][np.argmax(curve[window])] * 1e3)
+    spread = float(np.ptp(curve[window]))
+    return [_row("worst-delay", "Fig. 7, section 4.2", "the most unfavourable delay (200 km/h, 5 Hz / 0.5, Eq. 13 "
+                 f"gains per delay; zeta_max varies by {spread:.3f} over 0-40 ms)", "ms", worst, 15.0, 5.0,
+                 reason="with gains designed at each delay zeta_max stays near zeta_set up to 40 ms, so the worst "
+                        "delay is ill-defined; with the fixed paper gains it is near 15 ms (docs/delay.md)")]
+
+
+def _fig7(folder: Path) -> list[dict[str, Any]]:
+    data = _json(folder, "fig7.json")
+    speeds, delays = np.asarray(data["speeds_kmh"]), np.asarray(data["delays_s"])
+    frequencies, zeta = np.asarray(data["frequencies_hz"]), np.asarray(data["zeta_max"])
+    spacing = float(np.max(np.diff(frequencies)))
+    delayed = int(np.argmin(np.abs(delays - 0.015)))
+    rows = []
+    for speed, paper in ((200.0, 3.0), (350.0, 5.0), (500.0, 7.0)):
+        grid = zeta[int(np.argmin(np.abs(speeds - speed))), delayed]  # (damping ratios, frequencies)
+        best = frequencies[np.unravel_index(np.nanargmin(grid), grid.shape)[1]]
+        rows.append(_row(f"fig7-best-f-{speed:g}", "Fig. 7, section 4.2", f"the best f_o with 15 ms at {speed:g} km/h "
+                         f"(grid spacing {spacing:.2g} Hz)", "Hz", best, paper, max(1.0, spacing),
+                         reason="on this bogie the delayed optimum sits at lower f_o, near 2-4 Hz (docs/delay.md); "
+                                + REPRESENTATIVE))
+    return rows
+
+
+def _robustness(folder: Path, parameter: str) -> tuple[np.ndarray, np.ndarray]:
+    data = _json(folder, f"fig8_{parameter}.json")
+    frequencies, delays = np.asarray(data["frequencies_hz"]), np.asarray(data["delays_s"])
+    five = int(np.argmin(np.abs(frequencies - 5.0)))
+    return np.asarray(data["values"]), np.asarray(data["zeta_max"])[int(np.argmin(delays)), five]
+
+
+def _fig8_speed(folder: Path) -> list[dict[str, Any]]:
+    values, zeta = _robustness(folder, "speed_kmh")
+    best = float(values[np.argmin(zeta)])
+    return [_row("fig8-best-speed", "Fig. 8 a, b, section 4.3", "the most stable speed of the 5 Hz design (0 ms)",
+                 "km/h", best, paper_text="200-350", agrees=200.0 <= best <= 350.0, reason=REPRESENTATIVE)]
+
+
+def _fig8_conicity(folder: Path) -> list[dict[str, Any]]:
+    values, zeta = _robustness(folder, "equivalent_conicity")
+    best = float(values[np.argmin(zeta)])
+    return [_row("fig8-best-conicity", "Fig. 8 c, d, section 4.3", "the most favourable conicity of the 5 Hz "
+                 "design (0 ms)", "-", best, paper_text="0.1-0.2", agrees=0.1 - 1e-9 <= best <= 0.2 + 1e-9,
+                 reason=REPRESENTATIVE)]
+
+
+def _fig8_yaw(folder: Path) -> list[dict[str, Any]]:
+    values, zeta = _robustness(folder, "yaw_damping")
+    change = float(zeta[-1] - zeta[0])
+    return [_row("fig8-yaw-damping", "Fig. 8 e, f, section 4.3", f"stability improves with the yaw damping: "
+                 f"zeta_max at {values[-1]:.3g} minus at {values[0]:.3g} N s/m (5 Hz, 0 ms)", "-", change,
+                 paper_text="< 0", agrees=change < 0, reason=REPRESENTATIVE)]
+
+
+def _fig9_nine_hz(folder: Path) -> list[dict[str, Any]]:
+    data = _json(folder, "root_locus.json")
+    speeds, zeta = np.asarray(data["speeds_kmh"]), np.asarray(data["zeta_max"])
+    worst = float(np.max(zeta[speeds <= 350.0]))
+    return [_row("fig9-9hz-15ms", "Fig. 9 e, f, section 5", "9 Hz / 0.9 with 15 ms: largest zeta_max from 20 to "
+                 "350 km/h (the control is unstable)", "-", worst, paper_text="> 0 (unstable)", agrees=worst > 0,
+                 reason=UNKNOWN_GAINS + "; with them the delayed loop stays stable")]
+
+
+def _critical_15ms(folder: Path) -> list[dict[str, Any]]:
+    row = next(r for r in _json(folder, "result.json") if r["case"].startswith("controlled"))
+    return [_row("critical-5hz-15ms", "Fig. 9 d, section 5", "linear critical speed, 5 Hz / 0.5, the paper's "
+                 "gains, 15 ms delay (CTA)", "km/h", row["critical_speed_kmh"], 460.0, 0.05 * 460.0,
+                 reason="the paper's gains were designed without delay; on this bogie 15 ms costs more speed "
+                        "(the CTA is checked against Newton-refined roots, docs/delay.md); " + REPRESENTATIVE)]
+
+
+def _fig10(folder: Path) -> list[dict[str, Any]]:
+    cases = {c["case"]: c for c in _json(folder, "fig10.json")["cases"]}
+    amplitude = lambda name: cases[name]["final_amplitude_m"] * 1e3  # noqa: E731
+    rate = lambda name: cases[name]["growth_rate_per_s"]  # noqa: E731
+    return [
+        _row("fig10-fault-hunts", "Fig. 10 a, section 6", "350 km/h, no control, with fault: hunts (last 2 s "
+             "amplitude)", "mm", amplitude("passive-fault"), paper_text="hunts", agrees=amplitude("passive-fault") > 1,
+             reason=REPRESENTATIVE),
+        _row("fig10-5hz-converges", "Fig. 10 b, section 6", "5 Hz / 0.5 without delay converges (envelope growth "
+             "rate)", "1/s", rate("5hz-0.5-0ms"), paper_text="< 0", agrees=rate("5hz-0.5-0ms") < 0,
+             reason=REPRESENTATIVE),
+        _row("fig10-15ms-worse", "Fig. 10 b, section 6", "15 ms converges more slowly: growth rate at 15 ms minus "
+             "at 0 ms", "1/s", rate("5hz-0.5-15ms") - rate("5hz-0.5-0ms"), paper_text="> 0",
+             agrees=rate("5hz-0.5-15ms") > rate("5hz-0.5-0ms"), reason=REPRESENTATIVE),
+        _row("fig10-9hz-unstable", "Fig. 10 c, section 6", "9 Hz / 0.9 with 15 ms is unstable (envelope growth "
+             "rate)", "1/s", rate("9hz-0.9-15ms"), paper_text="> 0", agrees=rate("9hz-0.9-15ms") > 0,
+             reason=UNKNOWN_GAINS + "; with them the loop is stable (Fig. 9 e, f row)"),
+    ]
+
+
+def _fig11(folder: Path) -> list[dict[str, Any]]:
+    reasons = {
+        "passive-fault": "the paper's brute force from lateral offsets gives about 310 here too (next rows); the "
+                         "cycle survives down to the fold found by continuation",
+        "5hz-0.5-0ms": "the controlled bogie loses stability at its Hopf point, to small cycles; " + CONTACT,
+        "7hz-0.5-0ms": UNKNOWN_GAINS, "9hz-0.5-0ms": UNKNOWN_GAINS,
+        "7hz-0.5-15ms": UNKNOWN_GAINS, "9hz-0.5-15ms": UNKNOWN_GAINS,
+    }
+    rows = []
+    for case in _json(folder, "continuation_summary.json"):
+        paper = case["paper_nonlinear_critical_kmh"]
+        if paper is None:
+            continue
+        rows.append(_row(f"fig11-{case['case']}", f"Fig. 11 {case['title'].split(')')[0]})",
+                         f"nonlinear critical speed, {case['title'].split(') ')[-1]} (continuation: the lowest fold, "
+                         "or the Hopf point)", "km/h", case["nonlinear_critical_kmh"], paper, 0.05 * paper,
+                         reason=reasons.get(case["case"], CONTACT)))
+    return rows
+
+
+def _fig11_offsets(folder: Path) -> list[dict[str, Any]]:
+    rows = []
+    with open(folder / "critical_speeds.csv", newline="", encoding="utf-8") as handle:
+        table = list(csv.DictReader(handle))
+    for case in table:
+        if case["case"] not in ("passive-nofault", "passive-fault"):
+            continue
+        lowest = float(case["lowest_hunting_grid_kmh"]) if case["lowest_hunting_grid_kmh"] else None
+        paper = float(case["paper_nonlinear_critical_kmh"])
+        spacing = float(np.max(np.diff(_json(folder, f"fig11_{case['case']}.json")["speeds_kmh"])))
+        rows.append(_row(f"fig11-offsets-{case['case']}", "Fig. 11 a, b (the paper's method)",
+                         f"{case['title'].split(') ')[-1]}: lowest speed at which a run from a lateral offset hunts "
+                         f"(brute force, speed grid spacing {spacing:.3g} km/h)", "km/h", lowest, paper,
+                         max(0.05 * paper, spacing), reason=CONTACT))
+    return rows
+
+
+#: Each step's reader of its headline numbers.
+READERS: dict[str, Callable[[Path], list[dict[str, Any]]]] = {
+    "linear": _linear, "fig2-fig4": _design_maps, "fig3": _fronts, "fig5": _fig5, "fig6": _fig6, "fig7": _fig7,
+    "fig8-speed": _fig8_speed, "fig8-conicity": _fig8_conicity, "fig8-yaw-damping": _fig8_yaw,
+    "fig9-9hz": _fig9_nine_hz, "critical-15ms": _critical_15ms, "fig10": _fig10, "fig11": _fig11,
+    "fig11-offsets": _fig11_offsets,
+}
+
+
+def headline_numbers(step: str, folder: str | Path) -> list[dict[str, Any]]:
+    """The rows of step ``step`` from the files in ``folder`` (no rows for a step without numbers)."""
+    reader = READERS.get(step)
+    return reader(Path(folder)) if reader is not None else []

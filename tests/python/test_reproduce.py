@@ -1,0 +1,114 @@
+"""``bogie reproduce`` end to end (smoke settings), its interruption and resumption, other bogies."""
+
+import base64
+import json
+import math
+import re
+import signal
+import subprocess
+import sys
+import time
+
+import pytest
+
+from bogie.reproduce import steps
+
+COMMAND = [sys.executable, "-m", "bogie.cli", "reproduce", "--smoke"]
+#: Every headline number the reproduction states (a missing one fails).
+HEADLINE_KEYS = {
+    "critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "fig2-best-suspension", "fig4-mass",
+    "front-min-10kg", "front-min-850kg", "eq13-zeta", "eq13-k1", "eq13-k2", "fig5-mass-500", "fig5-350-flat",
+    "worst-delay", "fig7-best-f-200", "fig7-best-f-350", "fig7-best-f-500", "fig8-best-speed", "fig8-best-conicity",
+    "fig8-yaw-damping", "fig9-9hz-15ms", "critical-5hz-15ms", "fig10-fault-hunts", "fig10-5hz-converges",
+    "fig10-15ms-worse", "fig10-9hz-unstable", "fig11-passive-nofault", "fig11-passive-fault", "fig11-5hz-0.5-0ms",
+    "fig11-5hz-0.5-15ms", "fig11-7hz-0.5-0ms", "fig11-7hz-0.5-15ms", "fig11-9hz-0.5-0ms", "fig11-9hz-0.5-15ms",
+    "fig11-offsets-passive-nofault", "fig11-offsets-passive-fault",
+}
+
+
+def _run(*arguments, timeout=900):
+    return subprocess.run([*COMMAND, *arguments], capture_output=True, text=True, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    out = tmp_path_factory.mktemp("reproduce") / "a"
+    done = _run("--out", str(out))
+    assert done.returncode == 0, done.stderr[-3000:]
+    return out, json.loads((out / "summary.json").read_text(encoding="utf-8"))
+
+
+def test_every_figure_and_every_headline_number_is_there(smoke):
+    out, summary = smoke
+    assert [s["name"] for s in summary["steps"]] == [s.name for s in steps("smoke")]
+    assert not [s for s in summary["steps"] if "error" in s]
+    for step in summary["steps"]:
+        for figure in step["figures"]:
+            assert (out / "steps" / step["name"] / figure).stat().st_size > 5_000, (step["name"], figure)
+    rows = summary["headline"]
+    assert {r["key"] for r in rows} == HEADLINE_KEYS and len(rows) == len(HEADLINE_KEYS)
+    for r in rows:
+        assert r["ours"] is not None and math.isfinite(r["ours"]), r
+        assert r["agrees"] or r["reason"], f"{r['key']} differs without a reason"
+        if r["paper"] is not None:
+            assert r["difference"] == pytest.approx(r["ours"] - r["paper"])
+    # The linear numbers do not depend on the grids: the default bogie's, as in docs/paper-comparison.md.
+    by_key = {r["key"]: r for r in rows}
+    assert by_key["critical-5hz-0ms"]["ours"] == pytest.approx(517.0, abs=0.1)
+    assert by_key["critical-5hz-15ms"]["ours"] == pytest.approx(401.5, abs=0.1)
+
+
+def test_the_html_report_is_self_contained_and_complete(smoke):
+    out, summary = smoke
+    page = (out / "report.html").read_text(encoding="utf-8")
+    images = re.findall(r'src="data:image/png;base64,([^"]+)"', page)
+    assert len(images) == sum(len(s["figures"]) for s in summary["steps"])
+    assert all(base64.b64decode(data)[:8] == b"\x89PNG\r\n\x1a\n" for data in images)
+    for r in summary["headline"]:
+        assert f'id="{r["key"]}"' in page
+    for step in summary["steps"]:
+        assert step["command"] in page  # each figure names the command that made it
+    assert "missing figure" not in page and "Failed" not in page
+    assert "src=\"http" not in page and "href=\"http" not in page  # nothing to fetch
+
+
+def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
+    _, reference = smoke
+    out = tmp_path / "b"
+    process = subprocess.Popen([*COMMAND, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                               text=True)
+    store = out / "steps" / "fig5" / "fig5_store.jsonl"
+    deadline = time.monotonic() + 600
+    while time.monotonic() < deadline and process.poll() is None:
+        if store.exists() and len(store.read_text(encoding="utf-8").splitlines()) >= 2:  # header and a row
+            break
+        time.sleep(0.2)
+    assert process.poll() is None, "the run ended before it could be interrupted"
+    process.send_signal(signal.SIGINT)
+    _, stderr = process.communicate(timeout=300)
+    assert process.returncode == 130 and "resume" in stderr
+    assert (out / "steps" / "linear" / "done.json").exists() and not (out / "steps" / "fig5" / "done.json").exists()
+    finished = json.loads((out / "steps" / "linear" / "done.json").read_text(encoding="utf-8"))
+    again = _run("--out", str(out))
+    assert again.returncode == 0, again.stderr[-3000:]
+    summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
+    assert summary["headline"] == reference["headline"]
+    assert summary["steps"][0] == finished  # a finished step is not run again
+
+
+def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
+    out, reference = smoke
+    params = tmp_path / "my_bogie.toml"
+    params.write_text("equivalent_conicity = 0.25\n", encoding="utf-8")
+    refused = _run("--params", str(params), "--out", str(out))
+    assert refused.returncode == 2 and "other parameters" in refused.stderr
+    other = _run("--params", str(params), "--only", "linear", "critical-15ms", "--out", str(tmp_path / "c"))
+    assert other.returncode == 0, other.stderr[-3000:]
+    summary = json.loads((tmp_path / "c" / "summary.json").read_text(encoding="utf-8"))
+    assert summary["parameters"]["equivalent_conicity"] == 0.25
+    ours = {r["key"]: r["ours"] for r in summary["headline"]}
+    theirs = {r["key"]: r["ours"] for r in reference["headline"]}
+    assert set(ours) == {"critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "critical-5hz-15ms"}
+    assert all(abs(ours[k] - theirs[k]) > 1e-3 * abs(theirs[k]) for k in ours)
+    unknown = _run("--only", "fig99", "--out", str(tmp_path / "d"))
+    assert unknown.returncode == 2 and "unknown steps" in unknown.stderr
