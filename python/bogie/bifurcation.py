@@ -209,6 +209,7 @@ class BifurcationDiagram(JsonRecord):
         }
 
     def plot(self, ax=None):
+        """The Fig. 11 panel: outcomes by speed and amplitude, the followed branch, critical speeds; returns the axes."""
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -348,6 +349,7 @@ class RampTest:
     y_w1_m: np.ndarray
 
     def plot(self, ax=None):
+        """y_w1 against the falling speed, with the speed where hunting stopped; returns the axes."""
         import matplotlib.pyplot as plt
 
         if ax is None:

@@ -266,6 +266,7 @@ class Branch:
         return min(candidates) if candidates else None
 
     def summary(self) -> dict[str, Any]:
+        """Folds, Hopf point, critical speeds, status and the accuracy checks of the branch, JSON-ready."""
         return {"case": self.case, "title": self.title, "folds_kmh": list(self.folds_kmh), "hopf_kmh": self.hopf_kmh,
                 "linear_critical_kmh": self.linear_critical_kmh, "nonlinear_critical_kmh": self.nonlinear_critical_kmh,
                 "paper_nonlinear_critical_kmh": self.paper_nonlinear_critical_kmh, "status": self.status,
@@ -284,6 +285,7 @@ class Branch:
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> "Branch":
+        """The branch written by :meth:`to_dict`."""
         cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
                                 "history": np.asarray(c.get("history", []), dtype=float).reshape(-1, 2),
                                 "multipliers": np.array([complex(*m) for m in c["multipliers"]])})
@@ -295,6 +297,7 @@ class Branch:
         Path(path).write_text(json.dumps({"summary": self.summary(), **self.to_dict()}, indent=1), encoding="utf-8")
 
     def plot(self, ax=None):
+        """Stable (solid) and unstable (dashed) cycles' amplitude against speed, folds marked; returns the axes."""
         import matplotlib.pyplot as plt
 
         if ax is None:

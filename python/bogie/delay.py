@@ -28,7 +28,7 @@ from bogie.stability import (DEFAULT_NEUTRAL_TOLERANCE, _band, _core_params, _de
                              _is_scalar_call, _speeds, plot_locus)
 
 DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
-DEFAULT_BAND_HZ: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi)
+DEFAULT_BAND_HZ: float = round(_core.DEFAULT_DELAY_BAND / (2 * np.pi), 9)  # 60 Hz, not 59.99999999999999
 FORMS = ("reduced", "full")
 
 
@@ -237,6 +237,7 @@ class CtaAccuracy:
     errors: dict[str, np.ndarray]  #: form -> (k,) largest relative error over the reference roots
 
     def plot(self, ax=None):
+        """Root error against the number of nodes per CTA form (log scale); returns the axes."""
         import matplotlib.pyplot as plt
 
         ax = ax if ax is not None else plt.subplots(figsize=(6, 4.2))[1]
@@ -250,6 +251,7 @@ class CtaAccuracy:
         return ax
 
     def to_csv(self, path) -> None:
+        """One row per number of nodes: the largest relative root error of each form."""
         from pathlib import Path
 
         forms = list(self.errors)

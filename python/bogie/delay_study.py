@@ -104,6 +104,7 @@ class DelayMap(JsonRecord):
     zeta_max: np.ndarray
 
     def plot(self):
+        """One panel per (speed, delay): zeta_max over f_o and xi_o (lines when one axis has one value); returns the figure."""
         import matplotlib.pyplot as plt
 
         fig, axes = plt.subplots(len(self.speeds_kmh), len(self.delays_s),
@@ -200,6 +201,7 @@ class Robustness(JsonRecord):
     nominal_speed_kmh: float
 
     def plot(self):
+        """One panel per delay: zeta_max against the varied parameter, a line per f_o; returns the figure."""
         import matplotlib.pyplot as plt
 
         fig, axes = plt.subplots(1, len(self.delays_s), figsize=(5.5 * len(self.delays_s), 4), squeeze=False)

@@ -238,6 +238,7 @@ class MassEffect(OscillatorStudy):
     """Fig. 4: minimum zeta_max against oscillator mass for several suspension settings."""
 
     def plot(self, ax=None):
+        """Fig. 4: minimum zeta_max against the oscillator mass, a line per (f_o, xi_o); returns the axes."""
         import matplotlib.pyplot as plt
 
         ax = ax if ax is not None else plt.subplots(figsize=(6.5, 4.5))[1]

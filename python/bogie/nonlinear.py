@@ -66,6 +66,7 @@ class ContactGeometry:
         return cls.table(data[:, 0], data[:, 1])
 
     def core(self) -> "_core.ContactGeometry":
+        """The C++ geometry (validated)."""
         if self.y_m:
             return _core.ContactGeometry.table(np.asarray(self.y_m), np.asarray(self.radius_difference_m))
         return _core.ContactGeometry.polynomial(list(self.conicity_coefficients))
@@ -108,19 +109,23 @@ class Disturbance:
 
     @classmethod
     def impulse(cls, amplitude_m: float, duration_s: float, start_s: float = 0.0) -> "Disturbance":
+        """A pulse of ``amplitude_m`` [m] for ``duration_s`` [s] from ``start_s``."""
         return cls("impulse", amplitude_m=amplitude_m, duration_s=duration_s, start_s=start_s)
 
     @classmethod
     def sine(cls, amplitude_m: float, frequency_hz: float, duration_s: float = math.inf,
              start_s: float = 0.0) -> "Disturbance":
+        """``amplitude_m sin(2 pi frequency_hz (t - start_s))`` [m] for ``duration_s`` [s]."""
         return cls("sine", amplitude_m=amplitude_m, frequency_hz=frequency_hz, duration_s=duration_s, start_s=start_s)
 
     @classmethod
     def sampled(cls, samples_m: Sequence[float], sample_interval_s: float, start_s: float = 0.0) -> "Disturbance":
+        """Samples [m] every ``sample_interval_s`` [s] from ``start_s``, linear in between."""
         return cls("sampled", samples_m=tuple(float(v) for v in samples_m), sample_interval_s=sample_interval_s,
                    start_s=start_s)
 
     def core(self) -> "_core.Disturbance":
+        """The C++ disturbance (validated there)."""
         kinds = {"none": _core.DisturbanceKind.none, "impulse": _core.DisturbanceKind.impulse,
                  "sine": _core.DisturbanceKind.sine, "sampled": _core.DisturbanceKind.sampled}
         if self.kind not in kinds:
@@ -150,6 +155,7 @@ class SimulationSettings:
     window_s: float = 2.0              # amplitude windows at the end of the run
 
     def core(self) -> "_core.SimulationOptions":
+        """The C++ options (the speed rate in m/s^2)."""
         o = _core.SimulationOptions()
         o.step, o.duration, o.decimation = self.step_s, self.duration_s, int(self.decimation)
         o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)

@@ -44,6 +44,7 @@ class NonlinearCase:
         return "passive" if self.gains is None else "with_oscillators"
 
     def params(self, base: BogieParameters) -> BogieParameters:
+        """The case's parameters: ``base`` with its fault state and oscillator suspension."""
         params = base.with_yaw_damper_fault(self.fault)
         if self.oscillator is not None:
             params = params.replace(oscillator_frequency=self.oscillator[0], oscillator_damping_ratio=self.oscillator[1])

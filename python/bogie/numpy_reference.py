@@ -24,6 +24,7 @@ class NumpyModel:
 
     @classmethod
     def of(cls, model: LinearModel) -> "NumpyModel":
+        """The arrays A, B and D T_1 of ``model``, copied for NumPy-only work."""
         return cls(model.A.copy(), model.B.copy(), model.D @ model.T[:8])
 
 
@@ -89,6 +90,7 @@ class NonlinearNumpyModel:
 
     @classmethod
     def of(cls, params, speed_kmh: float, gains=None) -> "NonlinearNumpyModel":
+        """The NumPy nonlinear model of ``params`` at ``speed_kmh`` with ``gains`` (``None``: passive)."""
         configuration = "passive" if gains is None else "with_oscillators"
         model = LinearModel(params, speed_kmh, configuration)
         n = model.M.shape[0]
@@ -105,6 +107,7 @@ class NonlinearNumpyModel:
                    p.friction_coefficient * p.axle_load / 2.0, (p.flange_clearance, p.flange_stiffness))
 
     def rhs(self, t: float, x: np.ndarray) -> np.ndarray:
+        """dx/dt at time ``t`` (unused: autonomous) and state ``x``, undelayed, in NumPy (the solve_ivp form)."""
         n = self.inverse_mass.size
         dx = self.A_suspension @ x
         f11, f22 = self.kalker

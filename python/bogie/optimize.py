@@ -104,6 +104,7 @@ class SelectedDesign:
     zeta_limit: float
 
     def to_dict(self) -> dict[str, Any]:
+        """Gains, zeta_max, effort, zeta_set and zeta_limit, JSON-ready."""
         return dataclasses.asdict(self)
 
 
@@ -157,6 +158,7 @@ class ParetoFront:
 
     @classmethod
     def load(cls, path: str | Path) -> "ParetoFront":
+        """The front written by :meth:`save` (``path`` with or without suffix)."""
         stem = Path(path).with_suffix("")
         arrays = np.load(stem.with_suffix(".npz"))
         meta = json.loads(stem.with_suffix(".json").read_text(encoding="utf-8"))

@@ -342,6 +342,7 @@ class RootLocus:
                           title if title is not None else self.label)
 
     def to_dict(self) -> dict[str, Any]:
+        """Label, speeds, the hunting branch and the eigenvalues (real and imaginary parts), JSON-ready."""
         return {
             "label": self.label, "speeds_kmh": self.speeds_kmh.tolist(),
             "hunting_branch": self.hunting_branch,
@@ -349,6 +350,7 @@ class RootLocus:
         }
 
     def to_json(self, path: str | Path) -> None:
+        """Write :meth:`to_dict` to a JSON file."""
         Path(path).write_text(json.dumps(self.to_dict()), encoding="utf-8")
 
 

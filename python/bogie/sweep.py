@@ -61,6 +61,7 @@ class Grid:
         return int(np.prod(self.shape))
 
     def points(self) -> list[dict[str, Any]]:
+        """Every point of the grid as a dict, the last axis varying fastest."""
         names = list(self.axes)
         return [dict(zip(names, combo)) for combo in itertools.product(*self.axes.values())]
 

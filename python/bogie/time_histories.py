@@ -47,6 +47,7 @@ class TimeHistories:
                                                         "cases": self.summary()}, indent=1), encoding="utf-8")
 
     def plot(self):
+        """Fig. 10: y_w1 against time, one panel per group of cases; returns the figure."""
         import matplotlib.pyplot as plt
 
         panels = sorted({case.title.split(")")[0] + ")" for case in self.cases})
