@@ -1,19 +1,24 @@
 #!/usr/bin/env bash
-# The whole test suite from a fresh clone: installs what it needs (Python packages from PyPI, the
-# doctest framework from Debian's packages when missing), then runs the C++ tests (ctest, plain and
-# under AddressSanitizer + UndefinedBehaviorSanitizer) and the Python tests (pytest).
+# The whole test suite from a fresh clone: installs what it needs (Python packages from PyPI; the
+# doctest framework and a headless Chromium from Debian's packages when missing), then runs the
+# C++ tests (ctest, plain and under AddressSanitizer + UndefinedBehaviorSanitizer) and the Python
+# tests (pytest).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 python=${PYTHON:-python3}
 venv=${BOGIE_VENV:-.venv}
 
-if [ ! -f /usr/include/doctest/doctest.h ]; then
-  echo "== installing doctest-dev (Debian) for the C++ tests"
+# Debian's packages: doctest for the C++ tests, a headless Chromium to render the HTML report.
+missing=()
+[ -f /usr/include/doctest/doctest.h ] || missing+=(doctest-dev)
+command -v chromium-headless-shell >/dev/null || missing+=(chromium-headless-shell)
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "== installing ${missing[*]} (Debian)"
   sudo_cmd=""
   [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
   $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq doctest-dev
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq "${missing[@]}"
 fi
 
 echo "== Python environment $venv and the package with its test extras"

@@ -110,6 +110,8 @@ def _fig5(folder: Path) -> list[dict[str, Any]]:
     better = float(np.mean(at(500, masses.max()) - at(500, masses.min())))
     early = delays <= 0.020 + 1e-12
     flat = float(np.max(np.abs(at(350, masses.min())[early] + 0.15)))
+    fast = at(500, masses.min())
+    later = float(np.mean(fast[~early]) - np.mean(fast[early]))
     return [
         _row("fig5-mass-500", "Fig. 5, section 4.1", f"at 500 km/h a large mass is much better: mean zeta_max "
              f"difference {masses.max():g} kg minus {masses.min():g} kg over 0-100 ms", "-", better,
@@ -117,6 +119,9 @@ def _fig5(folder: Path) -> list[dict[str, Any]]:
         _row("fig5-350-flat", "section 4.1", "with Eq. 13 gains, delays below 20 ms have basically no effect at "
              "350 km/h: largest |zeta_max - zeta_set| (10 kg)", "-", flat, 0.0, 0.01, paper_text="about 0",
              reason="the Eq. 13 design cannot reach zeta_set = -0.15 at some delays on this bogie"),
+        _row("fig5-long-delays-500", "section 5", f"delays above 20 ms reduce hunting stability at high speed: mean "
+             f"zeta_max above 20 ms minus up to 20 ms (500 km/h, {masses.min():g} kg)", "-", later, paper_text="> 0",
+             agrees=later > 0, reason=REPRESENTATIVE),
     ]
 
 
@@ -129,10 +134,18 @@ def _fig6(folder: Path) -> list[dict[str, Any]]:
     window = (delays > 0) & (delays <= 0.040 + 1e-12)
     worst = float(delays[window][np.argmax(curve[window])] * 1e3)
     spread = float(np.ptp(curve[window]))
+    per_delay = ("with gains designed at each delay zeta_max stays near zeta_set up to 40 ms; the statement holds "
+                 "for the fixed paper gains (docs/delay.md)")
+    longer = (delays > 0.020 + 1e-12) & window
+    fifteen = curve[int(np.argmin(np.abs(delays - 0.015)))]
+    gain = float(np.min(curve[longer]) - fifteen) if longer.any() else float("nan")
+    # A worst delay needs zeta_max to vary: by less than 0.005 it is the optimiser's noise.
     return [_row("worst-delay", "Fig. 7, section 4.2", "the most unfavourable delay (200 km/h, 5 Hz / 0.5, Eq. 13 "
-                 f"gains per delay; zeta_max varies by {spread:.3f} over 0-40 ms)", "ms", worst, 15.0, 5.0,
-                 reason="with gains designed at each delay zeta_max stays near zeta_set up to 40 ms, so the worst "
-                        "delay is ill-defined; with the fixed paper gains it is near 15 ms (docs/delay.md)")]
+                 f"gains per delay; zeta_max varies by {spread:.3g} over 0-40 ms)", "ms", worst, 15.0, 5.0,
+                 agrees=abs(worst - 15.0) <= 5.0 and spread >= 0.005, reason=per_delay),
+            _row("fig6-20-40ms", "Fig. 6, section 4.1", "delays of 20-40 ms can improve stability below 350 km/h: the "
+                 "least zeta_max over 20-40 ms minus at 15 ms (200 km/h, 5 Hz / 0.5)", "-", gain, paper_text="< 0",
+                 agrees=gain < 0, reason=per_delay)]
 
 
 def _fig7(folder: Path) -> list[dict[str, Any]]:

@@ -20,6 +20,8 @@ table { border-collapse: collapse; margin: 1em 0; font-size: 0.9em; }
 th, td { border: 1px solid #ccc; padding: 0.3em 0.5em; text-align: left; vertical-align: top; }
 th { background: #f0f0f0; }
 td.number { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
+td.paper { text-align: right; min-width: 6em; }
+td.claim { min-width: 18em; }
 tr.agrees td.verdict { color: #1a7f37; font-weight: bold; }
 tr.differs td.verdict { color: #b35900; font-weight: bold; }
 code { background: #f5f5f5; padding: 0.1em 0.3em; }
@@ -44,7 +46,7 @@ def _headline_table(rows: list[dict[str, Any]]) -> str:
         tolerance = f" (within {_number(r['tolerance'], r['unit'])})" if r["agrees"] and r["tolerance"] else ""
         body.append(
             f'<tr class="{verdict}" id="{html.escape(r["key"])}"><td>{html.escape(r["where"])}</td>'
-            f"<td>{html.escape(r['claim'])}</td><td class=\"number\">{html.escape(r['paper_text'])}</td>"
+            f"<td class=\"claim\">{html.escape(r['claim'])}</td><td class=\"paper\">{html.escape(r['paper_text'])}</td>"
             f"<td class=\"number\">{_number(r['ours'], r['unit'])}</td>"
             f"<td class=\"number\">{_number(r['difference'], r['unit'])}</td>"
             f"<td class=\"verdict\">{verdict}{html.escape(tolerance)}</td><td>{html.escape(r['reason'])}</td></tr>")

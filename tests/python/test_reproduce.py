@@ -4,6 +4,7 @@ import base64
 import json
 import math
 import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -18,7 +19,7 @@ COMMAND = [sys.executable, "-m", "bogie.cli", "reproduce", "--smoke"]
 HEADLINE_KEYS = {
     "critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "fig2-best-suspension", "fig4-mass",
     "front-min-10kg", "front-min-850kg", "eq13-zeta", "eq13-k1", "eq13-k2", "fig5-mass-500", "fig5-350-flat",
-    "worst-delay", "fig7-best-f-200", "fig7-best-f-350", "fig7-best-f-500", "fig8-best-speed", "fig8-best-conicity",
+    "fig5-long-delays-500", "worst-delay", "fig6-20-40ms", "fig7-best-f-200", "fig7-best-f-350", "fig7-best-f-500", "fig8-best-speed", "fig8-best-conicity",
     "fig8-yaw-damping", "fig9-9hz-15ms", "critical-5hz-15ms", "fig10-fault-hunts", "fig10-5hz-converges",
     "fig10-15ms-worse", "fig10-9hz-unstable", "fig11-passive-nofault", "fig11-passive-fault", "fig11-5hz-0.5-0ms",
     "fig11-5hz-0.5-15ms", "fig11-7hz-0.5-0ms", "fig11-7hz-0.5-15ms", "fig11-9hz-0.5-0ms", "fig11-9hz-0.5-15ms",
@@ -70,6 +71,27 @@ def test_the_html_report_is_self_contained_and_complete(smoke):
         assert step["command"] in page  # each figure names the command that made it
     assert "missing figure" not in page and "Failed" not in page
     assert "src=\"http" not in page and "href=\"http" not in page  # nothing to fetch
+
+
+def test_the_report_renders_in_a_headless_browser(smoke, tmp_path):
+    # Chromium's headless shell (Debian's chromium-headless-shell, installed by scripts/run-tests.sh)
+    # renders the page to a PNG: the table's green "agrees" and orange "differs" must be on it,
+    # which they are only if the page, its style and its table were read.
+    import matplotlib.image
+    import numpy as np
+
+    browser = shutil.which("chromium-headless-shell") or shutil.which("chromium")
+    if browser is None:
+        pytest.skip("no headless Chromium (scripts/run-tests.sh installs chromium-headless-shell)")
+    out, _ = smoke
+    shot = tmp_path / "report.png"
+    subprocess.run([browser, "--no-sandbox", "--disable-gpu", "--hide-scrollbars", "--window-size=1280,2400",
+                    f"--screenshot={shot}", (out / "report.html").resolve().as_uri()],
+                   capture_output=True, timeout=120, check=True)
+    pixels = (matplotlib.image.imread(shot)[..., :3] * 255).round().astype(int)
+    assert pixels.shape[:2] == (2400, 1280)
+    colours = {tuple(c) for c in pixels.reshape(-1, 3)}
+    assert (0x1A, 0x7F, 0x37) in colours and (0xB3, 0x59, 0x00) in colours
 
 
 def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
