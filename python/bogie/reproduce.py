@@ -2,7 +2,7 @@
 
 Each study is a ``bogie`` command (a :class:`Step`) run in its own folder under ``steps/`` of the
 output; the report names the command of every figure, so each one can be rerun alone. A finished
-step leaves ``done.json`` (its command, time and headline numbers) and is skipped when the run is
+step leaves ``done.json`` (its command and time) and is skipped when the run is
 repeated; an interrupted step resumes from its sweep stores or optimiser checkpoint. The headline
 numbers (:mod:`bogie.reproduce_numbers`) set each number the paper states against ours, with the
 difference and, where they differ, the reason; ``summary.json`` holds them with the steps, and
@@ -134,32 +134,34 @@ def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:
 
 
 def run_step(step: Step, out: Path, run_command: Callable[[Sequence[str]], int]) -> dict[str, Any]:
-    """Run one step unless it is done; returns its record (command, seconds, numbers or error)."""
+    """Run one step unless it is done; returns its record (command, seconds, numbers or error).
+
+    ``done.json`` records that the command finished (and its time); the numbers are read from the
+    step's files each time, so a better reader serves runs made before it."""
     from bogie.reproduce_numbers import headline_numbers
 
     folder = out / "steps" / step.name
     done = folder / "done.json"
-    if done.exists():
-        record = json.loads(done.read_text(encoding="utf-8"))
-        if record.get("command") == step.shown():
-            return record
-    folder.mkdir(parents=True, exist_ok=True)
-    start = time.perf_counter()
-    code = run_command(step.arguments(folder.resolve(), (out / PARAMETERS_FILE).resolve()))
-    seconds = time.perf_counter() - start
-    if code == 130:
-        raise SweepInterrupted(f"interrupted in step {step.name}; rerun the same command to resume")
     record: dict[str, Any] = {"name": step.name, "title": step.title, "command": step.shown(),
-                              "differs": step.differs, "figures": list(step.figures), "seconds": seconds}
-    if code != 0:
-        record["error"] = f"the command ended with status {code} (see its message above)"
-        return record  # not marked done: a rerun tries again
+                              "differs": step.differs, "figures": list(step.figures)}
+    finished = json.loads(done.read_text(encoding="utf-8")) if done.exists() else {}
+    if finished.get("command") == step.shown():
+        record["seconds"] = finished["seconds"]
+    else:
+        folder.mkdir(parents=True, exist_ok=True)
+        start = time.perf_counter()
+        code = run_command(step.arguments(folder.resolve(), (out / PARAMETERS_FILE).resolve()))
+        record["seconds"] = time.perf_counter() - start
+        if code == 130:
+            raise SweepInterrupted(f"interrupted in step {step.name}; rerun the same command to resume")
+        if code != 0:
+            record["error"] = f"the command ended with status {code} (see its message above)"
+            return record  # not marked done: a rerun tries again
+        _write_atomically(done, json.dumps({"command": step.shown(), "seconds": record["seconds"]}, indent=1))
     try:
         record["numbers"] = headline_numbers(step.name, folder)
     except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
         record["error"] = f"reading the results: {type(error).__name__}: {error}"
-        return record
-    _write_atomically(done, json.dumps(record, indent=1))
     return record
 
 

@@ -115,7 +115,8 @@ def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
     assert again.returncode == 0, again.stderr[-3000:]
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
     assert summary["headline"] == reference["headline"]
-    assert summary["steps"][0] == finished  # a finished step is not run again
+    assert summary["steps"][0]["seconds"] == finished["seconds"]  # a finished step is not run again
+    assert json.loads((out / "steps" / "linear" / "done.json").read_text(encoding="utf-8")) == finished
 
 
 def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
@@ -134,3 +135,21 @@ def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
     assert all(abs(ours[k] - theirs[k]) > 1e-3 * abs(theirs[k]) for k in ours)
     unknown = _run("--only", "fig99", "--out", str(tmp_path / "d"))
     assert unknown.returncode == 2 and "unknown steps" in unknown.stderr
+
+
+def test_a_failed_step_is_reported_and_retried(tmp_path):
+    from bogie.reproduce import reproduce
+
+    calls = []
+
+    def failing(argv):
+        calls.append(list(argv))
+        return 2  # what bogie's main returns after printing a ValueError
+
+    summary = reproduce(tmp_path, level="smoke", only=["linear"], run_command=failing)
+    step = summary["steps"][0]
+    assert "error" in step and "status 2" in step["error"] and summary["headline"] == []
+    assert not (tmp_path / "steps" / "linear" / "done.json").exists()
+    assert "Failed" in (tmp_path / "report.html").read_text(encoding="utf-8")
+    reproduce(tmp_path, level="smoke", only=["linear"], run_command=failing)
+    assert len(calls) == 2 and calls[0][0] == "report" and "--params" in calls[0]
