@@ -517,7 +517,7 @@ def build_parser() -> argparse.ArgumentParser:
                                           "report of ours against the paper's; resumes after an interruption")
     _common(p, fault_option=False)
     level = p.add_mutually_exclusive_group()
-    level.add_argument("--quick", action="store_true", help="reduced grids and budgets: minutes instead of hours")
+    level.add_argument("--quick", action="store_true", help="reduced grids and budgets: 4 minutes instead of 30 on 2 cores")
     level.add_argument("--smoke", action="store_true",
                        help="the smallest grids that give every number: checks the pipeline (what CI runs)")
     p.add_argument("--only", nargs="+", metavar="STEP", help="run only these steps (names as in the report)")
