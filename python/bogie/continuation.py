@@ -35,8 +35,8 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from bogie.model import state_names
-from bogie.nonlinear import Simulation, SimulationSettings, simulate_many
+from bogie.model import LinearModel, state_names
+from bogie.nonlinear import Simulation, SimulationSettings, history_nodes, simulate_many
 from bogie.nonlinear_cases import NonlinearCase
 from bogie.parameters import BogieParameters
 
@@ -455,22 +455,35 @@ def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: f
 
 
 def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycle, float]:
-    """A small cycle next to the Hopf point, and the linear critical speed: the linear hunting mode
-    at that speed, on the section (y_w1 = 0, rising), is the guess for Newton with the amplitude
-    fixed through the section's dy_w1/dt = A omega."""
+    """A small cycle next to the Hopf point, and the linear critical speed (by the CTA when
+    delayed): the linear hunting motion ``x(t) = A Re(-i v e^(i omega t))`` at that speed is on the
+    section at ``t = 0`` (``y_w1 = 0``, rising) and, before 0, gives the control history
+    ``u(theta) = G x(theta)`` (``G = -K_c D T_1``); it is the guess for Newton with the amplitude
+    fixed through the section's ``dy_w1/dt = A omega``."""
+    from bogie.delay import delayed_hunting_mode
     from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
 
-    if problem.delayed:
-        raise ValueError(f"case {problem.case.name}: the start from the Hopf point needs the undelayed model; "
-                         "start from a stable cycle instead (start_speed_kmh = a speed above the fold)")
     params, gains, configuration = problem.params, problem.gains, problem.case.configuration
-    linear = critical_speed(params, gains, configuration)
+    delay = problem.delay_s if problem.delayed else None
+    linear = critical_speed(params, gains, configuration, delay_s=delay)
     if linear.speed_kmh is None:
         raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")
-    omega = modal_analysis(params, linear.speed_kmh, gains, configuration).hunting.eigenvalue.imag
-    guess = amplitude_m * (-1j * hunting_mode_shape(params, linear.speed_kmh, gains, configuration)).real
-    cycle = periodic_orbit(problem, linear.speed_kmh, guess, 2 * np.pi / omega, section_rate_m_per_s=amplitude_m * omega)
-    return cycle, linear.speed_kmh
+    speed = linear.speed_kmh
+    if problem.delayed:
+        lam, shape = delayed_hunting_mode(params, speed, gains, problem.delay_s)
+        omega = lam.imag
+    else:
+        omega = modal_analysis(params, speed, gains, configuration).hunting.eigenvalue.imag
+        shape = hunting_mode_shape(params, speed, gains, configuration)
+    guess = amplitude_m * (-1j * shape).real
+    if problem.delayed:
+        model = LinearModel(params, speed)
+        force = np.linalg.lstsq(model.B, model.closed_loop(gains) - model.A, rcond=None)[0]  # B G = A_cl - A
+        theta = history_nodes(problem.delay_s, problem.history_count)
+        past = amplitude_m * (-1j * shape[None, :] * np.exp(1j * omega * theta)[:, None]).real
+        guess = np.concatenate([guess, (past @ force.T).ravel()])
+    cycle = periodic_orbit(problem, speed, guess, 2 * np.pi / omega, section_rate_m_per_s=amplitude_m * omega)
+    return cycle, speed
 
 
 def _hopf_speed(cycles: Sequence[Cycle]) -> float | None:

@@ -138,17 +138,37 @@ def delayed_root_locus(
     of the CTA eigenvectors. Branches are not tracked (the number of roots in the band changes)."""
     params = params or BogieParameters()
     speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
+    roots, hunting = [], []
+    for values, vectors, index in _modes_in_band(params, speeds, gains, delay_s, nodes, band_hz):
+        roots.append(values)
+        hunting.append(values[index].conjugate() if values[index].imag < 0 else values[index])
+    return DelayedRootLocus(speeds, roots, np.array(hunting), float(delay_s), label)
+
+
+def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: float, nodes: int, band_hz: float):
+    """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
+    root's index (the rule of the undelayed analysis), from one C++ batch."""
     band = _band(band_hz)
     cases = _core.delayed_modes_batch(_core_params(params), _speeds(speeds), gains_array(gains), _delays(delay_s),
                                       int(nodes), band, "reduced", 0)
-    roots, hunting = [], []
     for speed, (values, vectors) in zip(speeds, cases):
         inside = (np.abs(values.imag) <= band) & (np.abs(values) > DEFAULT_NEUTRAL_TOLERANCE)
         values, vectors = values[inside], vectors[:, inside]
-        lam = values[_hunting_index(params, speed, values, vectors, "with_oscillators")]
-        roots.append(values)
-        hunting.append(lam.conjugate() if lam.imag < 0 else lam)
-    return DelayedRootLocus(speeds, roots, np.array(hunting), float(delay_s), label)
+        yield values, vectors, _hunting_index(params, speed, values, vectors, "with_oscillators")
+
+
+def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float = 350.0,
+                         gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0), delay_s: float = 0.015,
+                         nodes: int = DEFAULT_NODES, band_hz: float = DEFAULT_BAND_HZ) -> tuple[complex, np.ndarray]:
+    """The hunting root of the delayed loop (upper conjugate) [rad/s] and the state part of its
+    eigenvector, scaled so that its ``y_w1`` entry is 1: ``Re(A v e^(lambda t))`` is the linear
+    hunting motion with ``y_w1`` amplitude ``A`` (the state at ``t``; before 0, the history)."""
+    params = params or BogieParameters()
+    values, vectors, index = next(_modes_in_band(params, np.array([float(speed_kmh)]), gains, delay_s, nodes, band_hz))
+    lam, vector = values[index], vectors[:, index]
+    if lam.imag < 0:
+        lam, vector = lam.conjugate(), vector.conjugate()
+    return complex(lam), vector / vector[0]
 
 
 def delay_system(params: BogieParameters | None, speed_kmh: float, gains: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:

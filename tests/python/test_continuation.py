@@ -146,8 +146,18 @@ def test_the_delayed_cycle_converges_with_the_history_nodes(delayed_branch):
     error = {k: abs(cycles[k].amplitude_m / cycles[12].amplitude_m - 1) for k in (4, 8)}
     assert error[8] <= 1e-8 and error[4] >= 30 * error[8]
     assert np.allclose(np.abs(cycles[8].multipliers[:3]), np.abs(cycles[12].multipliers[:3]), atol=1e-5)
-    with pytest.raises(ValueError, match="undelayed"):
-        continue_branch(DELAYED, BASE, start_speed_kmh="hopf")
+
+
+def test_a_delayed_branch_started_at_the_hopf_point_finds_the_same_folds(delayed_branch):
+    # The guess: the CTA's hunting mode at its critical speed, its past turned into the control
+    # history; followed away from the Hopf point through the four folds (measured 1e-8 km/h from
+    # those reached from above).
+    from_hopf = continue_branch(DELAYED, BASE, start_speed_kmh="hopf", speed_range_kmh=(100.0, 450.0))
+    first = from_hopf.cycles[0]
+    assert first.converged and first.amplitude_m == pytest.approx(2e-4, rel=0.05) and first.history.shape == (9, 2)
+    assert first.speed_kmh == pytest.approx(delayed_branch.linear_critical_kmh, abs=2.0)
+    assert sorted(from_hopf.folds_kmh) == pytest.approx(sorted(delayed_branch.folds_kmh), abs=1e-3)
+    assert from_hopf.hopf_kmh == pytest.approx(delayed_branch.linear_critical_kmh, abs=0.05)
 
 
 def test_continuation_command(tmp_path, capsys):

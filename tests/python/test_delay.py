@@ -142,3 +142,15 @@ def test_the_docs_node_convergence_table():
     np.testing.assert_allclose(result["band_limited"], -0.060666, atol=5e-7)
     np.testing.assert_allclose(result["unrestricted"], [-0.060666, -0.060666, -0.060666, -0.038997, -0.028279,
                                                         -0.021859], atol=5e-7)
+
+
+def test_the_delayed_hunting_mode_solves_the_characteristic_equation():
+    # The CTA's hunting root and the state part of its eigenvector, checked against the delay
+    # equation itself: (lambda I - A0 - A1 e^(-lambda tau)) v = 0 (measured 4.7e-14 of |lambda| |v|
+    # at the CTA's 20 nodes; bound 1e-10); the root is the root locus' hunting root.
+    lam, v = delay.delayed_hunting_mode(FAULT, 400.0, PAPER_GAINS, 0.015)
+    A0, A1 = delay.delay_system(FAULT, 400.0, PAPER_GAINS)
+    residual = (lam * np.eye(16) - A0 - A1 * np.exp(-lam * 0.015)) @ v
+    assert np.linalg.norm(residual) <= 1e-10 * abs(lam) * np.linalg.norm(v)
+    assert v[0] == 1 and lam.imag > 0
+    assert lam == delay.delayed_root_locus(FAULT, [400.0], PAPER_GAINS, 0.015).hunting[0]
