@@ -148,13 +148,22 @@ class ShootingProblem:
                            for T in (period_s + dT, period_s - dT))
         return ends[0], monodromy, (longer - shorter) / (2 * dT), d_speed, runs[0]
 
+    def jacobian(self, point: np.ndarray, period_s: float, speed_kmh: float):
+        """``Phi - p``, the Jacobian ``[[M - I, dPhi/dT, dPhi/dv], [e_y^T, 0, 0]]`` of the shooting
+        equations with the phase condition (unknowns ``p, T, v``), ``M`` and the orbit's run."""
+        phi, M, d_period, d_speed, orbit = self.flow(point, period_s, speed_kmh)
+        m = point.size
+        J = np.zeros((m + 1, m + 2))
+        J[:m, :m], J[:m, m], J[:m, m + 1], J[m, 0] = M - np.eye(m), d_period, d_speed, 1.0
+        return phi - point, J, M, orbit
+
 
 def _cycle(problem: ShootingProblem, point, period, speed, monodromy, orbit, residual, iterations, ok) -> Cycle:
     multipliers = np.linalg.eigvals(monodromy)
     multipliers = multipliers[np.argsort(-np.abs(multipliers))]
-    amplitude = orbit.amplitude_m
     state, history = problem.split(np.array(point, dtype=float))
-    return Cycle(float(speed), float(period), state, amplitude, multipliers, float(residual), iterations, ok, history)
+    return Cycle(float(speed), float(period), state, orbit.amplitude_m, multipliers, float(residual), iterations, ok,
+                 history)
 
 
 def periodic_orbit(problem: ShootingProblem, speed_kmh: float, point: np.ndarray, period_s: float,
@@ -175,18 +184,18 @@ def periodic_orbit(problem: ShootingProblem, speed_kmh: float, point: np.ndarray
     m, free_speed, rate = x.size, section_rate_m_per_s is not None, problem.rate_index
     unknowns = m + 2 if free_speed else m + 1
     for iteration in range(1, max_iterations + 1):
-        phi, M, d_period, d_speed, orbit = problem.flow(x, T, v)
-        residual = _residual(problem, phi - x, x)
+        difference, J, M, orbit = problem.jacobian(x, T, v)
+        residual = _residual(problem, difference, x)
         if residual <= tolerance_m and (not free_speed or abs(x[rate] - section_rate_m_per_s) <= 1e-12):
             return _cycle(problem, x, T, v, M, orbit, residual, iteration, True)
         if iteration == max_iterations:
             break
-        J = np.zeros((unknowns, unknowns))
-        J[:m, :m], J[:m, m], J[m, 0] = M - np.eye(m), d_period, 1.0
-        equations = [phi - x, [x[0]]]
+        equations = [difference, [x[0]]]
         if free_speed:  # dy_w1/dt, the first rate, is fixed on the section
-            J[:m, m + 1], J[m + 1, rate] = d_speed, 1.0
+            J = np.vstack([J, np.eye(1, m + 2, rate)])
             equations.append([x[rate] - section_rate_m_per_s])
+        else:  # the speed is given
+            J = J[:, :m + 1]
         scale = _scales(problem, x, T)
         rows = np.r_[scale[:m], scale[0], scale[rate]][:unknowns]
         step = _scaled_solve(J, -np.concatenate(equations), rows, scale[:unknowns])
@@ -360,16 +369,8 @@ def continue_branch(
     # Scaled as a cycle of 10 mm (the size of the flange-bound ones), whatever the start's size.
     scale = _scales(problem, first.point * max(1.0, 0.01 / first.amplitude_m), first.period_s)
     cycles, folds = [first], []
-    tangent = None
     ds = step
     status = "max_points reached"
-
-    def jacobian(z):
-        x, T, v = z[:n], z[n], z[n + 1]
-        phi, M, d_period, d_speed, orbit = problem.flow(x, T, v)
-        J = np.zeros((n + 1, n + 2))
-        J[:n, :n], J[:n, n], J[:n, n + 1], J[n, 0] = M - np.eye(n), d_period, d_speed, 1.0
-        return phi - x, J, M, orbit
 
     def tangent_at(J, previous):
         # Null vector of the scaled Jacobian: the branch's direction in scaled unknowns.
@@ -383,7 +384,7 @@ def continue_branch(
         for iteration in range(1, max_iterations + 1):
             if not (z_new[n] > 0 and z_new[n + 1] > 0):  # a period or speed gone non-physical: step too long
                 return None
-            residual, J, M, orbit = jacobian(z_new)
+            residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
             arclength = (scale * (z_new - z_pred)) @ t
             size = _residual(problem, residual, z_new[:n])
             if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
@@ -396,8 +397,7 @@ def continue_branch(
                 return None
         return None
 
-    _, J0, _, _ = jacobian(z)
-    tangent = tangent_at(J0, None)
+    tangent = tangent_at(problem.jacobian(z[:n], z[n], z[n + 1])[1], None)
     while len(cycles) < max_points:
         z_pred = z + ds * tangent / scale
         result = correct(z_pred, tangent)
@@ -458,7 +458,7 @@ def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycl
     """A small cycle next to the Hopf point, and the linear critical speed (by the CTA when
     delayed): the linear hunting motion ``x(t) = A Re(-i v e^(i omega t))`` at that speed is on the
     section at ``t = 0`` (``y_w1 = 0``, rising) and, before 0, gives the control history
-    ``u(theta) = G x(theta)`` (``G = -K_c D T_1``); it is the guess for Newton with the amplitude
+    ``u(theta) = -K_c D T_1 x(theta)``; it is the guess for Newton with the amplitude
     fixed through the section's ``dy_w1/dt = A omega``."""
     from bogie.delay import delayed_hunting_mode
     from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
@@ -477,8 +477,7 @@ def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycl
         shape = hunting_mode_shape(params, speed, gains, configuration)
     guess = amplitude_m * (-1j * shape).real
     if problem.delayed:
-        model = LinearModel(params, speed)
-        force = np.linalg.lstsq(model.B, model.closed_loop(gains) - model.A, rcond=None)[0]  # B G = A_cl - A
+        force = LinearModel(params, speed).control_force_matrix(gains)
         theta = history_nodes(problem.delay_s, problem.history_count)
         past = amplitude_m * (-1j * shape[None, :] * np.exp(1j * omega * theta)[:, None]).real
         guess = np.concatenate([guess, (past @ force.T).ravel()])

@@ -183,6 +183,14 @@ class LinearModel:
         build = _core.closed_loop_reordered if reordered else _core.closed_loop
         return build(self._ss, self.params._core, k[0])
 
+    def control_force_matrix(self, gains: Sequence[float]) -> np.ndarray:
+        """``-K_c D T_1`` (2 x 16): the actuator forces ``u = -K_c z`` [N] of a state ``x``."""
+        self._require_oscillators("the control force")
+        k = gains_array(gains)
+        if k.shape[0] != 1:
+            raise ValueError(f"control_force_matrix takes one gain vector of 4 entries, got shape {np.shape(gains)}")
+        return -_core.gain_matrix(k[0]) @ _core.output_matrix_full_state(self.params._core)
+
     def to_control(self, gains: Sequence[float] | None = None):
         """A ``control.StateSpace`` (python-control, optional extra ``bogie[control]``).
 
@@ -208,11 +216,9 @@ class LinearModel:
             Dff = np.zeros((C.shape[0], 3))
             A = self.A
         else:
-            k = gains_array(gains)[0]
-            A = self.closed_loop(k)
+            A = self.closed_loop(gains)
             B = self.F[:, np.newaxis]
-            u = -_core.gain_matrix(k) @ C
-            C = np.vstack([C, u])
+            C = np.vstack([C, self.control_force_matrix(gains)])
             outputs += list(INPUT_NAMES)
             inputs = ["d"]
             Dff = np.zeros((C.shape[0], 1))

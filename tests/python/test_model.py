@@ -95,3 +95,12 @@ def test_python_control_state_spaces(model):
     assert np.allclose(closed.C[-2:] @ x, -Kc @ (open_loop.C @ x))
     passive = LinearModel(configuration="passive").to_control()
     assert passive.output_labels == list(DOF_NAMES[:6])
+
+
+def test_the_control_force_matrix_closes_the_loop():
+    # u = -K_c D T_1 x fed through B is the closed loop of Eq. 10 (its own C++ assembly).
+    model = LinearModel(BogieParameters().with_yaw_damper_fault(), 350.0)
+    G = model.control_force_matrix(PAPER_GAINS)
+    assert G.shape == (2, 16)
+    closed = model.closed_loop(PAPER_GAINS)
+    assert np.allclose(model.A + model.B @ G, closed, rtol=0, atol=1e-12 * np.abs(closed).max())
