@@ -13,7 +13,6 @@ from __future__ import annotations
 
 import dataclasses
 import json
-import os
 import pickle
 import time
 from pathlib import Path
@@ -23,6 +22,7 @@ import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.problem import Problem
 
+from bogie._atomic import write_atomically
 from bogie.parameters import BogieParameters
 from bogie.stability import _delays, zeta_max
 
@@ -320,10 +320,7 @@ def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: P
 def _write_checkpoint(path: str | Path, settings: dict[str, Any], state: dict[str, Any]) -> None:
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    partial = path.with_name(path.name + ".partial")
-    with open(partial, "wb") as handle:
-        pickle.dump({"settings": settings, **state}, handle)
-    os.replace(partial, path)  # atomic: a crash mid-write leaves the previous checkpoint intact
+    write_atomically(path, pickle.dumps({"settings": settings, **state}))  # a crash keeps the previous one
 
 
 def _resume(path: str | Path | None, settings: dict[str, Any]):

@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from bogie._atomic import write_atomically
 from bogie.parameters import BogieParameters
 from bogie.sweep import SweepInterrupted
 
@@ -157,19 +158,12 @@ def run_step(step: Step, out: Path, run_command: Callable[[Sequence[str]], int])
         if code != 0:
             record["error"] = f"the command ended with status {code} (see its message above)"
             return record  # not marked done: a rerun tries again
-        _write_atomically(done, json.dumps({"command": step.shown(), "seconds": record["seconds"]}, indent=1))
+        write_atomically(done, json.dumps({"command": step.shown(), "seconds": record["seconds"]}, indent=1))
     try:
         record["numbers"] = headline_numbers(step.name, folder)
     except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
         record["error"] = f"reading the results: {type(error).__name__}: {error}"
     return record
-
-
-def _write_atomically(path: Path, text: str) -> None:
-    """Write a file whole or not at all (an interruption never leaves half a record)."""
-    partial = path.with_name(path.name + ".partial")
-    partial.write_text(text, encoding="utf-8")
-    partial.replace(path)
 
 
 def reproduce(
@@ -190,13 +184,13 @@ def reproduce(
     params = params if params is not None else BogieParameters()
     out = Path(out)
     chosen = steps(level)
-    _claim_folder(out, level, params)
     names = [s.name for s in chosen]
     if only:
         unknown = sorted(set(only) - set(names))
         if unknown:
             raise ValueError(f"unknown steps {unknown}; steps: {', '.join(names)}")
         chosen = tuple(s for s in chosen if s.name in only)
+    _claim_folder(out, level, params)  # after the checks: a refused call leaves no folder behind
     say = progress or (lambda line: None)
     records = []
     for i, step in enumerate(chosen, 1):
@@ -207,6 +201,6 @@ def reproduce(
     summary = {"level": level, "parameters": params.to_dict(), "steps": records,
                "headline": [row for r in records for row in r.get("numbers", [])],
                "seconds": sum(r["seconds"] for r in records)}
-    _write_atomically(out / "summary.json", json.dumps(summary, indent=1))
+    write_atomically(out / "summary.json", json.dumps(summary, indent=1))
     write_report(summary, out)
     return summary

@@ -135,6 +135,7 @@ def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
     assert all(abs(ours[k] - theirs[k]) > 1e-3 * abs(theirs[k]) for k in ours)
     unknown = _run("--only", "fig99", "--out", str(tmp_path / "d"))
     assert unknown.returncode == 2 and "unknown steps" in unknown.stderr
+    assert not (tmp_path / "d").exists()  # a refused call leaves nothing behind
 
 
 def test_a_failed_step_is_reported_and_retried(tmp_path):
