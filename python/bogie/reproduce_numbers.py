@@ -9,7 +9,6 @@ and, where they differ, the reason. The reasons are the findings recorded in the
 
 from __future__ import annotations
 
-import csv
 import json
 from pathlib import Path
 from typing import Any, Callable
@@ -246,7 +245,7 @@ def _fig11(folder: Path) -> list[dict[str, Any]]:
         if paper is None:
             continue
         rows.append(_row(f"fig11-{case['case']}", f"Fig. 11 {case['title'].split(')')[0]})",
-                         f"nonlinear critical speed, {case['title'].split(') ')[-1]} (continuation: the lowest fold, "
+                         f"nonlinear critical speed, {_subject(case['title'])} (continuation: the lowest fold, "
                          "or the Hopf point)", "km/h", case["nonlinear_critical_kmh"], paper, 0.05 * paper,
                          reason=reasons.get(case["case"], CONTACT)))
     return rows
@@ -254,19 +253,21 @@ def _fig11(folder: Path) -> list[dict[str, Any]]:
 
 def _fig11_offsets(folder: Path) -> list[dict[str, Any]]:
     rows = []
-    with open(folder / "critical_speeds.csv", newline="", encoding="utf-8") as handle:
-        table = list(csv.DictReader(handle))
-    for case in table:
+    for case in _json(folder, "fig11_summary.json"):
         if case["case"] not in ("passive-nofault", "passive-fault"):
             continue
-        lowest = float(case["lowest_hunting_grid_kmh"]) if case["lowest_hunting_grid_kmh"] else None
-        paper = float(case["paper_nonlinear_critical_kmh"])
+        paper = case["paper_nonlinear_critical_kmh"]
         spacing = float(np.max(np.diff(_json(folder, f"fig11_{case['case']}.json")["speeds_kmh"])))
         rows.append(_row(f"fig11-offsets-{case['case']}", "Fig. 11 a, b (the paper's method)",
-                         f"{case['title'].split(') ')[-1]}: lowest speed at which a run from a lateral offset hunts "
-                         f"(brute force, speed grid spacing {spacing:.3g} km/h)", "km/h", lowest, paper,
-                         max(0.05 * paper, spacing), reason=CONTACT))
+                         f"{_subject(case['title'])}: lowest speed at which a run from a lateral offset hunts "
+                         f"(brute force, speed grid spacing {spacing:.3g} km/h)", "km/h",
+                         case["lowest_hunting_grid_kmh"], paper, max(0.05 * paper, spacing), reason=CONTACT))
     return rows
+
+
+def _subject(title: str) -> str:
+    """``"(b) uncontrolled, with fault"`` -> ``"uncontrolled, with fault"``."""
+    return title.split(") ", 1)[-1]
 
 
 #: Each step's reader of its headline numbers.
