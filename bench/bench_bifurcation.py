@@ -1,6 +1,7 @@
 """Time of one Fig. 11 diagram (31 speeds x 4 initial amplitudes x 15 s, plus the followed branch)
-and of all eight cases, on the sweep engine with every core, against the same runs one by one in
-a Python loop over single C++ calls (what a user without the batch API would write).
+and of all eight cases, on the sweep engine (a process per core, each task a batch of its
+amplitudes in one C++ call), against the same runs one by one in a Python loop over single C++
+calls on one core (what a user without the sweep engine would write).
 
     python bench/bench_bifurcation.py
 """
@@ -40,10 +41,10 @@ def main() -> None:
     loop = time.perf_counter() - start
     runs = len(DEFAULT_SPEEDS_KMH) * len(DEFAULT_AMPLITUDES_M)
     print(f"Fig. 11 (b): {runs} runs of {DEFAULT_SETTINGS.duration_s:g} s at h = {DEFAULT_SETTINGS.step_s * 1e3:g} ms "
-          f"+ followed branch: {one_case:.2f} s (fold {diagram.nonlinear_critical_kmh:.1f} km/h)")
+          f"+ followed branch: {one_case:.2f} s (fold {diagram.nonlinear_critical_kmh:.1f} km/h; target: under 180 s)")
     print(f"the same {runs} brute-force runs in a Python loop of single calls: {loop:.2f} s "
           f"({loop / one_case:.1f}x the sweep, which also follows the branch)")
-    print(f"all {len(cases)} cases of Fig. 11: {all_cases:.2f} s (target: one diagram under 180 s)")
+    print(f"all {len(cases)} cases of Fig. 11: {all_cases:.2f} s")
     print(f"per run: {loop / runs * 1e3:.1f} ms for {DEFAULT_SETTINGS.duration_s / DEFAULT_SETTINGS.step_s:.0f} steps "
           f"({loop / runs / (DEFAULT_SETTINGS.duration_s / DEFAULT_SETTINGS.step_s) * 1e9:.0f} ns per RK4 step)")
 

@@ -60,6 +60,11 @@ void bind_nonlinear(py::module_& m) {
         .def_readwrite("divergence_limit", &SimulationOptions::divergence_limit)
         .def_readwrite("window", &SimulationOptions::window);
 
+    m.def("validate", py::overload_cast<const SimulationOptions&>(&validate), py::arg("options"),
+          "ValueError naming the first integration setting out of its range.");
+    m.def("validate", py::overload_cast<const Disturbance&>(&validate), py::arg("disturbance"),
+          "ValueError naming the first disturbance field out of its range.");
+
     m.def("simulate_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Configuration config,
              Eigen::VectorXd delays, Eigen::MatrixXd initial_states, std::optional<ContactGeometry> geometry,

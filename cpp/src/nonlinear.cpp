@@ -69,6 +69,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     : params_(p), geometry_(std::move(geometry)) {
     validate(p);
     validate_delay(delay);
+    if (gains.size() == 0 && delay != 0.0) bad("delay", delay, "{0} s", " without gains (open loop)");
     if (gains.size() != 0) validate_gains(gains);
     if (gains.size() != 0 && config == Configuration::passive)
         throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
@@ -85,9 +86,8 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     feedback_ = Eigen::MatrixXd::Zero(2, 2 * n);
     if (gains.size() != 0) feedback_ = gain_matrix(gains) * output_matrix_full_state(p);
     delay_ = delay;
-    delayed_ = gains.size() != 0 && delay > 0.0;
     dynamics_ = ss.A.bottomRows(n);
-    if (gains.size() != 0 && !delayed_) dynamics_ -= input_ * feedback_;
+    if (gains.size() != 0 && !delayed_control()) dynamics_ -= input_ * feedback_;
 }
 
 Eigen::Vector2d NonlinearModel::control_force(const State& x) const { return -(feedback_ * x); }
@@ -126,7 +126,7 @@ void NonlinearModel::derivative(const State& x, double speed, const Eigen::Vecto
         dx(n + 2 * k + 1) += inverse_mass_(2 * k + 1) * q(1);
     }
     if (d != 0.0) dx.tail(n) += d * disturbance_;
-    if (delayed_) dx.tail(n).noalias() += input_ * u_delayed;
+    if (delayed_control()) dx.tail(n).noalias() += input_ * u_delayed;
 }
 
 namespace {
@@ -216,10 +216,10 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
     const Eigen::Vector2d none = Eigen::Vector2d::Zero();
     long long row = 0;
     const double tau = model.delay();
+    const bool delayed = model.delayed_control();
     auto speed_at = [&](double t) { return speed + options.speed_rate * t; };
     // One RK4 step of length dt from time t; the delayed force is read at the stage times - tau.
     auto advance = [&](double t, double dt) {
-        const bool delayed = model.delayed_control();
         const Eigen::Vector2d u0 = delayed ? history.at(t - tau) : none;
         const Eigen::Vector2d u_half = delayed ? history.at(t + dt / 2 - tau) : none;
         const Eigen::Vector2d u1 = delayed ? history.at(t + dt - tau) : none;
@@ -291,10 +291,10 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
             ++row;
         }
         if (step == steps) break;
-        if (model.delayed_control()) history.push(model.control_force(x));
-        // The delayed force has a kink at t = tau, where the constant history hands over to the
-        // motion; a step across it would drop RK4 to second order, so it is split there.
-        if (model.delayed_control() && t < tau && tau < t + h && tau - t > 1e-9 * h && t + h - tau > 1e-9 * h) {
+        if (delayed) history.push(model.control_force(x));
+        // The delayed force has a kink at t = tau, where the history hands over to the motion; a
+        // step across it would drop RK4 to second order, so it is split there.
+        if (delayed && tau - t > 1e-9 * h && t + h - tau > 1e-9 * h) {
             advance_across_contact(t, tau - t);
             advance_across_contact(tau, t + h - tau);
         } else {
@@ -322,9 +322,6 @@ std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen
     validate(options);
     validate(disturbance);
     for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
-    if (cases.gains.rows() == 0)
-        for (Eigen::Index i = 0; i < delays.size(); ++i)
-            if (delays(i) != 0.0) bad("delay", delays(i), "{0} s", " without gains (open loop)");
 
     std::vector<SimulationResult> results(static_cast<std::size_t>(n));
     parallel_for(n, threads, [&](long long begin, long long end) {

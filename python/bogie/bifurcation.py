@@ -11,7 +11,8 @@ Two kinds of runs make a diagram, both by the C++ integrator:
 - the stable branch followed down in speed: from a hunting cycle at the highest speed, each lower
   speed starts from the previous speed's final state, until the motion dies out; the last interval
   is bisected. A cycle's basin shrinks towards the fold, so fixed initial states miss the lower
-  part of the branch (on the default bogie with fault they lose it some 55 km/h above the fold).
+  part of the branch (on the default bogie with fault, runs from lateral offsets find no cycle
+  below 310 km/h, 64 km/h above the fold; runs along the hunting mode come within 4 km/h of it).
   The fold of the followed branch is the nonlinear critical speed.
 
 The linear critical speed comes from the eigen-analysis (CTA with delay). Both kinds of runs are
@@ -28,10 +29,11 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from bogie._json import JsonRecord
+from bogie.model import configuration_for
 from bogie.nonlinear import ContactGeometry, SimulationSettings, initial_state, simulate_many
 from bogie.nonlinear_cases import NonlinearCase
 from bogie.parameters import BogieParameters
-from bogie.stability import critical_speed, hunting_mode_shape
+from bogie.stability import hunting_mode_shape
 from bogie.sweep import Grid, Progress, run_sweep
 
 #: Outcome codes of one run.
@@ -54,9 +56,7 @@ HUNTING_START_FACTOR = 1.1
 def linear_critical_kmh(case: NonlinearCase, base: BogieParameters, highest_kmh: float = 1000.0) -> float:
     """The case's linear critical speed (with its delay, by the CTA) [km/h]; ``ValueError`` when it
     is stable up to ``highest_kmh``."""
-    delay = case.delay_s if case.gains is not None and case.delay_s > 0 else None
-    linear = critical_speed(case.params(base), case.gains, case.configuration, speed_range_kmh=(20.0, highest_kmh),
-                            delay_s=delay)
+    linear = case.linear_critical_speed(base, (20.0, highest_kmh))
     if linear.speed_kmh is None:
         raise ValueError(f"case {case.name}: no linear critical speed up to {highest_kmh:g} km/h ({linear}); "
                          "give a start speed")
@@ -76,13 +76,9 @@ def classify(status: str, amplitude_m: float, previous_m: float) -> int:
     return CYCLE
 
 
-def _configuration(case: Mapping[str, Any]) -> str:
-    return "passive" if case["gains"] is None else "with_oscillators"
-
-
 def mode_states(params: BogieParameters, speed_kmh: float, gains, amplitudes_m: Sequence[float]) -> np.ndarray:
     """Initial states ``A Re(v)`` along the hunting mode, one row per amplitude ``A`` of ``y_w1`` [m]."""
-    configuration = "passive" if gains is None else "with_oscillators"
+    configuration = configuration_for(gains)
     shape = hunting_mode_shape(params, speed_kmh, gains, configuration).real
     return np.outer(np.asarray(amplitudes_m, dtype=float), shape)
 
@@ -96,7 +92,7 @@ def _runs(case: Mapping[str, Any], speed_kmh: float, settings: Mapping[str, Any]
     if settings["initial"] == "mode":
         states = mode_states(params, speed_kmh, case["gains"], settings["amplitudes_m"])
     else:  # "offset": the front wheelset displaced, everything else at rest
-        states = np.array([initial_state(_configuration(case), a) for a in settings["amplitudes_m"]])
+        states = np.array([initial_state(configuration_for(case["gains"]), a) for a in settings["amplitudes_m"]])
     return simulate_many(params, speed_kmh, states, case["gains"], case["delay_s"], geometry=_geometry(settings),
                          settings=SimulationSettings(**settings["simulation"]), threads=1)
 
@@ -166,7 +162,7 @@ class BifurcationDiagram(JsonRecord):
     amplitude_m: np.ndarray      # (speeds, amplitudes): max |y_w1| over the last window [m]
     branch_speeds_kmh: np.ndarray    # the followed stable branch, falling speeds
     branch_amplitude_m: np.ndarray
-    branch_status: str               # "found", "no_cycle_at_top", "hunting_at_lowest_speed", ...
+    branch_status: str               # "found", "no_stable_cycle_found", "hunting_at_lowest_speed", ...
     linear_critical_kmh: float | None
     linear_critical_status: str
     nonlinear_critical_kmh: float | None            # the fold of the followed branch, or the Hopf point
@@ -307,9 +303,7 @@ def bifurcation_diagrams(
                          executor=executor, progress=branch_progress)
     diagrams = []
     for i, case in enumerate(cases):
-        linear = critical_speed(case.params(base), case.gains, case.configuration,
-                                speed_range_kmh=(min(20.0, speeds[0]), max(1000.0, speeds[-1])),
-                                delay_s=case.delay_s if case.gains is not None and case.delay_s > 0 else None)
+        linear = case.linear_critical_speed(base, (min(20.0, speeds[0]), max(1000.0, speeds[-1])))
         branch = branches.results[i]
         bracket = tuple(branch["fold_bracket_kmh"]) if branch["fold_bracket_kmh"] else None
         fold = 0.5 * (bracket[0] + bracket[1]) if bracket else None

@@ -91,7 +91,7 @@ class ShootingProblem:
             raise ValueError(f"history_intervals = {history_intervals} is outside the allowed range [2, inf)")
         self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
         self.gains = case.gains
-        self.delay_s = case.delay_s if case.gains is not None else 0.0
+        self.delay_s = case.control_delay_s
         self.delayed = self.delay_s > 0
         self.state_count = len(state_names(case.configuration))
         self.history_count = history_intervals + 1 if self.delayed else 0
@@ -464,8 +464,7 @@ def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycl
     from bogie.stability import critical_speed, hunting_mode_shape, modal_analysis
 
     params, gains, configuration = problem.params, problem.gains, problem.case.configuration
-    delay = problem.delay_s if problem.delayed else None
-    linear = critical_speed(params, gains, configuration, delay_s=delay)
+    linear = critical_speed(params, gains, configuration, delay_s=problem.delay_s or None)
     if linear.speed_kmh is None:
         raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")
     speed = linear.speed_kmh

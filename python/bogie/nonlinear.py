@@ -20,7 +20,7 @@ import numpy as np
 
 from bogie import _core
 from bogie._units import kmh_to_ms
-from bogie.model import core_configuration, gains_array, state_names
+from bogie.model import configuration_for, core_configuration, gains_array, state_names
 from bogie.parameters import BogieParameters
 
 Status = Literal["completed", "diverged", "flange_exceeded"]
@@ -125,7 +125,7 @@ class Disturbance:
                    start_s=start_s)
 
     def core(self) -> "_core.Disturbance":
-        """The C++ disturbance (validated there)."""
+        """The C++ disturbance, validated (``ValueError`` naming a field out of range)."""
         kinds = {"none": _core.DisturbanceKind.none, "impulse": _core.DisturbanceKind.impulse,
                  "sine": _core.DisturbanceKind.sine, "sampled": _core.DisturbanceKind.sampled}
         if self.kind not in kinds:
@@ -135,6 +135,7 @@ class Disturbance:
         d.amplitude, d.start, d.duration = self.amplitude_m, self.start_s, self.duration_s
         d.frequency, d.sample_interval = self.frequency_hz, self.sample_interval_s
         d.samples = np.asarray(self.samples_m, dtype=float)
+        _core.validate(d)
         return d
 
     def value(self, t_s: float | np.ndarray) -> np.ndarray:
@@ -155,11 +156,12 @@ class SimulationSettings:
     window_s: float = 2.0              # amplitude windows at the end of the run
 
     def core(self) -> "_core.SimulationOptions":
-        """The C++ options (the speed rate in m/s^2)."""
+        """The C++ options (the speed rate in m/s^2), validated (``ValueError`` naming a setting)."""
         o = _core.SimulationOptions()
         o.step, o.duration, o.decimation = self.step_s, self.duration_s, int(self.decimation)
         o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)
         o.flange_margin, o.divergence_limit, o.window = self.flange_margin_m, self.divergence_limit, self.window_s
+        _core.validate(o)
         return o
 
 
@@ -237,7 +239,7 @@ def simulate_many(
     param_list = [params] if isinstance(params, BogieParameters) else list(params)
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     gain_rows = gains_array(gains)
-    configuration = "passive" if gain_rows.shape[0] == 0 else "with_oscillators"
+    configuration = configuration_for(gain_rows)
     delays = np.atleast_1d(np.asarray(delays_s, dtype=float))
     states = np.atleast_2d(np.asarray(initial_states, dtype=float))
     settings = settings or SimulationSettings()
@@ -288,7 +290,7 @@ def simulate(
     rest). ``gains=None`` is the passive bogie (no oscillators); with gains the control acts with
     delay ``delay_s`` [s] (the history before t = 0 is the initial state).
     """
-    configuration = "passive" if gains is None else "with_oscillators"
+    configuration = configuration_for(gains)
     x0 = initial_state(configuration, float(initial)) if np.ndim(initial) == 0 else np.asarray(initial, dtype=float)
     return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings)[0]
 
@@ -296,7 +298,7 @@ def simulate(
 def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
                    geometry: ContactGeometry | None = None) -> np.ndarray:
     """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
-    configuration = core_configuration("passive" if gains is None else "with_oscillators")
+    configuration = core_configuration(configuration_for(gains))
     core_geometry = geometry.core() if geometry is not None else _core.ContactGeometry.from_parameters(params._core)
     g = np.zeros(0) if gains is None else gains_array(gains)[0]
     return np.asarray(_core.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,

@@ -12,7 +12,7 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
-from bogie.model import PAPER_GAINS
+from bogie.model import PAPER_GAINS, configuration_for
 from bogie.parameters import BogieParameters
 
 #: The paper's nonlinear critical speeds [km/h] (section 6, Fig. 11), by case family.
@@ -41,7 +41,7 @@ class NonlinearCase:
     @property
     def configuration(self) -> str:
         """The model: ``"passive"`` without gains, else ``"with_oscillators"``."""
-        return "passive" if self.gains is None else "with_oscillators"
+        return configuration_for(self.gains)
 
     def params(self, base: BogieParameters) -> BogieParameters:
         """The case's parameters: ``base`` with its fault state and oscillator suspension."""
@@ -51,11 +51,27 @@ class NonlinearCase:
         return params
 
     @property
+    def control_delay_s(self) -> float:
+        """The delay in the control [s]: the case's delay when it has gains, else 0."""
+        return self.delay_s if self.gains is not None else 0.0
+
+    def linear_critical_speed(self, base: BogieParameters, speed_range_kmh: tuple[float, float] = (20.0, 1000.0)):
+        """The case's linear critical speed (:class:`bogie.stability.CriticalSpeed`; by the CTA
+        with its delay)."""
+        from bogie.stability import critical_speed
+
+        return critical_speed(self.params(base), self.gains, self.configuration, speed_range_kmh=speed_range_kmh,
+                              delay_s=self.control_delay_s or None)
+
+    @property
     def paper_nonlinear_critical_kmh(self) -> float | None:
-        """The paper's nonlinear critical speed for this case's family, if it reports one [km/h]."""
+        """The paper's nonlinear critical speed for this case's family, if it reports one [km/h]
+        (its controlled cases are of the faulty bogie)."""
         milliseconds = round(self.delay_s * 1e3)
         if self.oscillator is None:
             family = self.name
+        elif not self.fault:
+            family = ""
         elif self.oscillator == (5.0, 0.5):
             family = f"5hz-{milliseconds}ms"
         elif self.oscillator[1] == 0.5 and self.oscillator[0] > 5.0:
@@ -99,20 +115,22 @@ def figure_11_cases(harder_hz: Sequence[float] = (7.0, 9.0)) -> list[NonlinearCa
 
 
 def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: int = 0) -> list[NonlinearCase]:
-    """The cases with their gains: the paper's at 5 Hz / 0.5, else the Eq. 13 design at 350 km/h
-    without delay (one design per oscillator, shared by its delayed case)."""
+    """The cases with their gains: the paper's at 5 Hz / 0.5 (faulty bogie), else the Eq. 13 design
+    at 350 km/h without delay (one design per fault state and oscillator, shared by its delayed case)."""
     from bogie.design import select_gains
 
-    designs: dict[tuple[float, float], tuple[float, ...]] = {(5.0, 0.5): tuple(PAPER_GAINS)}
+    # By (fault, oscillator): the design depends on both; the paper's gains are for the faulty bogie.
+    designs: dict[tuple[bool, tuple[float, float]], tuple[float, ...]] = {(True, (5.0, 0.5)): tuple(PAPER_GAINS)}
     out = []
     for case in cases:
         if case.oscillator is None or case.gains is not None:
             out.append(case)
             continue
-        if case.oscillator not in designs:
+        key = (case.fault, case.oscillator)
+        if key not in designs:
             design = select_gains(case.params(base), DESIGN_SPEED_KMH, threads=threads)
-            designs[case.oscillator] = tuple(float(g) for g in design["gains"])
-        out.append(dataclasses.replace(case, gains=designs[case.oscillator]))
+            designs[key] = tuple(float(g) for g in design["gains"])
+        out.append(dataclasses.replace(case, gains=designs[key]))
     return out
 
 

@@ -9,8 +9,8 @@ import time
 import numpy as np
 from pymoo.core.problem import Problem
 
-from bogie import _core
-from bogie.model import LinearModel
+from bogie._units import kmh_to_ms
+from bogie.model import LinearModel, configuration_for
 from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE
 
 
@@ -91,7 +91,7 @@ class NonlinearNumpyModel:
     @classmethod
     def of(cls, params, speed_kmh: float, gains=None) -> "NonlinearNumpyModel":
         """The NumPy nonlinear model of ``params`` at ``speed_kmh`` with ``gains`` (``None``: passive)."""
-        configuration = "passive" if gains is None else "with_oscillators"
+        configuration = configuration_for(gains)
         model = LinearModel(params, speed_kmh, configuration)
         n = model.M.shape[0]
         inverse_mass = 1.0 / np.diag(model.M)
@@ -100,9 +100,9 @@ class NonlinearNumpyModel:
         A[n:, :n] = -inverse_mass[:, None] * model.K_b
         A[n:, n:] = -inverse_mass[:, None] * model.C_b
         if gains is not None:
-            A = A - model.B @ (np.asarray(_core.gain_matrix(np.asarray(gains, dtype=float))) @ (model.D @ model.T[:8]))
+            A = closed_loops(NumpyModel(A, model.B, model.D @ model.T[:8]), gains)[0]
         p = params
-        return cls(A, inverse_mass, float(speed_kmh) / 3.6, (p.kalker_longitudinal, p.kalker_lateral),
+        return cls(A, inverse_mass, float(kmh_to_ms(speed_kmh)), (p.kalker_longitudinal, p.kalker_lateral),
                    p.contact_semispacing, p.wheel_radius, (p.equivalent_conicity, p.conicity_quadratic),
                    p.friction_coefficient * p.axle_load / 2.0, (p.flange_clearance, p.flange_stiffness))
 

@@ -35,7 +35,8 @@ TEST_CASE("a rolling-radius difference table is interpolated by a smooth spline"
     CHECK(worst < 1e-15);
     CHECK(g.conicity_at_centre() == doctest::Approx(0.15).epsilon(1e-6));
     // A smooth non-polynomial profile rho = 0.02 sinh(y / 0.01) m: the error falls as h^4 (16 times
-    // per halving of the table spacing; the bound (5/384) h^4 max|rho''''| is 6e-8 m at 1 mm).
+    // per halving of the table spacing); at 1 mm spacing 1.1e-7 m (scipy's not-a-knot CubicSpline
+    // gives the same), the not-a-knot ends adding to the clamped bound (5/384) h^4 max|rho''''|.
     auto spline_error = [](int points) {
         Eigen::VectorXd yy = Eigen::VectorXd::LinSpaced(points, -0.015, 0.015), rr(points);
         for (int i = 0; i < points; ++i) rr(i) = 2.0 * 0.02 * std::sinh(yy(i) / 0.01);
@@ -55,8 +56,11 @@ TEST_CASE("bad contact geometry is refused with the reason") {
     y << -0.01, 0.0, 0.0, 0.01;
     dr << -0.003, 0.0, 0.0, 0.003;
     CHECK_THROWS_WITH_AS(ContactGeometry::table(y, dr), doctest::Contains("strictly increasing"), std::invalid_argument);
-    CHECK_THROWS_AS(ContactGeometry::table(y.head(3), dr.head(3)), std::invalid_argument);
-    CHECK_THROWS_AS(ContactGeometry::table(y, dr.head(3)), std::invalid_argument);
+    y << -0.01, -0.005, 0.005, 0.01;  // increasing: only the counts are wrong below
+    CHECK_THROWS_WITH_AS(ContactGeometry::table(y.head(3), dr.head(3)), doctest::Contains("at least 4 points"),
+                         std::invalid_argument);
+    CHECK_THROWS_WITH_AS(ContactGeometry::table(y, dr.head(3)), doctest::Contains("as many values"),
+                         std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({}), std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({0.15, NAN}), std::invalid_argument);
 }

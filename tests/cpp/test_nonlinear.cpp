@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <limits>
@@ -124,6 +125,21 @@ TEST_CASE("the delay line interpolates to fourth order and holds the initial his
     CHECK(line.at(-0.1) == u(0.0));
     // Past the newest sample (delays below one step): extrapolation by the same cubic.
     CHECK((line.at(0.405) - u(0.405)).norm() <= 1e-12);
+    // A cubic is exact on any four samples; a sine shows the order of the stencil around s: the
+    // error falls by about 16 per halving of the step (a stencil off s would show less).
+    auto sine_error = [](double step) {
+        auto v = [](double t) { return Eigen::Vector2d(std::sin(5.0 * t), std::cos(3.0 * t)); };
+        DelayLine sine(step, 0.2, v(0.0));
+        const int count = static_cast<int>(std::lround(0.6 / step));
+        for (int k = 0; k <= count; ++k) sine.push(v(k * step));
+        double error = 0.0;
+        for (double s = 0.45; s < 0.59; s += 0.0037) error = std::max(error, (sine.at(s) - v(s)).norm());
+        return error;
+    };
+    const double coarse = sine_error(0.02), fine = sine_error(0.01);
+    CAPTURE(coarse);
+    CAPTURE(fine);
+    CHECK(coarse / fine > 12.0);
 }
 
 TEST_CASE("a Chebyshev history is exact for polynomials of its degree and spectral for smooth forces") {
@@ -135,17 +151,24 @@ TEST_CASE("a Chebyshev history is exact for polynomials of its degree and spectr
     Eigen::MatrixXd values(6, 2);
     for (int j = 0; j < 6; ++j) values.row(j) << quintic(theta(j)), std::cos(300.0 * theta(j));
     const ChebyshevHistory quintic_history(tau, values);
-    // A force at 48 Hz (300 rad/s, ten times the hunting frequency) on 13 nodes: the Chebyshev bound
-    // 2 (omega tau / 4)^13 / 13! = 3.0e-9; measured 1.5e-9.
+    for (const double s : {0.0, -0.001, -0.0042, -0.0075, -0.0133, -0.015})
+        CHECK(quintic_history.at(s)(0) == doctest::Approx(quintic(s)).epsilon(1e-12));
+    // A force at 48 Hz (300 rad/s, ten times the hunting frequency) on 13 nodes, over 301 points of
+    // [-tau, 0]: the bound for interpolation at these nodes, 4 (omega tau / 4)^13 / 13! = 2.97e-9;
+    // measured 2.1e-9.
     const Eigen::VectorXd theta13 = history_nodes(tau, 13);
     Eigen::MatrixXd cosine(13, 2);
     for (int j = 0; j < 13; ++j) cosine.row(j) << std::cos(300.0 * theta13(j)), std::sin(300.0 * theta13(j));
     const ChebyshevHistory cosine_history(tau, cosine);
-    for (const double s : {0.0, -0.001, -0.0042, -0.0075, -0.0133, -0.015}) {
-        CHECK(quintic_history.at(s)(0) == doctest::Approx(quintic(s)).epsilon(1e-12));
-        CHECK(std::abs(cosine_history.at(s)(0) - std::cos(300.0 * s)) <= 3e-9);
-        CHECK(std::abs(cosine_history.at(s)(1) - std::sin(300.0 * s)) <= 3e-9);
+    double worst = 0.0;
+    for (int k = 0; k <= 300; ++k) {
+        const double s = -tau * k / 300.0;
+        worst = std::max({worst, std::abs(cosine_history.at(s)(0) - std::cos(300.0 * s)),
+                          std::abs(cosine_history.at(s)(1) - std::sin(300.0 * s))});
     }
+    CAPTURE(worst);
+    CHECK(worst <= 2.97e-9);
+    CHECK(worst >= 1e-10);  // the interpolant is not the function: the check above measures
     CHECK_THROWS_AS(history_nodes(tau, 1), std::invalid_argument);
     CHECK_THROWS_AS(history_nodes(0.0, 5), std::invalid_argument);
 }
@@ -208,17 +231,18 @@ TEST_CASE("a delay far below the step reproduces the undelayed run") {
 }
 
 TEST_CASE("a delay that is not a multiple of the step converges with the step") {
-    // tau = 15 ms on steps of 4e-4 (37.5 steps) and 2e-4 s, against 1e-4 s: fourth order means the
-    // error falls by about 16 per halving; interpolation of lower order would show 4 or 2.
+    // tau = 15 ms on steps of 3.2e-4 (46.875 steps) and 1.6e-4 s (93.75), against 0.8e-4 s (187.5):
+    // every run splits a step at tau; fourth order means the error falls by about 16 per halving,
+    // interpolation of lower order would show 4 or 2.
     const BogieParameters p = [] { BogieParameters q; q.yaw_damper_fault = true; return q; }();
     Eigen::VectorXd x0 = Eigen::VectorXd::Zero(16);
     x0(0) = 0.004;
     const NonlinearModel model(p, Configuration::with_oscillators, ContactGeometry::from_parameters(p), paper_gains(),
                                0.015);
     auto final_state = [&](double h) { return simulate(model, 350.0 / 3.6, x0, Disturbance{}, options(1.0, h, 0)).final_state; };
-    const Eigen::VectorXd fine = final_state(1e-4);
-    const double e1 = (final_state(4e-4) - fine).cwiseAbs().maxCoeff();
-    const double e2 = (final_state(2e-4) - fine).cwiseAbs().maxCoeff();
+    const Eigen::VectorXd fine = final_state(0.8e-4);
+    const double e1 = (final_state(3.2e-4) - fine).cwiseAbs().maxCoeff();
+    const double e2 = (final_state(1.6e-4) - fine).cwiseAbs().maxCoeff();
     CAPTURE(e1);
     CAPTURE(e2);
     CHECK(e1 / e2 > 8.0);
@@ -304,6 +328,9 @@ TEST_CASE("bad simulation input is refused naming the input") {
     CHECK_THROWS_WITH_AS(NonlinearModel(p, Configuration::with_oscillators, geometry, paper_gains(), -0.01),
                          doctest::Contains("delay"), std::invalid_argument);
     CHECK_THROWS_AS(NonlinearModel(p, Configuration::passive, geometry, paper_gains(), 0.0), std::invalid_argument);
+    // A delay acts in the feedback: without gains it is refused, not ignored.
+    CHECK_THROWS_WITH_AS(NonlinearModel(p, Configuration::passive, geometry, Eigen::VectorXd(), 0.01),
+                         doctest::Contains("without gains"), std::invalid_argument);
 }
 
 TEST_CASE("a batch over threads equals the runs one by one") {

@@ -67,7 +67,7 @@ public:
                    const Eigen::VectorXd& gains, double delay);
 
     int state_count() const { return static_cast<int>(2 * inverse_mass_.size()); }
-    bool delayed_control() const { return delayed_; }
+    bool delayed_control() const { return delay_ > 0.0; }  // (a delay needs gains)
     double delay() const { return delay_; }
     const BogieParameters& parameters() const { return params_; }
 
@@ -88,7 +88,6 @@ private:
     Eigen::Matrix<double, Eigen::Dynamic, 2, 0, 8, 2> input_;      // M^-1 E
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 8, 1> inverse_mass_;
     double delay_ = 0.0;
-    bool delayed_ = false;
 };
 
 // Integrates one case from x0 at speed v(t) = speed + rate t. The delayed control's history before
