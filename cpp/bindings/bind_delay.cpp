@@ -12,11 +12,6 @@ namespace py = pybind11;
 using namespace bogie;
 
 namespace {
-CaseBatch make_cases(std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains) {
-    if (gains.size() == 0) gains.resize(0, 4);
-    return CaseBatch{std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators};
-}
-
 DelayOptions make_options(int nodes, double band, const std::string& form, double neutral_tolerance) {
     if (form != "reduced" && form != "full")
         throw std::invalid_argument("form must be 'reduced' or 'full', got '" + form + "'");
@@ -39,7 +34,7 @@ void bind_delay(py::module_& m) {
     m.def("delayed_index_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              int nodes, double band, const std::string& form, double tol, int threads) {
-              const CaseBatch cases = make_cases(std::move(params), std::move(speeds), std::move(gains));
+              const CaseBatch cases = make_batch(std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators);
               const DelayOptions options = make_options(nodes, band, form, tol);
               py::gil_scoped_release release;
               return delayed_index_batch(cases, delays, options, threads);
@@ -50,7 +45,7 @@ void bind_delay(py::module_& m) {
     m.def("delayed_modes_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              int nodes, double band, const std::string& form, int threads) {
-              const CaseBatch cases = make_cases(std::move(params), std::move(speeds), std::move(gains));
+              const CaseBatch cases = make_batch(std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators);
               const DelayOptions options = make_options(nodes, band, form, kDefaultNeutralTolerance);
               std::vector<Modes> result;
               {
@@ -79,7 +74,7 @@ void bind_delay(py::module_& m) {
     m.def("delayed_system_matrix",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              long long i, int nodes, double band, const std::string& form) {
-              return delayed_system_matrix(make_cases(std::move(params), std::move(speeds), std::move(gains)), delays, i,
+              return delayed_system_matrix(make_batch(std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators), delays, i,
                                            make_options(nodes, band, form, kDefaultNeutralTolerance));
           },
           py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("index"), py::arg("nodes"),

@@ -70,8 +70,7 @@ void bind_nonlinear(py::module_& m) {
              Eigen::VectorXd delays, Eigen::MatrixXd initial_states, std::optional<ContactGeometry> geometry,
              const Disturbance& disturbance, const SimulationOptions& options, int threads,
              Eigen::MatrixXd initial_histories) {
-              if (gains.size() == 0) gains.resize(0, 4);
-              const CaseBatch cases{std::move(params), std::move(speeds), std::move(gains), config};
+              const CaseBatch cases = make_batch(std::move(params), std::move(speeds), std::move(gains), config);
               std::vector<SimulationResult> results;
               {
                   py::gil_scoped_release release;

@@ -12,14 +12,6 @@
 namespace py = pybind11;
 using namespace bogie;
 
-namespace {
-CaseBatch make_batch(std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains,
-                     Configuration config) {
-    if (gains.size() == 0) gains.resize(0, 4);
-    return CaseBatch{std::move(params), std::move(speeds), std::move(gains), config};
-}
-}  // namespace
-
 void bind_stability(py::module_& m) {
     m.attr("DEFAULT_NEUTRAL_TOLERANCE") = kDefaultNeutralTolerance;
     m.def("eigenvalues", &eigenvalues, py::arg("A"), py::call_guard<py::gil_scoped_release>());

@@ -1,10 +1,22 @@
 // Registration functions of the bogie._core submodules; module.cpp only wires them.
 #pragma once
 
+#include <utility>
+#include <vector>
+
 #include <pybind11/pybind11.h>
+
+#include "bogie/batch.hpp"
 
 void bind_parameters(pybind11::module_& m);
 void bind_model(pybind11::module_& m);
 void bind_stability(pybind11::module_& m);
 void bind_delay(pybind11::module_& m);
 void bind_nonlinear(pybind11::module_& m);
+
+// A batch from the Python arguments; no gains (an empty array) is the open loop, 0 x 4.
+inline bogie::CaseBatch make_batch(std::vector<bogie::BogieParameters> params, Eigen::VectorXd speeds,
+                                   Eigen::MatrixXd gains, bogie::Configuration config) {
+    if (gains.size() == 0) gains.resize(0, 4);
+    return bogie::CaseBatch{std::move(params), std::move(speeds), std::move(gains), config};
+}

@@ -120,12 +120,15 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
 }
 
 namespace {
-void validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options) {
+// Validates the delayed batch; returns its case count (cases and delays broadcast).
+long long validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options) {
+    const long long n = broadcast_size(cases.size(), delays.size(), "delays");
     if (cases.gains.rows() == 0) throw std::invalid_argument("a delay acts in the feedback: give gains");
     for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
     validate_nodes(options.nodes);
     validate_band(options.band);
     validate_neutral_tolerance(options.neutral_tolerance);
+    return n;
 }
 
 Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, const DelayOptions& options) {
@@ -140,27 +143,22 @@ Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, 
 
 Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
                                       const DelayOptions& options) {
-    validate_delays(cases, delays, options);
-    const long long base = cases.size();
-    const long long n = broadcast_size(base, delays.size(), "delays");
+    const long long n = validate_delays(cases, delays, options);
     if (i < 0 || i >= n) throw std::invalid_argument("case index out of range");
     CaseMatrices matrices(cases);
-    return delayed_matrix(matrices, broadcast_index(base, i), delays(broadcast_index(delays.size(), i)), options);
+    return delayed_matrix(matrices, i, delays(broadcast_index(delays.size(), i)), options);
 }
-
 
 std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                        const DelayOptions& options, int threads) {
-    validate_delays(cases, delays, options);
-    const long long base = cases.size();
-    const long long n = broadcast_size(base, delays.size(), "delays");
+    const long long n = validate_delays(cases, delays, options);
     const Eigen::Index states = 2 * dof_count(cases.config);
     std::vector<Modes> result(n);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         for (long long i = begin; i < end; ++i) {
             const double tau = delays(broadcast_index(delays.size(), i));
-            Modes all = modes(delayed_matrix(matrices, broadcast_index(base, i), tau, options));
+            Modes all = modes(delayed_matrix(matrices, i, tau, options));
             Eigen::MatrixXcd top = all.vectors.topRows(states);
             for (Eigen::Index j = 0; j < top.cols(); ++j) {
                 const double norm = top.col(j).norm();
@@ -174,9 +172,7 @@ std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::Vect
 
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads) {
-    validate_delays(cases, delays, options);
-    const long long base = cases.size();
-    const long long n = broadcast_size(base, delays.size(), "delays");
+    const long long n = validate_delays(cases, delays, options);
     Eigen::MatrixXd result(n, 3);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
@@ -184,7 +180,7 @@ Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorX
         for (long long i = begin; i < end; ++i) {
             const double tau = delays(broadcast_index(delays.size(), i));
             const DelayIndex index = band_limited_index(
-                solver.compute(delayed_matrix(matrices, broadcast_index(base, i), tau, options)), options.band,
+                solver.compute(delayed_matrix(matrices, i, tau, options)), options.band,
                 options.neutral_tolerance);
             result.row(i) << index.zeta_max, index.spectral_abscissa, index.roots_in_band;
         }

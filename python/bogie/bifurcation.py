@@ -31,7 +31,7 @@ import numpy as np
 from bogie._json import JsonRecord
 from bogie.model import configuration_for
 from bogie.nonlinear import ContactGeometry, SimulationSettings, initial_state, simulate_many
-from bogie.nonlinear_cases import NonlinearCase
+from bogie.nonlinear_cases import NonlinearCase, require_gains
 from bogie.parameters import BogieParameters
 from bogie.stability import hunting_mode_shape
 from bogie.sweep import Grid, Progress, run_sweep
@@ -268,16 +268,14 @@ def bifurcation_diagrams(
     """
     base = base if base is not None else BogieParameters()
     speeds = sorted(float(v) for v in speeds_kmh)
-    if len(speeds) < 2 or speeds[0] <= 0:
-        raise ValueError(f"speeds_kmh needs at least 2 positive speeds, got {speeds_kmh}")
+    if len(speeds) < 2 or speeds[0] <= 0 or not np.isfinite(speeds[-1]):
+        raise ValueError(f"speeds_kmh needs at least 2 positive finite speeds, got {speeds_kmh}")
     amplitudes = [float(a) for a in amplitudes_m]
     if not amplitudes or min(amplitudes) <= 0:
         raise ValueError(f"amplitudes_m must be positive, got {amplitudes_m}")
     if not np.isfinite(refine_tolerance_kmh) or refine_tolerance_kmh <= 0:
         raise ValueError(f"refine_tolerance_kmh = {refine_tolerance_kmh} is outside the allowed range (0, inf)")
-    for case in cases:
-        if case.oscillator is not None and case.gains is None:
-            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
+    require_gains(cases)
     settings.core()  # validates the integration settings before any work
     if initial not in ("mode", "offset"):
         raise ValueError(f"initial must be 'mode' or 'offset', got {initial!r}")

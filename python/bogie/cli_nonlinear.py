@@ -62,8 +62,10 @@ def cmd_simulate(args) -> None:
     result.save(args.out)
     result.plot().savefig(args.out / "fig10.png", dpi=110)
     for row in result.summary():
+        rate = row["growth_rate_per_s"]
+        growth = "died out" if rate is None else f"{rate:+8.3f} 1/s"
         print(f"{row['case']:<16} {row['status']:<16} final amplitude {row['final_amplitude_m'] * 1e3:8.3f} mm, "
-              f"envelope growth {row['growth_rate_per_s']:+8.3f} 1/s")
+              f"envelope growth {growth}")
     print(f"wrote {args.out}/fig10.(png|json) and one CSV per case")
 
 

@@ -134,6 +134,13 @@ def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: i
     return out
 
 
+def require_gains(cases: Sequence[NonlinearCase]) -> None:
+    """``ValueError`` for a case with an oscillator but no gains (see :func:`with_gains`)."""
+    for case in cases:
+        if case.oscillator is not None and case.gains is None:
+            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
+
+
 def select_cases(cases: Sequence[NonlinearCase], names: Sequence[str] | None) -> list[NonlinearCase]:
     """The cases named (all when ``names`` is empty); ``ValueError`` for an unknown name."""
     if not names:

@@ -214,7 +214,7 @@ def _critical_15ms(folder: Path) -> list[dict[str, Any]]:
 def _fig10(folder: Path) -> list[dict[str, Any]]:
     cases = {c["case"]: c for c in _json(folder, "fig10.json")["cases"]}
     amplitude = lambda name: cases[name]["final_amplitude_m"] * 1e3  # noqa: E731
-    rate = lambda name: cases[name]["growth_rate_per_s"]  # noqa: E731
+    rate = lambda name: -np.inf if cases[name]["growth_rate_per_s"] is None else cases[name]["growth_rate_per_s"]  # noqa: E731 - None: died out
     return [
         _row("fig10-fault-hunts", "Fig. 10 a, section 6", "350 km/h, no control, with fault: hunts (last 2 s "
              "amplitude)", "mm", amplitude("passive-fault"), paper_text="hunts", agrees=amplitude("passive-fault") > 1,

@@ -10,7 +10,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from bogie.nonlinear import ContactGeometry, Disturbance, Simulation, SimulationSettings, initial_state, simulate_many
-from bogie.nonlinear_cases import NonlinearCase
+from bogie.nonlinear_cases import NonlinearCase, require_gains
 from bogie.parameters import BogieParameters
 
 DEFAULT_SETTINGS = SimulationSettings(step_s=5e-4, duration_s=10.0, decimation=4, window_s=1.0)
@@ -27,14 +27,15 @@ class TimeHistories:
     window_s: float
 
     def summary(self) -> list[dict[str, Any]]:
-        """Per case: how the run ended, the final amplitude and the envelope's growth rate."""
+        """Per case: how the run ended, the final amplitude and the envelope's growth rate (None
+        when a window's amplitude is exactly 0: the motion died out; JSON has no infinity)."""
         rows = []
         for case, run in zip(self.cases, self.runs):
-            grows = (np.log(run.amplitude_m / run.previous_amplitude_m) / self.window_s
-                     if run.amplitude_m > 0 and run.previous_amplitude_m > 0 else float("-inf"))
+            grows = (float(np.log(run.amplitude_m / run.previous_amplitude_m) / self.window_s)
+                     if run.amplitude_m > 0 and run.previous_amplitude_m > 0 else None)
             rows.append({"case": case.name, "title": case.title, "gains": case.gains, "delay_s": case.delay_s,
                          "status": run.status, "end_time_s": run.end_time_s, "final_amplitude_m": run.amplitude_m,
-                         "growth_rate_per_s": float(grows)})
+                         "growth_rate_per_s": grows})
         return rows
 
     def save(self, folder: str | Path) -> None:
@@ -77,9 +78,8 @@ def time_histories(
     """Fig. 10: every case at ``speed_kmh`` from ``y_w1 = initial_m`` (the rest at rest)."""
     base = base if base is not None else BogieParameters()
     runs = []
+    require_gains(cases)
     for case in cases:
-        if case.oscillator is not None and case.gains is None:
-            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
         runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(case.configuration, initial_m), case.gains,
                                   case.delay_s, geometry=geometry, disturbance=disturbance, settings=settings))
     return TimeHistories(float(speed_kmh), float(initial_m), tuple(cases), tuple(runs), settings.window_s)

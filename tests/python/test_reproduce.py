@@ -78,7 +78,6 @@ def test_the_report_renders_in_a_headless_browser(smoke, tmp_path):
     # renders the page to a PNG: the table's green "agrees" and orange "differs" must be on it,
     # which they are only if the page, its style and its table were read.
     import matplotlib.image
-    import numpy as np
 
     browser = shutil.which("chromium-headless-shell") or shutil.which("chromium")
     if browser is None:
