@@ -12,16 +12,18 @@ namespace py = pybind11;
 using namespace bogie;
 
 namespace {
-DelayOptions make_options(int nodes, double band, const std::string& form, double neutral_tolerance) {
+DelayOptions make_options(int nodes, double band, const std::string& form, double neutral_tolerance,
+                          int check_nodes = 0) {
     if (form != "reduced" && form != "full")
         throw std::invalid_argument("form must be 'reduced' or 'full', got '" + form + "'");
-    return DelayOptions{nodes, band, form == "full" ? CtaForm::full : CtaForm::reduced, neutral_tolerance};
+    return DelayOptions{nodes, band, form == "full" ? CtaForm::full : CtaForm::reduced, neutral_tolerance, check_nodes};
 }
 }  // namespace
 
 void bind_delay(py::module_& m) {
     m.attr("DEFAULT_DELAY_NODES") = DelayOptions{}.nodes;
     m.attr("DEFAULT_DELAY_BAND") = DelayOptions{}.band;
+    m.attr("MIN_RESOLVED_DELAY") = bogie::kMinResolvedDelay;
     m.def("chebyshev_differentiation", &chebyshev_differentiation, py::arg("N"));
     m.def("cta_full", &cta_full, py::arg("A0"), py::arg("A1"), py::arg("tau"), py::arg("N"));
     m.def("cta_reduced", &cta_reduced, py::arg("A0"), py::arg("Bd"), py::arg("Cd"), py::arg("tau"), py::arg("N"));
@@ -33,15 +35,17 @@ void bind_delay(py::module_& m) {
           py::arg("eigenvalues"), py::arg("band"), py::arg("neutral_tolerance") = kDefaultNeutralTolerance);
     m.def("delayed_index_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
-             int nodes, double band, const std::string& form, double tol, int threads) {
+             int nodes, double band, const std::string& form, double tol, int threads, int check_nodes) {
               const CaseBatch cases = make_batch(std::move(params), std::move(speeds), std::move(gains), Configuration::with_oscillators);
-              const DelayOptions options = make_options(nodes, band, form, tol);
+              const DelayOptions options = make_options(nodes, band, form, tol, check_nodes);
               py::gil_scoped_release release;
               return delayed_index_batch(cases, delays, options, threads);
           },
           py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
           py::arg("form"), py::arg("neutral_tolerance") = kDefaultNeutralTolerance, py::arg("threads") = 0,
-          "Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band.");
+          py::arg("check_nodes") = 0,
+          "Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band, and the index's "
+          "spread against check_nodes nodes (NaN when check_nodes = 0).");
     m.def("delayed_modes_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              int nodes, double band, const std::string& form, int threads) {
@@ -62,15 +66,15 @@ void bind_delay(py::module_& m) {
     m.def("critical_speed_delayed",
           [](const BogieParameters& p, Eigen::MatrixXd gains, double delay, int nodes, double band,
              const std::string& form, double lowest, double highest, int grid_points, double speed_tolerance,
-             int threads) {
-              const DelayOptions options = make_options(nodes, band, form, kDefaultNeutralTolerance);
+             int threads, int check_nodes) {
+              const DelayOptions options = make_options(nodes, band, form, kDefaultNeutralTolerance, check_nodes);
               py::gil_scoped_release release;
               return critical_speed_delayed(p, gains, delay, options, lowest, highest, grid_points, speed_tolerance,
                                             threads);
           },
           py::arg("params"), py::arg("gains"), py::arg("delay"), py::arg("nodes"), py::arg("band"), py::arg("form"),
           py::arg("lowest"), py::arg("highest"), py::arg("grid_points"), py::arg("speed_tolerance"),
-          py::arg("threads") = 0);
+          py::arg("threads") = 0, py::arg("check_nodes") = 0);
     m.def("delayed_system_matrix",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Eigen::VectorXd delays,
              long long i, int nodes, double band, const std::string& form) {

@@ -3,6 +3,7 @@
 #include <string>
 
 #include "bindings.hpp"
+#include "bogie/model.hpp"
 #include "bogie/parameters.hpp"
 
 namespace py = pybind11;
@@ -39,6 +40,9 @@ void bind_parameters(py::module_& m) {
     }
     cls.def_readwrite("yaw_damper_fault", &BogieParameters::yaw_damper_fault);
 
+    m.attr("MIN_SPEED_KMH") = bogie::kMinSpeedKmh;
+    m.attr("MAX_SPEED_KMH") = bogie::kMaxSpeedKmh;
+    m.attr("MAX_GAIN") = bogie::kMaxGain;
     m.def("validate", &bogie::validate, py::arg("params"), "Raise ValueError naming the first bad parameter.");
     m.def("oscillator_stiffness", &bogie::oscillator_stiffness, py::arg("params"), "k_o of Eq. 11 [N/m].");
     m.def("oscillator_damping", &bogie::oscillator_damping, py::arg("params"), "c_o of Eq. 11 [N s/m].");

@@ -73,7 +73,8 @@ void bind_stability(py::module_& m) {
         .def_readonly("speed", &CriticalSpeedResult::speed)
         .def_readonly("lower_speed", &CriticalSpeedResult::lower_speed)
         .def_readonly("upper_speed", &CriticalSpeedResult::upper_speed)
-        .def_readonly("evaluations", &CriticalSpeedResult::evaluations);
+        .def_readonly("evaluations", &CriticalSpeedResult::evaluations)
+        .def_readonly("node_spread", &CriticalSpeedResult::node_spread);
     m.def("critical_speed",
           [](const BogieParameters& p, Eigen::MatrixXd gains, Configuration config, double lowest, double highest,
              int grid_points, double speed_tolerance, double tol, int threads) {

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "bogie/delay.hpp"
 #include "bogie/eigenvalues.hpp"
@@ -20,6 +21,27 @@ long long broadcast_size(long long current, long long n, const char* name) {
 }
 
 namespace {
+
+std::string describe_case(const CaseBatch& cases, long long i) {
+    std::ostringstream text;
+    text << "case " << i << " (speed " << cases.speeds(broadcast_index(cases.speeds.size(), i)) * 3.6 << " km/h";
+    if (cases.gains.rows() > 0) text << ", gains [" << cases.gains.row(broadcast_index(cases.gains.rows(), i)) << "]";
+    if (cases.params.size() > 1) text << ", parameter set " << i;
+    text << ")";
+    return text.str();
+}
+
+// Runs f() for case i; a failure is re-thrown naming the case, so a batch of thousands says which.
+template <class F>
+auto for_case(const CaseBatch& cases, long long i, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument(describe_case(cases, i) + ": " + error.what());
+    } catch (const std::runtime_error& error) {
+        throw std::runtime_error(describe_case(cases, i) + ": " + error.what());
+    }
+}
 
 // The system matrix of one case, reusing the state space while parameters and speed repeat.
 class CaseMatrices {
@@ -93,7 +115,8 @@ Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance,
         CaseMatrices matrices(cases);
         const Eigen::Index states = 2 * dof_count(cases.config);
         EigenvalueSolver solver(states);
-        for (long long i = begin; i < end; ++i) result(i) = zeta_max(solver.compute(matrices.system_matrix(i)), neutral_tolerance);
+        for (long long i = begin; i < end; ++i)
+            result(i) = for_case(cases, i, [&] { return zeta_max(solver.compute(matrices.system_matrix(i)), neutral_tolerance); });
     });
     return result;
 }
@@ -104,7 +127,8 @@ Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads) {
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         EigenvalueSolver solver(2 * dof_count(cases.config));
-        for (long long i = begin; i < end; ++i) result.row(i) = solver.compute(matrices.system_matrix(i)).transpose();
+        for (long long i = begin; i < end; ++i)
+            result.row(i) = for_case(cases, i, [&] { return Eigen::VectorXcd(solver.compute(matrices.system_matrix(i))); }).transpose();
     });
     return result;
 }
@@ -114,7 +138,7 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
     std::vector<Modes> result(n);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
-        for (long long i = begin; i < end; ++i) result[i] = modes(matrices.system_matrix(i));
+        for (long long i = begin; i < end; ++i) result[i] = for_case(cases, i, [&] { return modes(matrices.system_matrix(i)); });
     });
     return result;
 }
@@ -132,7 +156,7 @@ long long validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays,
 }
 
 Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, const DelayOptions& options) {
-    if (tau == 0.0) return matrices.system_matrix(i);
+    if (tau < kMinResolvedDelay) return matrices.system_matrix(i);  // no delay, the same band-limited index
     const StateSpace& ss = matrices.open_loop(i);
     const Eigen::MatrixXd G = matrices.feedback(i);
     if (options.form == CtaForm::full) return cta_full(ss.A, -ss.B * G, tau, options.nodes);
@@ -158,7 +182,7 @@ std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::Vect
         CaseMatrices matrices(cases);
         for (long long i = begin; i < end; ++i) {
             const double tau = delays(broadcast_index(delays.size(), i));
-            Modes all = modes(delayed_matrix(matrices, i, tau, options));
+            Modes all = for_case(cases, i, [&] { return modes(delayed_matrix(matrices, i, tau, options)); });
             Eigen::MatrixXcd top = all.vectors.topRows(states);
             for (Eigen::Index j = 0; j < top.cols(); ++j) {
                 const double norm = top.col(j).norm();
@@ -173,16 +197,24 @@ std::vector<Modes> delayed_modes_batch(const CaseBatch& cases, const Eigen::Vect
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads) {
     const long long n = validate_delays(cases, delays, options);
-    Eigen::MatrixXd result(n, 3);
+    if (options.check_nodes != 0) validate_nodes(options.check_nodes);
+    DelayOptions check = options;
+    check.nodes = options.check_nodes;
+    Eigen::MatrixXd result(n, 4);
     parallel_for(n, threads, [&](long long begin, long long end) {
         CaseMatrices matrices(cases);
         EigenvalueSolver solver;
+        auto index_of = [&](long long i, double tau, const DelayOptions& o) {
+            return for_case(cases, i, [&] {
+                return band_limited_index(solver.compute(delayed_matrix(matrices, i, tau, o)), o.band, o.neutral_tolerance);
+            });
+        };
         for (long long i = begin; i < end; ++i) {
             const double tau = delays(broadcast_index(delays.size(), i));
-            const DelayIndex index = band_limited_index(
-                solver.compute(delayed_matrix(matrices, i, tau, options)), options.band,
-                options.neutral_tolerance);
-            result.row(i) << index.zeta_max, index.spectral_abscissa, index.roots_in_band;
+            const DelayIndex index = index_of(i, tau, options);
+            const double spread = options.check_nodes > 0 ? std::abs(index.zeta_max - index_of(i, tau, check).zeta_max)
+                                                          : std::numeric_limits<double>::quiet_NaN();
+            result.row(i) << index.zeta_max, index.spectral_abscissa, index.roots_in_band, spread;
         }
     });
     return result;
@@ -248,12 +280,17 @@ CriticalSpeedResult critical_speed_delayed(const BogieParameters& p, const Eigen
     validate_speed_search(lowest, highest, grid_points, speed_tolerance);
     if (gains.rows() != 1) throw std::invalid_argument("critical_speed_delayed takes one gain vector (shape (1, 4))");
     const Eigen::VectorXd delays = Eigen::VectorXd::Constant(1, delay);
-    return find_critical_speed(
-        [&](const Eigen::VectorXd& speeds) {
-            const CaseBatch cases{{p}, speeds, gains, Configuration::with_oscillators};
-            return Eigen::VectorXd(delayed_index_batch(cases, delays, options, speeds.size() > 1 ? threads : 1).col(0));
-        },
-        lowest, highest, grid_points, speed_tolerance);
+    DelayOptions search = options;
+    search.check_nodes = 0;  // the search itself is not checked; its answer is, below
+    auto index = [&](const Eigen::VectorXd& speeds, const DelayOptions& o) {
+        const CaseBatch cases{{p}, speeds, gains, Configuration::with_oscillators};
+        return Eigen::MatrixXd(delayed_index_batch(cases, delays, o, speeds.size() > 1 ? threads : 1));
+    };
+    CriticalSpeedResult result = find_critical_speed(
+        [&](const Eigen::VectorXd& speeds) { return Eigen::VectorXd(index(speeds, search).col(0)); }, lowest, highest,
+        grid_points, speed_tolerance);
+    if (options.check_nodes > 0) result.node_spread = index(Eigen::VectorXd::Constant(1, result.speed), options)(0, 3);
+    return result;
 }
 
 }  // namespace bogie

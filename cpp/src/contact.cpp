@@ -6,6 +6,11 @@
 #include <stdexcept>
 
 namespace bogie {
+namespace {
+// The largest rolling-radius difference [m] accepted at y = 0: well below a measured profile's
+// noise (about 1e-5 m), far above the spline's rounding.
+constexpr double kCentreTolerance = 1e-6;
+}  // namespace
 
 ContactGeometry ContactGeometry::from_parameters(const BogieParameters& p) {
     validate(p);
@@ -50,6 +55,12 @@ ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::Ve
             throw std::invalid_argument(msg.str());
         }
     }
+    if (!(y(0) <= 0.0 && y(n - 1) >= 0.0)) {
+        std::ostringstream msg;
+        msg << "rolling-radius difference table spans y = " << y(0) << " to " << y(n - 1)
+            << " m: it must contain the centred wheelset, y = 0";
+        throw std::invalid_argument(msg.str());
+    }
     ContactGeometry g;
     g.knots_ = y;
     g.values_ = radius_difference / 2.0;
@@ -72,6 +83,14 @@ ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::Ve
     system(n - 1, n - 2) = -(h(n - 3) + h(n - 2));
     system(n - 1, n - 1) = h(n - 3);
     g.second_derivatives_ = system.partialPivLu().solve(rhs);
+    // The model's equilibrium is the centred wheelset: a difference there would push it sideways.
+    const double at_centre = 2.0 * g.half_radius_difference(0.0);
+    if (std::abs(at_centre) > kCentreTolerance) {
+        std::ostringstream msg;
+        msg << "rolling-radius difference table gives r_left - r_right = " << at_centre
+            << " m at y = 0: it must be 0 there (within 1e-6 m); shift the table's y or its values";
+        throw std::invalid_argument(msg.str());
+    }
     return g;
 }
 

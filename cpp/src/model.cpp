@@ -3,6 +3,9 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "bogie/checks.hpp"
 
 namespace bogie {
 namespace {
@@ -149,14 +152,11 @@ void validate_gains(const Eigen::Ref<const Eigen::VectorXd>& gains) {
         msg << "gains must have 4 entries [k1, k2, k3, k4], got " << gains.size();
         throw std::invalid_argument(msg.str());
     }
-    for (Eigen::Index i = 0; i < 4; ++i) {
-        if (!std::isfinite(gains(i))) {
-            std::ostringstream msg;
-            msg << "gains[" << i << "] = " << gains(i) << " is outside the allowed range (-inf, inf)";
-            throw std::invalid_argument(msg.str());
-        }
-    }
+    for (Eigen::Index i = 0; i < 4; ++i)
+        if (!(std::abs(gains(i)) <= kMaxGain))  // also refuses NaN
+            out_of_range("gains[" + std::to_string(i) + "]", gains(i), "[-1e9, 1e9] N/m (k1, k3) or N s/m (k2, k4)");
 }
+
 
 Eigen::MatrixXd gain_matrix(const Eigen::Vector4d& gains) {
     validate_gains(gains);

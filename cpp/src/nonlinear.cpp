@@ -4,20 +4,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/checks.hpp"
 #include "bogie/delay.hpp"
 #include "bogie/delay_line.hpp"
 #include "bogie/parallel.hpp"
 
 namespace bogie {
-namespace {
-
-[[noreturn]] void bad(const char* name, double value, const char* range, const char* why = "") {
-    std::ostringstream msg;
-    msg << name << " = " << value << " is outside the allowed range " << range << why;
-    throw std::invalid_argument(msg.str());
-}
-
-}  // namespace
 
 double Disturbance::value(double t) const {
     const double local = t - start;
@@ -38,30 +30,31 @@ double Disturbance::value(double t) const {
 }
 
 void validate(const Disturbance& d) {
-    if (!std::isfinite(d.amplitude)) bad("disturbance amplitude", d.amplitude, "(-inf, inf) m");
-    if (!std::isfinite(d.start) || d.start < 0.0) bad("disturbance start", d.start, "[0, inf) s");
-    if (std::isnan(d.duration) || d.duration <= 0.0) bad("disturbance duration", d.duration, "(0, inf] s");
+    if (!std::isfinite(d.amplitude)) out_of_range("disturbance amplitude", d.amplitude, "(-inf, inf) m");
+    if (!std::isfinite(d.start) || d.start < 0.0) out_of_range("disturbance start", d.start, "[0, inf) s");
+    if (std::isnan(d.duration) || d.duration <= 0.0) out_of_range("disturbance duration", d.duration, "(0, inf] s");
     if (d.kind == DisturbanceKind::sine && (!std::isfinite(d.frequency) || d.frequency <= 0.0))
-        bad("disturbance frequency", d.frequency, "(0, inf) Hz");
+        out_of_range("disturbance frequency", d.frequency, "(0, inf) Hz");
     if (d.kind == DisturbanceKind::sampled) {
         if (!std::isfinite(d.sample_interval) || d.sample_interval <= 0.0)
-            bad("disturbance sample_interval", d.sample_interval, "(0, inf) s");
+            out_of_range("disturbance sample_interval", d.sample_interval, "(0, inf) s");
         if (d.samples.size() < 2)
-            bad("disturbance sample count", static_cast<double>(d.samples.size()), "[2, inf)");
+            out_of_range("disturbance sample count", static_cast<double>(d.samples.size()), "[2, inf)");
         if (!d.samples.allFinite()) throw std::invalid_argument("disturbance samples must be finite");
     }
 }
 
 void validate(const SimulationOptions& o) {
-    if (!std::isfinite(o.step) || o.step <= 0.0) bad("step", o.step, "(0, inf) s");
-    if (!std::isfinite(o.duration) || o.duration <= 0.0) bad("duration", o.duration, "(0, inf) s");
-    if (o.duration / o.step > 2e9) bad("duration / step", o.duration / o.step, "(0, 2e9]", ": too many steps");
-    if (o.decimation < 0) bad("decimation", o.decimation, "[0, inf)", " (0 keeps no samples)");
-    if (!std::isfinite(o.speed_rate)) bad("speed_rate", o.speed_rate, "(-inf, inf) m/s^2");
-    if (std::isnan(o.flange_margin) || o.flange_margin < 0.0) bad("flange_margin", o.flange_margin, "[0, inf] m");
+    if (!std::isfinite(o.step) || o.step <= 0.0) out_of_range("step", o.step, "(0, inf) s");
+    if (!std::isfinite(o.duration) || o.duration <= 0.0) out_of_range("duration", o.duration, "(0, inf) s");
+    if (o.step > o.duration) out_of_range("step", o.step, "(0, duration] s", ": the run would take no step");
+    if (o.duration / o.step > 2e9) out_of_range("duration / step", o.duration / o.step, "(0, 2e9]", ": too many steps");
+    if (o.decimation < 0) out_of_range("decimation", o.decimation, "[0, inf)", " (0 keeps no samples)");
+    if (!std::isfinite(o.speed_rate)) out_of_range("speed_rate", o.speed_rate, "(-inf, inf) m/s^2");
+    if (std::isnan(o.flange_margin) || o.flange_margin < 0.0) out_of_range("flange_margin", o.flange_margin, "[0, inf] m");
     if (std::isnan(o.divergence_limit) || o.divergence_limit <= 0.0)
-        bad("divergence_limit", o.divergence_limit, "(0, inf]");
-    if (!std::isfinite(o.window) || o.window <= 0.0) bad("window", o.window, "(0, inf) s");
+        out_of_range("divergence_limit", o.divergence_limit, "(0, inf]");
+    if (!std::isfinite(o.window) || o.window <= 0.0) out_of_range("window", o.window, "(0, inf) s");
 }
 
 NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
@@ -69,7 +62,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     : params_(p), geometry_(std::move(geometry)) {
     validate(p);
     validate_delay(delay);
-    if (gains.size() == 0 && delay != 0.0) bad("delay", delay, "{0} s", " without gains (open loop)");
+    if (gains.size() == 0 && delay != 0.0) out_of_range("delay", delay, "{0} s", " without gains (open loop)");
     if (gains.size() != 0) validate_gains(gains);
     if (gains.size() != 0 && config == Configuration::passive)
         throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
@@ -166,10 +159,10 @@ double contact_crossing(const State& a, const State& b, int index, int n_dof, do
 void check_speed_range(double speed, const SimulationOptions& o) {
     validate_speed(speed);
     const double final_speed = speed + o.speed_rate * o.duration;
-    if (!(final_speed > 0.0)) {
+    if (!(final_speed >= kMinSpeed && final_speed <= kMaxSpeed)) {
         std::ostringstream msg;
-        msg << "speed_rate = " << o.speed_rate << " m/s^2 brings the speed from " << speed << " m/s to "
-            << final_speed << " m/s by the end of the run: the speed must stay in (0, inf)";
+        msg << "speed_rate = " << o.speed_rate << " m/s^2 brings the speed from " << speed * 3.6 << " km/h to "
+            << final_speed * 3.6 << " km/h by the end of the run: the speed must stay in [1, 1500] km/h";
         throw std::invalid_argument(msg.str());
     }
 }
@@ -206,7 +199,7 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
     State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
     std::optional<ChebyshevHistory> prehistory;
     if (initial_history.size() > 0) {
-        if (!model.delayed_control()) bad("delay", model.delay(), "(0, inf) s", " for an initial history");
+        if (!model.delayed_control()) out_of_range("delay", model.delay(), "(0, inf) s", " for an initial history");
         if (initial_history.cols() != 2 || initial_history.rows() < 2)
             throw std::invalid_argument("initial history must have 2 columns (u1, u2) and at least 2 rows (nodes)");
         if (!initial_history.allFinite()) throw std::invalid_argument("initial history must be finite");

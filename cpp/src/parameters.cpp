@@ -8,44 +8,48 @@
 namespace bogie {
 namespace {
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
 
 using P = BogieParameters;
 
-// Ranges: masses, inertias and lengths that divide or set geometry are strictly positive; springs and
-// dampers are non-negative; ratios are in [0, 1]; gravitational stiffnesses may take either sign.
+// Ranges: wide enough for any wheel-rail vehicle from a scaled roller-rig model to a heavy
+// locomotive bogie, narrow enough that every product the model forms stays far inside double
+// precision (the widest, f / v at 1 km/h with f = 1e9 N, is 3.6e9 N s/m). Masses, inertias and
+// lengths that divide or set geometry are strictly positive; springs and dampers non-negative;
+// ratios in [0, 1]; gravitational stiffnesses and the conicity growth may take either sign. The
+// suspension stiffnesses reach 1e13 N/m so that a rigid connection can be modelled (the closed-form
+// limits: a rigid bogie, wheelsets on a clamped frame), 1e5 times the stiffest real primary spring.
 const std::vector<ParameterSpec> kSpecs = {
-    {"wheelset_mass", "m_w", "kg", "mass of one wheelset", &P::wheelset_mass, 0, kInf, false, false},
-    {"wheelset_yaw_inertia", "I_w", "kg m^2", "yaw moment of inertia of one wheelset", &P::wheelset_yaw_inertia, 0, kInf, false, false},
-    {"frame_mass", "m_f", "kg", "mass of the bogie frame", &P::frame_mass, 0, kInf, false, false},
-    {"frame_yaw_inertia", "I_f", "kg m^2", "yaw moment of inertia of the bogie frame", &P::frame_yaw_inertia, 0, kInf, false, false},
-    {"oscillator_mass", "m_o", "kg", "mass of each of the two additional oscillators", &P::oscillator_mass, 0, kInf, false, false},
-    {"oscillator_frequency", "f_o", "Hz", "oscillator suspension natural frequency (Eq. 11)", &P::oscillator_frequency, 0, kInf, true, false},
+    {"wheelset_mass", "m_w", "kg", "mass of one wheelset", &P::wheelset_mass, 10, 1e4, true, true},
+    {"wheelset_yaw_inertia", "I_w", "kg m^2", "yaw moment of inertia of one wheelset", &P::wheelset_yaw_inertia, 0.1, 1e4, true, true},
+    {"frame_mass", "m_f", "kg", "mass of the bogie frame", &P::frame_mass, 10, 2e4, true, true},
+    {"frame_yaw_inertia", "I_f", "kg m^2", "yaw moment of inertia of the bogie frame", &P::frame_yaw_inertia, 0.1, 5e4, true, true},
+    {"oscillator_mass", "m_o", "kg", "mass of each of the two additional oscillators", &P::oscillator_mass, 0.1, 5e3, true, true},
+    {"oscillator_frequency", "f_o", "Hz", "oscillator suspension natural frequency (Eq. 11)", &P::oscillator_frequency, 0, 100, true, true},
     {"oscillator_damping_ratio", "xi_o", "-", "oscillator suspension damping ratio (Eq. 11)", &P::oscillator_damping_ratio, 0, 1, true, true},
-    {"oscillator_arm", "l_o", "m", "longitudinal distance from frame centre to each oscillator mount (front +, rear -)", &P::oscillator_arm, 0, kInf, true, false},
-    {"actuator_arm", "l_e", "m", "longitudinal distance from frame centre to each actuator (front +, rear -)", &P::actuator_arm, 0, kInf, true, false},
-    {"primary_longitudinal_stiffness", "k_px", "N/m", "primary longitudinal stiffness per wheelset, both sides together", &P::primary_longitudinal_stiffness, 0, kInf, true, false},
-    {"primary_lateral_stiffness", "k_py", "N/m", "primary lateral stiffness per wheelset, both sides together", &P::primary_lateral_stiffness, 0, kInf, true, false},
-    {"secondary_longitudinal_stiffness", "k_sx", "N/m", "secondary longitudinal stiffness per bogie, both sides together", &P::secondary_longitudinal_stiffness, 0, kInf, true, false},
-    {"secondary_lateral_stiffness", "k_sy", "N/m", "secondary lateral stiffness per bogie", &P::secondary_lateral_stiffness, 0, kInf, true, false},
-    {"yaw_damping", "c_sx", "N s/m", "yaw damping, design value, both yaw dampers together", &P::yaw_damping, 0, kInf, true, false},
-    {"secondary_lateral_damping", "c_sy", "N s/m", "secondary lateral damping per bogie", &P::secondary_lateral_damping, 0, kInf, true, false},
+    {"oscillator_arm", "l_o", "m", "longitudinal distance from frame centre to each oscillator mount (front +, rear -)", &P::oscillator_arm, 0, 5, true, true},
+    {"actuator_arm", "l_e", "m", "longitudinal distance from frame centre to each actuator (front +, rear -)", &P::actuator_arm, 0, 5, true, true},
+    {"primary_longitudinal_stiffness", "k_px", "N/m", "primary longitudinal stiffness per wheelset, both sides together", &P::primary_longitudinal_stiffness, 0, 1e13, true, true},
+    {"primary_lateral_stiffness", "k_py", "N/m", "primary lateral stiffness per wheelset, both sides together", &P::primary_lateral_stiffness, 0, 1e13, true, true},
+    {"secondary_longitudinal_stiffness", "k_sx", "N/m", "secondary longitudinal stiffness per bogie, both sides together", &P::secondary_longitudinal_stiffness, 0, 1e13, true, true},
+    {"secondary_lateral_stiffness", "k_sy", "N/m", "secondary lateral stiffness per bogie", &P::secondary_lateral_stiffness, 0, 1e13, true, true},
+    {"yaw_damping", "c_sx", "N s/m", "yaw damping, design value, both yaw dampers together", &P::yaw_damping, 0, 1e8, true, true},
+    {"secondary_lateral_damping", "c_sy", "N s/m", "secondary lateral damping per bogie", &P::secondary_lateral_damping, 0, 1e7, true, true},
     {"yaw_damper_fault_factor", "-", "-", "factor on c_sx in the faulty state (the paper: one fourth)", &P::yaw_damper_fault_factor, 0, 1, true, true},
-    {"semi_wheelbase", "b", "m", "half the wheelbase; wheelset 1 at +b (front), wheelset 2 at -b", &P::semi_wheelbase, 0, kInf, false, false},
-    {"primary_lateral_semispacing", "l_1", "m", "half the lateral spacing of the primary longitudinal springs", &P::primary_lateral_semispacing, 0, kInf, false, false},
-    {"yaw_damper_semispacing", "l_2", "m", "half the lateral spacing of the yaw dampers and secondary longitudinal springs", &P::yaw_damper_semispacing, 0, kInf, false, false},
-    {"contact_semispacing", "l_0", "m", "half the distance between the wheel-rail contact points", &P::contact_semispacing, 0, kInf, false, false},
-    {"wheel_radius", "r_0", "m", "nominal rolling radius", &P::wheel_radius, 0, kInf, false, false},
+    {"semi_wheelbase", "b", "m", "half the wheelbase; wheelset 1 at +b (front), wheelset 2 at -b", &P::semi_wheelbase, 0.1, 5, true, true},
+    {"primary_lateral_semispacing", "l_1", "m", "half the lateral spacing of the primary longitudinal springs", &P::primary_lateral_semispacing, 0.05, 3, true, true},
+    {"yaw_damper_semispacing", "l_2", "m", "half the lateral spacing of the yaw dampers and secondary longitudinal springs", &P::yaw_damper_semispacing, 0.05, 3, true, true},
+    {"contact_semispacing", "l_0", "m", "half the distance between the wheel-rail contact points", &P::contact_semispacing, 0.05, 2, true, true},
+    {"wheel_radius", "r_0", "m", "nominal rolling radius", &P::wheel_radius, 0.02, 1.5, true, true},
     {"equivalent_conicity", "lambda_e", "-", "wheel-rail equivalent conicity (linear model)", &P::equivalent_conicity, 0, 1, true, true},
-    {"kalker_longitudinal", "f_11", "N", "Kalker longitudinal creep coefficient, per wheel", &P::kalker_longitudinal, 0, kInf, false, false},
-    {"kalker_lateral", "f_22", "N", "Kalker lateral creep coefficient, per wheel", &P::kalker_lateral, 0, kInf, false, false},
-    {"gravitational_lateral_stiffness", "k_gy", "N/m", "gravitational lateral stiffness per wheelset (0: neglected)", &P::gravitational_lateral_stiffness, -kInf, kInf, false, false},
-    {"gravitational_yaw_stiffness", "k_gpsi", "N m/rad", "gravitational yaw stiffness per wheelset (0: neglected)", &P::gravitational_yaw_stiffness, -kInf, kInf, false, false},
-    {"axle_load", "W", "N", "axle load (nonlinear model); each wheel carries W / 2 in the saturation law", &P::axle_load, 0, kInf, false, false},
-    {"friction_coefficient", "mu", "-", "wheel-rail friction coefficient (nonlinear model)", &P::friction_coefficient, 0, kInf, false, false},
-    {"conicity_quadratic", "lambda_2", "1/m^2", "conicity growth (nonlinear model): lambda(y) = lambda_e + lambda_2 y^2, half rolling-radius difference lambda(y) y", &P::conicity_quadratic, -kInf, kInf, false, false},
-    {"flange_clearance", "delta", "m", "wheelset lateral dead band before flange contact (nonlinear model)", &P::flange_clearance, 0, kInf, false, false},
-    {"flange_stiffness", "k_fl", "N/m", "lateral flange contact stiffness beyond the clearance (nonlinear model; 0: no flange)", &P::flange_stiffness, 0, kInf, true, false},
+    {"kalker_longitudinal", "f_11", "N", "Kalker longitudinal creep coefficient, per wheel", &P::kalker_longitudinal, 1e3, 1e9, true, true},
+    {"kalker_lateral", "f_22", "N", "Kalker lateral creep coefficient, per wheel", &P::kalker_lateral, 1e3, 1e9, true, true},
+    {"gravitational_lateral_stiffness", "k_gy", "N/m", "gravitational lateral stiffness per wheelset (0: neglected)", &P::gravitational_lateral_stiffness, -1e8, 1e8, true, true},
+    {"gravitational_yaw_stiffness", "k_gpsi", "N m/rad", "gravitational yaw stiffness per wheelset (0: neglected)", &P::gravitational_yaw_stiffness, -1e8, 1e8, true, true},
+    {"axle_load", "W", "N", "axle load (nonlinear model); each wheel carries W / 2 in the saturation law", &P::axle_load, 1e2, 5e5, true, true},
+    {"friction_coefficient", "mu", "-", "wheel-rail friction coefficient (nonlinear model); values above 1 are not physical and switch the saturation off in effect (the linear limit of the checks)", &P::friction_coefficient, 0.01, 1e3, true, true},
+    {"conicity_quadratic", "lambda_2", "1/m^2", "conicity growth (nonlinear model): lambda(y) = lambda_e + lambda_2 y^2, half rolling-radius difference lambda(y) y", &P::conicity_quadratic, -1e5, 1e5, true, true},
+    {"flange_clearance", "delta", "m", "wheelset lateral dead band before flange contact (nonlinear model)", &P::flange_clearance, 1e-4, 0.05, true, true},
+    {"flange_stiffness", "k_fl", "N/m", "lateral flange contact stiffness beyond the clearance (nonlinear model; 0: no flange)", &P::flange_stiffness, 0, 1e10, true, true},
 };
 
 std::string format_number(double x) {
@@ -79,10 +83,11 @@ void validate(const BogieParameters& p) {
 }
 
 void validate_speed(double speed, const char* name) {
-    if (!std::isfinite(speed) || speed <= 0.0) {
+    if (!(speed >= kMinSpeed && speed <= kMaxSpeed)) {  // also refuses NaN
         std::ostringstream msg;
-        msg << name << " = " << speed << " m/s is outside the allowed range (0, inf): the wheel-rail "
-            << "damping grows as 1/v";
+        msg << name << " = " << speed << " m/s (" << speed * 3.6 << " km/h) is outside the allowed range [1, 1500] "
+            << "km/h: the creep damping grows as 1/v, and below 1 km/h the eigenproblem spans more decades than "
+            << "double precision resolves; 1500 km/h is far above any wheel-rail vehicle";
         throw std::invalid_argument(msg.str());
     }
 }

@@ -72,6 +72,25 @@ TEST_CASE("batch inputs of the wrong shape or value are rejected before any work
     Eigen::VectorXd bad_speed = three;
     bad_speed(1) = -1.0;
     CHECK_THROWS_AS(zeta_max_batch({{p}, bad_speed, some_gains(3), Configuration::with_oscillators}), std::invalid_argument);
+    Eigen::MatrixXd huge = some_gains(3);
+    huge(2, 1) = 1e12;  // beyond kMaxGain
+    CHECK_THROWS_AS(zeta_max_batch({{p}, three, huge, Configuration::with_oscillators}), std::invalid_argument);
+}
+
+TEST_CASE("a failing case of a batch is named by its index, speed and gains") {
+    // A neutral tolerance above every root leaves none in the band: the message says which case failed.
+    const BogieParameters p;
+    DelayOptions options;
+    options.neutral_tolerance = 1e12;
+    try {
+        delayed_index_batch({{p}, Eigen::VectorXd::Constant(2, 50.0), some_gains(2), Configuration::with_oscillators},
+                            Eigen::VectorXd::Constant(1, 0.01), options, 1);
+        FAIL("no exception");
+    } catch (const std::invalid_argument& error) {
+        const std::string what = error.what();
+        CHECK(what.find("case 0 (speed 180 km/h, gains [") != std::string::npos);
+        CHECK(what.find("band") != std::string::npos);
+    }
 }
 
 TEST_CASE("critical speed: the fault lowers it, and the bracket meets the tolerance") {

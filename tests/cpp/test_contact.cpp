@@ -63,6 +63,16 @@ TEST_CASE("bad contact geometry is refused with the reason") {
                          std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({}), std::invalid_argument);
     CHECK_THROWS_AS(ContactGeometry::polynomial({0.15, NAN}), std::invalid_argument);
+    // The centred wheelset must be in the table, with no rolling-radius difference there.
+    Eigen::VectorXd right(4), offset(4), linear(4);
+    right << 0.001, 0.002, 0.003, 0.004;
+    linear << 0.0003, 0.0006, 0.0009, 0.0012;
+    CHECK_THROWS_WITH_AS(ContactGeometry::table(right, linear), doctest::Contains("must contain the centred wheelset"),
+                         std::invalid_argument);
+    linear << -0.003, -0.0015, 0.0015, 0.003;
+    offset = linear.array() + 1e-4;
+    CHECK_THROWS_WITH_AS(ContactGeometry::table(y, offset), doctest::Contains("at y = 0"), std::invalid_argument);
+    CHECK_NOTHROW(ContactGeometry::table(y, linear));
 }
 
 TEST_CASE("Shen-Hedrick-Elkins: linear for small creep, mu N for large, smooth at beta = 3") {

@@ -49,13 +49,34 @@ TEST_CASE("reduced and full CTA give the same roots in the band") {
 }
 
 TEST_CASE("a vanishing delay recovers the undelayed index") {
-    // tau = 1e-7 s through the CTA against the undelayed closed loop (measured 2.2e-6 relative;
-    // a CTA that lost the feedback or its sign would be off by the control's whole effect, 0.2).
+    // Below kMinResolvedDelay the delayed index is the undelayed closed loop's, exactly (the CTA at
+    // 1e-12 s read 1.0 against -0.158). Just above it the CTA is still resolved: tau = 2e-6 s
+    // against the undelayed loop, measured 2.2e-5 relative (the delay's own effect, d zeta / d tau
+    // ~ 3.5 per s); a CTA that lost the feedback or its sign would be off by its whole effect, 0.2.
     const CaseBatch cases = paper_case(300.0 / 3.6);
     const StateSpace ss = state_space(cases.params[0], cases.speeds(0), Configuration::with_oscillators);
     const double undelayed = zeta_max(eigenvalues(closed_loop(ss, cases.params[0], cases.gains.row(0).transpose())));
-    const Eigen::MatrixXd index = delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 1e-7), DelayOptions{});
-    CHECK(index(0, 0) == doctest::Approx(undelayed).epsilon(1e-5));
+    for (const double tau : {0.0, 1e-12, 1e-9, 0.99 * kMinResolvedDelay})
+        CHECK(delayed_index_batch(cases, Eigen::VectorXd::Constant(1, tau), DelayOptions{})(0, 0) == undelayed);
+    const Eigen::MatrixXd index = delayed_index_batch(cases, Eigen::VectorXd::Constant(1, 2e-6), DelayOptions{});
+    CHECK(index(0, 0) != undelayed);
+    CHECK(index(0, 0) == doctest::Approx(undelayed).epsilon(1e-4));
+}
+
+TEST_CASE("the index's node spread measures the CTA's convergence") {
+    // At 15 ms the CTA has converged (spread 4e-14 measured); at 2 s it has not (5e-2 measured):
+    // the band then holds more roots than 20 nodes resolve.
+    const CaseBatch cases = paper_case(350.0 / 3.6);
+    DelayOptions options;
+    options.check_nodes = 30;
+    Eigen::VectorXd delays(2);
+    delays << 0.015, 2.0;
+    const Eigen::MatrixXd index = delayed_index_batch(cases, delays, options);
+    CHECK(index(0, 3) < 1e-10);
+    CHECK(index(1, 3) > 1e-3);
+    CHECK(std::isnan(delayed_index_batch(cases, delays, DelayOptions{})(0, 3)));  // unchecked
+    options.check_nodes = 1;
+    CHECK_THROWS_AS(delayed_index_batch(cases, delays, options), std::invalid_argument);
 }
 
 TEST_CASE("delay inputs are checked") {

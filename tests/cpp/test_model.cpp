@@ -84,15 +84,19 @@ TEST_CASE("the passive bogie is the oscillator model without the oscillator rows
 }
 
 TEST_CASE("the oscillator on a near-immovable frame has the frequency and damping of Eq. 11") {
+    // The lightest oscillator on the heaviest frame the ranges allow (2e5 times its mass): the
+    // frame's motion moves the root by 4.8e-6 of omega (measured); a wrong Eq. 11 (a factor 2 on
+    // c_o, or k_o without 2 pi) moves it by more than 0.1.
     BogieParameters p;
-    p.frame_mass = 1e12;
-    p.frame_yaw_inertia = 1e12;
+    p.oscillator_mass = 0.1;
+    p.frame_mass = 2e4;
+    p.frame_yaw_inertia = 5e4;
     p.oscillator_frequency = 5.0;
     p.oscillator_damping_ratio = 0.3;
     const double omega = 2 * M_PI * 5.0, xi = 0.3;
     const std::complex<double> expected(-xi * omega, omega * std::sqrt(1 - xi * xi));
     const Eigen::VectorXcd values = eigenvalues(state_space(p, 50.0, Configuration::with_oscillators).A);
-    CHECK(std::abs(bogie_test::nearest(values, expected) - expected) <= 1e-6 * omega);
+    CHECK(std::abs(bogie_test::nearest(values, expected) - expected) <= 1e-5 * omega);
 }
 
 TEST_CASE("reordering and closed loop: Eq. 10 in x_N has the spectrum of the loop in x") {

@@ -19,7 +19,7 @@ namespace {
 BogieParameters linear_limit(bool fault) {
     BogieParameters p;
     p.yaw_damper_fault = fault;
-    p.friction_coefficient = 1e9;
+    p.friction_coefficient = 1e3;  // the top of its range: saturation off in effect
     p.conicity_quadratic = 0.0;
     p.flange_stiffness = 0.0;
     return p;
@@ -52,7 +52,8 @@ std::pair<std::complex<double>, Eigen::VectorXcd> least_damped(const Eigen::Matr
 
 TEST_CASE("in the linear limit the nonlinear right-hand side is the linear model's A x") {
     const double speed = 350.0 / 3.6;
-    Eigen::VectorXd x = Eigen::VectorXd::Random(16) * 1e-3;
+    // 1e-9: with friction at the top of its range (1e3) the creep forces are 1e-10 of mu N.
+    Eigen::VectorXd x = Eigen::VectorXd::Random(16) * 1e-9;
     const BogieParameters p = linear_limit(true);
     const StateSpace ss = state_space(p, speed, Configuration::with_oscillators);
     for (const bool controlled : {false, true}) {
@@ -315,6 +316,9 @@ TEST_CASE("bad simulation input is refused naming the input") {
     const Eigen::VectorXd x0 = Eigen::VectorXd::Zero(12);
     CHECK_THROWS_WITH_AS(simulate(model, 80.0, x0, Disturbance{}, options(1.0, 0.0)), doctest::Contains("step"),
                          std::invalid_argument);
+    // A step longer than the run (the probe's 1 s run at 1000 ms steps "diverged" unreported).
+    CHECK_THROWS_WITH_AS(simulate(model, 80.0, x0, Disturbance{}, options(1.0, 1.5)),
+                         doctest::Contains("step = 1.5 is outside the allowed range (0, duration] s"), std::invalid_argument);
     CHECK_THROWS_WITH_AS(simulate(model, 80.0, Eigen::VectorXd::Zero(16), Disturbance{}, options(1.0)),
                          doctest::Contains("initial state has 16 entries"), std::invalid_argument);
     SimulationOptions ramp = options(10.0);

@@ -32,7 +32,7 @@ TEST_CASE("bad values are rejected with the parameter's name and range") {
     BogieParameters p;
     p.wheelset_mass = 0.0;
     CHECK(message_of(p).find("wheelset_mass") != std::string::npos);
-    CHECK(message_of(p).find("(0, inf)") != std::string::npos);
+    CHECK(message_of(p).find("[10, 10000]") != std::string::npos);
 
     p = BogieParameters{};
     p.primary_lateral_stiffness = -1.0;
@@ -59,11 +59,33 @@ TEST_CASE("bad values are rejected with the parameter's name and range") {
     CHECK(message_of(p).empty());
 }
 
-TEST_CASE("speed must be finite and positive") {
+TEST_CASE("speed must be finite and within 1 to 1500 km/h") {
     CHECK_THROWS_AS(validate_speed(0.0), std::invalid_argument);
     CHECK_THROWS_AS(validate_speed(-10.0), std::invalid_argument);
     CHECK_THROWS_AS(validate_speed(std::nan("")), std::invalid_argument);
+    CHECK_THROWS_AS(validate_speed(1e-9 / 3.6), std::invalid_argument);  // the 1e-9 km/h of the probe
+    CHECK_THROWS_AS(validate_speed(0.999 * kMinSpeed), std::invalid_argument);
+    CHECK_THROWS_AS(validate_speed(1.001 * kMaxSpeed), std::invalid_argument);
+    CHECK_NOTHROW(validate_speed(kMinSpeed));
+    CHECK_NOTHROW(validate_speed(kMaxSpeed));
     CHECK_NOTHROW(validate_speed(97.2));
+    try {
+        validate_speed(1e-9 / 3.6);
+    } catch (const std::invalid_argument& error) {
+        CHECK(std::string(error.what()).find("[1, 1500] km/h") != std::string::npos);
+    }
+}
+
+TEST_CASE("every default lies inside its range, and the ranges are finite") {
+    const BogieParameters defaults;
+    for (const auto& s : parameter_specs()) {
+        CAPTURE(s.name);
+        CHECK(std::isfinite(s.lower));
+        CHECK(std::isfinite(s.upper));
+        CHECK(s.lower < s.upper);
+        CHECK(defaults.*(s.field) >= s.lower);
+        CHECK(defaults.*(s.field) <= s.upper);
+    }
 }
 
 TEST_CASE("oscillator suspension follows Eq. 11") {

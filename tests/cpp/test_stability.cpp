@@ -64,6 +64,7 @@ TEST_CASE("a rigid two-axle bogie hunts at the rigid-bogie kinematic frequency")
 
 TEST_CASE("wheelsets on a clamped frame reach Wickens' single-wheelset critical speed") {
     BogieParameters p;
+    p.primary_longitudinal_stiffness = 9e6;  // half the default: Wickens' speed inside the speed range
     p.secondary_lateral_stiffness = 1e13;
     p.secondary_longitudinal_stiffness = 1e13 / (p.yaw_damper_semispacing * p.yaw_damper_semispacing);
     const double m = p.wheelset_mass, I = p.wheelset_yaw_inertia, f11 = p.kalker_longitudinal, f22 = p.kalker_lateral;
@@ -74,7 +75,7 @@ TEST_CASE("wheelsets on a clamped frame reach Wickens' single-wheelset critical 
                                             m * Kpsi * f11 * f22 * l0 * l0 + m * Ky * f11 * f11 * std::pow(l0, 4));
     const double denominator = 4 * lambda * std::pow(I * f22 + m * f11 * l0 * l0, 2) - l0 * r0 * std::pow(I * Ky - m * Kpsi, 2);
     const double expected = std::sqrt(numerator / denominator);
-    const CriticalSpeedResult result = critical_speed(p, Eigen::MatrixXd(0, 4), Configuration::passive, 2.0, 900.0, 200, 1e-4);
+    const CriticalSpeedResult result = critical_speed(p, Eigen::MatrixXd(0, 4), Configuration::passive, 2.0, kMaxSpeed, 200, 1e-4);
     REQUIRE(result.status == CriticalSpeedStatus::found);
     // A 1e13 N/m clamp leaves the frame a relative compliance of 1e-6: agreement to 1e-4 is ample.
     CHECK(result.speed == doctest::Approx(expected).epsilon(1e-4));

@@ -2,6 +2,7 @@
 // bindings release the GIL around these calls.
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -44,13 +45,17 @@ struct DelayOptions {
     double band = 2.0 * kPi * 60.0;  // |Im lambda| limit of the index [rad/s]
     CtaForm form = CtaForm::reduced;
     double neutral_tolerance = kDefaultNeutralTolerance;
+    // > 0: the index is also computed with this many nodes, and the difference of the two reported
+    // (the CTA's convergence, checked wherever a delayed result is reported); 0: not checked.
+    int check_nodes = 0;
 };
 
 // The system matrix whose eigenvalues approximate the delayed spectrum of case i (the undelayed
 // closed loop when tau = 0). delays has 1 or n entries [s]; cases need gains.
 Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
                                       const DelayOptions& options);
-// Rows: cases; columns: zeta_max in the band, spectral abscissa in the band, roots in the band.
+// Rows: cases; columns: zeta_max in the band, spectral abscissa in the band, roots in the band, and
+// |zeta_max(nodes) - zeta_max(check_nodes)| (NaN unless options.check_nodes > 0).
 Eigen::MatrixXd delayed_index_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                     const DelayOptions& options, int threads = 0);
 // Eigenvalues of every case's approximation with the state part (first 2 * DOF rows, the state at
@@ -65,6 +70,8 @@ struct CriticalSpeedResult {
     double lower_speed;    // the bracket of the root at convergence [m/s]
     double upper_speed;
     int evaluations;
+    // Delayed search with check_nodes > 0: the index spread between the node counts at `speed`.
+    double node_spread = std::numeric_limits<double>::quiet_NaN();
 };
 
 // Lowest speed in [lowest, highest] at which zeta_max (any mode) crosses 0 from below: zeta_max on a

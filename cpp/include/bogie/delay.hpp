@@ -22,6 +22,12 @@ Eigen::MatrixXd cta_full(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, d
 Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
                             double tau, int N);
 
+// Delays below this [s] are treated as no delay by the delayed index: the CTA's differentiation
+// block scales as N^2 / tau, and below about 1e-6 s it outgrows the bogie's own spectrum by more
+// than double precision resolves (at 1e-12 s the index read 1.0 against -0.158 undelayed). The
+// phase lag of 1 us at the 60 Hz band edge is 4e-4 rad, below every effect the index shows.
+inline constexpr double kMinResolvedDelay = 1e-6;
+
 void validate_delay(double tau);
 void validate_nodes(int N);
 void validate_band(double band);

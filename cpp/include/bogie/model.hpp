@@ -49,6 +49,9 @@ Eigen::MatrixXd output_matrix_full_state(const BogieParameters& p);
 // K_c (2 x 4) from the gain vector [k1, k2, k3, k4]: actuator 1 uses z1 (k1) and z3 (k2),
 // actuator 2 uses z2 (k3) and z4 (k4). u = -K_c z.
 Eigen::MatrixXd gain_matrix(const Eigen::Vector4d& gains);
+// Gains beyond 1e9 (10^4 times the paper's search box) make closed loops whose fastest mode no
+// integrator step and no eigen-solver tolerance was chosen for.
+inline constexpr double kMaxGain = 1e9;
 void validate_gains(const Eigen::Ref<const Eigen::VectorXd>& gains);
 
 // A_cl in the original state order: A - B K_c D T_1. Same spectrum as Eq. 10's T A_cl T^T.

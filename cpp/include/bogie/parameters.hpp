@@ -64,7 +64,14 @@ const std::vector<ParameterSpec>& parameter_specs();
 // Throws std::invalid_argument naming the first parameter that is not finite or out of its range.
 void validate(const BogieParameters& p);
 
-// Speed check shared by every entry point: v must be finite and > 0 (C_r grows as 1/v).
+// The running speeds the model accepts [m/s]: 1 to 1500 km/h. C_r grows as 1/v: at 1e-9 km/h the
+// system matrix spans 13 decades and no eigen-solver resolves its slow modes (docs/reliability.md).
+inline constexpr double kMinSpeedKmh = 1.0;
+inline constexpr double kMaxSpeedKmh = 1500.0;
+inline constexpr double kMinSpeed = kMinSpeedKmh / 3.6;
+inline constexpr double kMaxSpeed = kMaxSpeedKmh / 3.6;
+
+// Speed check shared by every entry point: v in [kMinSpeed, kMaxSpeed], finite.
 void validate_speed(double speed, const char* name = "speed");
 
 // Eq. 11 of the paper.
