@@ -9,6 +9,8 @@ from typing import Any
 
 import numpy as np
 
+from bogie._atomic import write_atomically
+
 
 def plain(value: Any) -> Any:
     """``value`` with arrays, NumPy scalars and tuples turned into JSON's lists and numbers."""
@@ -30,4 +32,27 @@ class JsonRecord:
         return {f.name: plain(getattr(self, f.name)) for f in dataclasses.fields(self)}
 
     def save(self, path: str | Path) -> None:
-        Path(path).write_text(json.dumps(self.to_dict(), indent=1), encoding="utf-8")
+        write_atomically(path, dumps(self.to_dict(), indent=1))
+
+
+def dumps(data: Any, indent: int | None = 1) -> str:
+    """JSON text of ``data`` (arrays and NumPy numbers as in :func:`plain`); ``ValueError`` naming
+    the first non-finite number, which JSON cannot hold (the reader would get ``NaN``, not JSON)."""
+    data = plain(data)
+    where = _non_finite(data, "")
+    if where is not None:
+        raise ValueError(f"cannot write {where[0] or 'the value'} = {where[1]} to JSON: a result is not finite; "
+                         "this is a bug unless an input was out of its range")
+    return json.dumps(data, indent=indent, allow_nan=False)
+
+
+def _non_finite(value: Any, path: str) -> tuple[str, float] | None:
+    """(key path, value) of the first NaN or infinity inside ``value``, else None."""
+    if isinstance(value, float) and not np.isfinite(value):
+        return path, value
+    items = value.items() if isinstance(value, dict) else enumerate(value) if isinstance(value, list) else ()
+    for key, item in items:
+        found = _non_finite(item, f"{path}.{key}" if isinstance(key, str) else f"{path}[{key}]")
+        if found is not None:
+            return found
+    return None

@@ -5,13 +5,18 @@ from __future__ import annotations
 import argparse
 import csv
 import functools
-import json
+import io
+import re
 import sys
+import traceback
+import warnings
 from pathlib import Path
 from typing import Sequence
 
 import numpy as np
 
+from bogie._atomic import save_figure, write_atomically
+from bogie._json import dumps
 from bogie.model import PAPER_GAINS
 from bogie.nonlinear_cases import DESIGN_SPEED_KMH
 from bogie.parameters import BogieParameters, markdown_table
@@ -69,7 +74,7 @@ def _gains(args):
 def _sweep_options(parser: argparse.ArgumentParser, default_out: str) -> None:
     """The options of every command that runs on the sweep engine."""
     parser.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
-    parser.add_argument("--out", type=Path, default=Path(default_out),
+    parser.add_argument("--out", type=_output_folder, default=Path(default_out),
                         help="output folder; its stores make an interrupted run resume")
 
 
@@ -86,11 +91,46 @@ def _configuration(args, gains) -> str:
     return "with_oscillators"
 
 
+def _speed_grid(triple: Sequence[float], option: str) -> np.ndarray:
+    """``LOW HIGH N`` of a speed-grid option as N speeds [km/h]; ``ValueError`` naming a bad one."""
+    from bogie._inputs import check_speed_kmh, integer
+
+    low, high = check_speed_kmh(triple[0], f"{option} LOW"), check_speed_kmh(triple[1], f"{option} HIGH")
+    return np.linspace(low, high, integer(triple[2], f"{option} N", 2, 100000))
+
+
 def _write_json(path: Path | None, data) -> None:
+    """``data`` as JSON at ``path`` (its folder made; written atomically; never NaN), if given."""
     if path is not None:
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_text(json.dumps(data, indent=2), encoding="utf-8")
+        write_atomically(path, dumps(data, indent=2))
         print(f"wrote {path}")
+
+
+def _write_csv(path: Path, rows: Sequence[dict], fieldnames: Sequence[str]) -> None:
+    """Rows as CSV at ``path`` (its folder made; written atomically)."""
+    text = io.StringIO()
+    writer = csv.DictWriter(text, fieldnames=list(fieldnames), extrasaction="ignore", lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, text.getvalue())
+
+
+def _output_folder(text: str) -> Path:
+    """An ``--out`` folder: a path that is a folder or does not exist yet."""
+    path = Path(text)
+    if path.exists() and not path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} exists and is not a folder")
+    return path
+
+
+def _output_file(text: str) -> Path:
+    """A ``--json``/``--csv``/``--write`` file: not a folder (its missing folders are made)."""
+    path = Path(text)
+    if path.is_dir():
+        raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    return path
 
 
 def cmd_params(args) -> None:
@@ -101,6 +141,7 @@ def cmd_params(args) -> None:
     params = _params(args)
     print(params.table())
     if args.write:
+        args.write.parent.mkdir(parents=True, exist_ok=True)
         params.to_toml(args.write)
         print(f"wrote {args.write}")
 
@@ -144,11 +185,7 @@ def cmd_critical_speed(args) -> None:
         print(f"{r['yaw_damper']:<12}{r['case']:<{width + 2}}{r['text']}")
     _write_json(args.json, rows)
     if args.csv:
-        with open(args.csv, "w", newline="", encoding="utf-8") as handle:
-            writer = csv.DictWriter(handle, fieldnames=["yaw_damper", "case", "status", "critical_speed_kmh"],
-                                    extrasaction="ignore")
-            writer.writeheader()
-            writer.writerows(rows)
+        _write_csv(args.csv, rows, ["yaw_damper", "case", "status", "critical_speed_kmh"])
         print(f"wrote {args.csv}")
 
 
@@ -168,9 +205,8 @@ def cmd_root_locus(args) -> None:
         if gains is not None:
             raise ValueError("--design-gains chooses the gains: drop --gains/--paper-gains")
         gains = tuple(float(g) for g in select_gains(_params(args), DESIGN_SPEED_KMH)["gains"])
-    lo, hi, n = args.speeds_kmh
     label = f"{'fault' if args.fault else 'design'}, {'gains ' + str([round(g) for g in gains]) if gains else 'no control'}"
-    speeds = np.linspace(lo, hi, int(n))
+    speeds = _speed_grid(args.speeds_kmh, "--speeds-kmh")
     if args.delay_ms is not None:
         from bogie.delay import delayed_root_locus
 
@@ -186,14 +222,14 @@ def cmd_root_locus(args) -> None:
     locus.plot(ax=axes[0], max_frequency_hz=args.max_frequency_hz)
     locus.plot(ax=axes[1], max_frequency_hz=args.zoom_frequency_hz, title="low-frequency modes")
     fig.tight_layout()
-    fig.savefig(args.out / "root_locus.png", dpi=120)
+    save_figure(fig, args.out / "root_locus.png", dpi=120)
     h = locus.hunting
     summary = {"label": label, "gains": list(gains) if gains else None, "delay_ms": args.delay_ms,
                "speeds_kmh": locus.speeds_kmh.tolist(), "hunting_frequency_hz": (h.imag / (2 * np.pi)).tolist(),
                "hunting_damping_ratio": (h.real / np.abs(h)).tolist()}
     if args.delay_ms is not None:
         summary["zeta_max"] = locus.zeta_max.tolist()
-    (args.out / "root_locus.json").write_text(json.dumps(summary, indent=1), encoding="utf-8")
+    write_atomically(args.out / "root_locus.json", dumps(summary))
     print(f"{'speed [km/h]':>12}{'hunting [Hz]':>14}{'damping ratio':>15}")
     for speed, lam in zip(locus.speeds_kmh, h):
         print(f"{speed:>12.1f}{lam.imag / (2 * np.pi):>14.3f}{lam.real / abs(lam):>15.4f}")
@@ -244,7 +280,7 @@ def cmd_optimize(args) -> None:
         tag = f"m{mass:g}kg"
         with _ProgressBar(f"NSGA-II, m_o = {mass:g} kg") as bar:
             front = optimize_gains(base.replace(oscillator_mass=mass), args.speed_kmh, tuple(args.bounds), population,
-                                   generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.pkl",
+                                   generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.npz",
                                    driver=args.driver, delays_s=_delays_s(args))
         stem = front.save(args.out / f"pareto_front_{tag}")
         chosen = front.select(args.zeta_limit)
@@ -257,7 +293,7 @@ def cmd_optimize(args) -> None:
               + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
         print(f"  wrote {stem}.npz, .csv, .json")
     fig.tight_layout()
-    fig.savefig(args.out / "pareto_fronts.png", dpi=120)
+    save_figure(fig, args.out / "pareto_fronts.png", dpi=120)
     print(f"wrote {args.out / 'pareto_fronts.png'}")
 
 
@@ -288,11 +324,11 @@ def cmd_design_map(args) -> None:
     fig4.save(args.out / "fig4_mass_effect.json")
     axes = fig2.plot()
     axes[0].figure.tight_layout()
-    axes[0].figure.savefig(args.out / "fig2_design_map.png", dpi=120)
+    save_figure(axes[0].figure, args.out / "fig2_design_map.png", dpi=120)
     plt.close(axes[0].figure)
     ax = fig4.plot()
     ax.figure.tight_layout()
-    ax.figure.savefig(args.out / "fig4_mass_effect.png", dpi=120)
+    save_figure(ax.figure, args.out / "fig4_mass_effect.png", dpi=120)
     for mass, zeta in zip(fig2.masses_kg, fig2.zeta_max):
         i, j = np.unravel_index(np.argmin(zeta), zeta.shape)
         print(f"m_o = {mass:g} kg: minimum zeta_max {zeta.min():.4f} at f_o = {fig2.frequencies_hz[i]:g} Hz, "
@@ -345,7 +381,7 @@ def cmd_delay_study(args) -> None:
             study = run(args.out / f"{tag}_store.jsonl", params=_params(args), executor=executor, progress=bar,
                         **options)
     study.save(args.out / f"{tag}.json")
-    study.plot().savefig(args.out / f"{tag}.png", dpi=110)
+    save_figure(study.plot(), args.out / f"{tag}.png", dpi=110)
     zeta = study.zeta_max
     print(f"Fig. {args.figure}: zeta_max from {np.nanmin(zeta):.4f} to {np.nanmax(zeta):.4f} over {zeta.size} points")
     print(f"wrote {args.out}/{tag}.(png|json)")
@@ -364,7 +400,7 @@ def cmd_delay_accuracy(args) -> None:
     result.to_csv(args.out / "cta_accuracy.csv")
     ax = result.plot()
     ax.figure.tight_layout()
-    ax.figure.savefig(args.out / "cta_accuracy.png", dpi=120)
+    save_figure(ax.figure, args.out / "cta_accuracy.png", dpi=120)
     print(f"{'N':>4}" + "".join(f"{form + ' error':>16}" for form in result.errors))
     for i, n in enumerate(result.nodes):
         print(f"{n:>4}" + "".join(f"{result.errors[form][i]:>16.2e}" for form in result.errors))
@@ -410,14 +446,31 @@ def cmd_reproduce(args) -> None:
         raise ValueError(f"steps failed: {', '.join(failed)}; rerun the same command to retry them")
 
 
+# A negative number in any notation (-1, -.5, -1e4, -2.5E+05): a value, not an option. argparse's
+# own pattern misses the exponent, so "--gains -1e4 1 1 1" failed with "expected 4 arguments".
+_NEGATIVE_NUMBER = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$")
+
+
+class _Parser(argparse.ArgumentParser):
+    """argparse with one-line errors and negative numbers in scientific notation taken as values."""
+
+    def __init__(self, *args, **kwargs) -> None:
+        super().__init__(*args, **kwargs)
+        self._negative_number_matcher = _NEGATIVE_NUMBER
+
+    def error(self, message: str):
+        sys.stderr.write(f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+        sys.exit(2)
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The ``bogie`` argument parser with every subcommand."""
-    parser = argparse.ArgumentParser(prog="bogie", description=__doc__.strip() if __doc__ else None)
+    parser = _Parser(prog="bogie", description=__doc__.strip() if __doc__ else None)
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("params", help="show the parameters (name, value, unit, meaning); write a TOML file")
     _common(p)
-    p.add_argument("--write", type=Path, help="write the parameters to this TOML file")
+    p.add_argument("--write", type=_output_file, help="write the parameters to this TOML file")
     p.add_argument("--markdown", action="store_true", help="print the documentation's table of every parameter")
     p.set_defaults(run=cmd_params)
 
@@ -426,7 +479,7 @@ def build_parser() -> argparse.ArgumentParser:
     _gains_options(p)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="running speed [km/h] (default 350)")
     p.add_argument("--passive", action="store_true", help="the bogie without the oscillators")
-    p.add_argument("--json", type=Path, help="write the modes to this JSON file")
+    p.add_argument("--json", type=_output_file, help="write the modes to this JSON file")
     p.set_defaults(run=cmd_stability)
 
     p = sub.add_parser("critical-speed", help="linear critical speeds with and without the fault")
@@ -435,8 +488,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--range-kmh", type=float, nargs=2, default=(20.0, 800.0), metavar=("LOW", "HIGH"),
                    help="speed range searched [km/h] (default 20 800)")
     p.add_argument("--delay-ms", type=float, help="control delay [ms] for the controlled case (CTA, band-limited index)")
-    p.add_argument("--json", type=Path, help="write the results to this JSON file")
-    p.add_argument("--csv", type=Path, help="write the results to this CSV file")
+    p.add_argument("--json", type=_output_file, help="write the results to this JSON file")
+    p.add_argument("--csv", type=_output_file, help="write the results to this CSV file")
     p.set_defaults(run=cmd_critical_speed)
 
     p = sub.add_parser("root-locus", help="root locus over speed: CSV data and a figure like the paper's Fig. 9")
@@ -451,7 +504,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--delay-ms", type=float, help="control delay [ms] (Fig. 9 c-f): roots of the CTA in the band")
     p.add_argument("--max-frequency-hz", type=float, default=40.0, help="frequency axis limit of the full view")
     p.add_argument("--zoom-frequency-hz", type=float, default=10.0, help="frequency limit of the enlarged view")
-    p.add_argument("--out", type=Path, default=Path("root-locus"), help="output folder")
+    p.add_argument("--out", type=_output_folder, default=Path("root-locus"), help="output folder")
     p.set_defaults(run=cmd_root_locus)
 
     p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
@@ -470,7 +523,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="design for a control delay [ms]; several values: the worst case over them")
     p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
                    help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
-    p.add_argument("--out", type=Path, default=Path("optimize"), help="output folder (a checkpoint lives there "
+    p.add_argument("--out", type=_output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "
                    "while running: rerun the same command to resume)")
     p.set_defaults(run=cmd_optimize)
 
@@ -506,7 +559,7 @@ def build_parser() -> argparse.ArgumentParser:
     _gains_options(p)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
     p.add_argument("--delay-ms", type=float, default=15.0, help="delay [ms] (default 15)")
-    p.add_argument("--out", type=Path, default=Path("delay-accuracy"), help="output folder")
+    p.add_argument("--out", type=_output_folder, default=Path("delay-accuracy"), help="output folder")
     p.set_defaults(run=cmd_delay_accuracy)
 
     from bogie.cli_nonlinear import add_parsers as add_nonlinear_parsers
@@ -521,31 +574,53 @@ def build_parser() -> argparse.ArgumentParser:
     level.add_argument("--smoke", action="store_true",
                        help="the smallest grids that give every number: checks the pipeline (what CI runs)")
     p.add_argument("--only", nargs="+", metavar="STEP", help="run only these steps (names as in the report)")
-    p.add_argument("--out", type=Path, default=Path("bogie-reproduce"),
+    p.add_argument("--out", type=_output_folder, default=Path("bogie-reproduce"),
                    help="output folder (default bogie-reproduce); rerun the same command to resume")
     p.set_defaults(run=cmd_reproduce)
 
     p = sub.add_parser("report", help="the linear analyses of the bogie, figures and summary")
     _common(p)
-    p.add_argument("--out", type=Path, default=Path("bogie-report"), help="output folder (default bogie-report)")
+    p.add_argument("--out", type=_output_folder, default=Path("bogie-report"), help="output folder (default bogie-report)")
     p.set_defaults(run=cmd_report)
     return parser
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run ``bogie`` with ``argv``; returns 0, 2 for bad input (the message on stderr), 130 when interrupted."""
+    """Run ``bogie`` with ``argv``; returns 0, 2 for bad input or a missing extra (one line on stderr),
+    130 when interrupted, 1 for an internal error (a bug: its traceback, and a line saying so)."""
     parser = build_parser()
     args = parser.parse_args(argv)
     from bogie.sweep import SweepInterrupted
 
+    prefix = f"bogie {args.command}"
+    warnings.formatwarning = lambda message, category, *_, **__: f"{prefix}: warning: {message}\n"
     try:
         args.run(args)
-    except ValueError as error:
-        print(f"bogie {args.command}: error: {error}", file=sys.stderr)
-        return 2
-    except (SweepInterrupted, KeyboardInterrupt) as error:
-        print(f"bogie {args.command}: {error or 'interrupted'}; rerun the same command to resume", file=sys.stderr)
+    except SweepInterrupted as error:  # says itself what was saved and how to resume
+        print(f"{prefix}: {error}", file=sys.stderr)
         return 130
+    except KeyboardInterrupt:
+        print(f"{prefix}: interrupted; rerun the same command to resume", file=sys.stderr)
+        return 130
+    except ValueError as error:
+        print(f"{prefix}: error: {error}", file=sys.stderr)
+        return 2
+    except OSError as error:  # a file or folder that cannot be read or written
+        where = f": {error.filename}" if error.filename else ""
+        print(f"{prefix}: error: {error.strerror or error}{where}", file=sys.stderr)
+        return 2
+    except ImportError as error:  # an optional extra that is not installed
+        print(f"{prefix}: error: {error}", file=sys.stderr)
+        return 2
+    except MemoryError:
+        print(f"{prefix}: error: not enough memory for this run; make it smaller (fewer cases, a coarser grid, "
+              "a larger decimation)", file=sys.stderr)
+        return 2
+    except Exception:  # noqa: BLE001 - anything else is a bug: show where, and say so
+        traceback.print_exc()
+        print(f"{prefix}: internal error (a bug in bogie, not in your input): please report it with the "
+              "command and the traceback above", file=sys.stderr)
+        return 1
     return 0
 
 

@@ -3,13 +3,13 @@
 from __future__ import annotations
 
 import argparse
-import csv
-import json
 from pathlib import Path
 
 import numpy as np
 
 from bogie import cli
+from bogie._atomic import save_figure, write_atomically
+from bogie._json import dumps
 from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings
 from bogie.nonlinear_cases import NonlinearCase, figure_10_cases, figure_11_cases, select_cases, with_gains
 
@@ -60,8 +60,11 @@ def cmd_simulate(args) -> None:
     result = time_histories(cases, base, args.speed_kmh, args.initial_mm / 1000.0, settings, disturbance,
                             _geometry(args))
     result.save(args.out)
-    result.plot().savefig(args.out / "fig10.png", dpi=110)
+    save_figure(result.plot(), args.out / "fig10.png", dpi=110)
     for row in result.summary():
+        if row["limit"] is not None:  # stopped at a limit: no amplitude or growth to report
+            print(f"{row['case']:<16} {row['end']}")
+            continue
         rate = row["growth_rate_per_s"]
         growth = "died out" if rate is None else f"{rate:+8.3f} 1/s"
         print(f"{row['case']:<16} {row['status']:<16} final amplitude {row['final_amplitude_m'] * 1e3:8.3f} mm, "
@@ -80,7 +83,7 @@ def _diagrams(args, cases, base, executor):
     from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, DEFAULT_SPEEDS_KMH, bifurcation_diagrams
 
     if args.speeds_kmh:
-        speeds = np.linspace(*args.speeds_kmh[:2], int(args.speeds_kmh[2]))
+        speeds = cli._speed_grid(args.speeds_kmh, "--speeds-kmh")
     else:
         speeds = np.linspace(200.0, 700.0, 11) if args.quick else DEFAULT_SPEEDS_KMH
     amplitudes = (np.asarray(args.amplitudes_mm) / 1000.0 if args.amplitudes_mm
@@ -134,15 +137,12 @@ def cmd_bifurcation(args) -> None:
     base, cases = _figure_11(args, args.cases)
     with cli._executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
-    _panels(diagrams).savefig(args.out / "fig11.png", dpi=100)
+    save_figure(_panels(diagrams), args.out / "fig11.png", dpi=100)
     for diagram in diagrams:
         diagram.save(args.out / f"fig11_{diagram.case}.json")
     summary = [d.summary() for d in diagrams]
-    (args.out / "fig11_summary.json").write_text(json.dumps(summary, indent=1), encoding="utf-8")
-    with open(args.out / "critical_speeds.csv", "w", newline="", encoding="utf-8") as handle:
-        writer = csv.DictWriter(handle, fieldnames=list(summary[0]))
-        writer.writeheader()
-        writer.writerows(summary)
+    write_atomically(args.out / "fig11_summary.json", dumps(summary))
+    cli._write_csv(args.out / "critical_speeds.csv", summary, list(summary[0]))
     print("critical speeds [km/h]: linear (eigen-analysis), nonlinear (fold of the followed branch, or the Hopf "
           "point), lowest grid speed where a brute-force run hunts, the paper's nonlinear")
     _table(summary, [("case", "case", 16), ("linear", "linear_critical_kmh", 10),
@@ -164,7 +164,7 @@ def cmd_continuation(args) -> None:
         with cli._ProgressBar("branches") as bar:
             branches = continuation_study(cases, args.out / "continuation_store.jsonl", base, executor=executor,
                                           progress=bar)
-    _panels(diagrams, branches).savefig(args.out / "continuation.png", dpi=100)
+    save_figure(_panels(diagrams, branches), args.out / "continuation.png", dpi=100)
     rows = []
     for diagram in diagrams:
         branch = branches[diagram.case]
@@ -177,7 +177,7 @@ def cmd_continuation(args) -> None:
             branch.save(args.out / f"branch_{diagram.case}.json")
             row.update(branch.summary())
         rows.append(row)
-    (args.out / "continuation_summary.json").write_text(json.dumps(rows, indent=1), encoding="utf-8")
+    write_atomically(args.out / "continuation_summary.json", dumps(rows))
     print("speeds [km/h]: linear critical (eigen-analysis), Hopf point and folds of the continued branch, "
           "the fold of the brute-force branch, the paper's nonlinear critical speed")
     for row in rows:
@@ -201,12 +201,12 @@ def cmd_ramp_test(args) -> None:
     args.out.mkdir(parents=True, exist_ok=True)
     ax = result.plot()
     ax.figure.tight_layout()
-    ax.figure.savefig(args.out / f"ramp_{case.name}.png", dpi=110)
+    save_figure(ax.figure, args.out / f"ramp_{case.name}.png", dpi=110)
     start = result.start_speed_kmh
     data = {"case": case.name, "start_speed_kmh": start, "end_speed_kmh": args.to_kmh,
             "rate_kmh_per_s": result.rate_kmh_per_s, "threshold_m": result.threshold_m,
             "status": result.status, "stop_speed_kmh": result.stop_speed_kmh}
-    (args.out / f"ramp_{case.name}.json").write_text(json.dumps(data, indent=1), encoding="utf-8")
+    write_atomically(args.out / f"ramp_{case.name}.json", dumps(data))
     if result.stop_speed_kmh is not None:
         print(f"{case.name}: hunting stops at {result.stop_speed_kmh:.1f} km/h "
               f"(from {start:.0f} km/h at {result.rate_kmh_per_s:g} km/h per s)")
@@ -252,7 +252,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--impulse-ms", type=float, default=20.0, help="... lasting this long [ms] (default 20) ...")
     p.add_argument("--impulse-at-s", type=float, default=0.0, help="... starting at this time [s] (default 0)")
     _integration_options(p, 10.0)
-    p.add_argument("--out", type=Path, default=Path("simulate"), help="output folder")
+    p.add_argument("--out", type=cli._output_folder, default=Path("simulate"), help="output folder")
     p.set_defaults(run=cmd_simulate)
 
     p = sub.add_parser("bifurcation", help="Fig. 11: hunting bifurcation diagrams, linear and nonlinear critical speeds")
@@ -277,5 +277,5 @@ def add_parsers(sub) -> None:
     p.add_argument("--threshold-mm", type=float, default=1.0, help="hunting has stopped below this |y_w1| [mm]")
     p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
     _geometry_option(p)
-    p.add_argument("--out", type=Path, default=Path("ramp-test"), help="output folder")
+    p.add_argument("--out", type=cli._output_folder, default=Path("ramp-test"), help="output folder")
     p.set_defaults(run=cmd_ramp_test)

@@ -35,6 +35,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from bogie._atomic import write_atomically
 from bogie.model import LinearModel, state_names
 from bogie.nonlinear import Simulation, SimulationSettings, history_nodes, simulate_many
 from bogie.nonlinear_cases import NonlinearCase
@@ -303,7 +304,7 @@ class Branch:
 
     def save(self, path: str | Path) -> None:
         """The branch as JSON: summary, and every cycle with its state and multipliers."""
-        Path(path).write_text(json.dumps({"summary": self.summary(), **self.to_dict()}, indent=1), encoding="utf-8")
+        write_atomically(path, json.dumps({"summary": self.summary(), **self.to_dict()}, indent=1))
 
     def plot(self, ax=None):
         """Stable (solid) and unstable (dashed) cycles' amplitude against speed, folds marked; returns the axes."""

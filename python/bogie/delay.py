@@ -22,16 +22,20 @@ from typing import Sequence
 import numpy as np
 
 from bogie import _core
+from bogie._atomic import write_atomically
+from bogie._convergence import CTA_SPREAD_TOLERANCE, CtaConvergenceWarning  # noqa: F401 - public here too
+from bogie._convergence import MAX_NODES, check_nodes_for, warn_unconverged
+from bogie._inputs import (band_rad_per_s, core_params, delays_s, integer, is_empty_batch, is_scalar_call, speeds_ms,
+                           threads as thread_count)
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
-from bogie.stability import (DEFAULT_NEUTRAL_TOLERANCE, _band, _core_params, _delays, _hunting_index,
-                             _is_scalar_call, _speeds, plot_locus)
+from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, hunting_index, plot_locus
 
 DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
 DEFAULT_BAND_HZ: float = round(_core.DEFAULT_DELAY_BAND / (2 * np.pi), 9)  # 60 Hz, not 59.99999999999999
 FORMS = ("reduced", "full")
-
-
+#: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
+MIN_RESOLVED_DELAY_S: float = _core.MIN_RESOLVED_DELAY
 @dataclasses.dataclass(frozen=True)
 class DelayIndex:
     """Band-limited stability index of the delayed closed loop (scalars or arrays of cases)."""
@@ -39,6 +43,8 @@ class DelayIndex:
     zeta_max: float | np.ndarray  #: [-]
     spectral_abscissa: float | np.ndarray  #: largest real part in the band [1/s]
     roots_in_band: int | np.ndarray
+    #: |zeta_max(N) - zeta_max(N + 10)|, the CTA's convergence (None when not checked)
+    node_spread: float | np.ndarray | None = None
 
 
 def delayed_index(
@@ -51,18 +57,32 @@ def delayed_index(
     form: str = "reduced",
     neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
     threads: int = 0,
+    check: bool = True,
 ) -> DelayIndex:
     """The band-limited index of one case or of a batch (params, speeds, gains, delays broadcast).
 
-    ``delay_s = 0`` gives the undelayed closed loop (same index definition). One C++ call, all cores.
+    ``delay_s`` below ``MIN_RESOLVED_DELAY_S`` (1 us) is no delay: the undelayed closed loop with
+    the same index definition. With ``check`` (the default) every case is also solved with
+    :func:`check_nodes_for` nodes; ``node_spread`` holds the difference, and a
+    :class:`CtaConvergenceWarning` names the cases above ``CTA_SPREAD_TOLERANCE``. Optimisers that
+    evaluate thousands of candidates pass ``check=False`` and check the design they report.
+    One C++ call, all cores; an empty batch gives empty arrays.
     """
     if form not in FORMS:
         raise ValueError(f"form must be one of {FORMS}, got {form!r}")
-    table = _core.delayed_index_batch(_core_params(params), _speeds(speed_kmh), gains_array(gains), _delays(delay_s),
-                                      int(nodes), _band(band_hz), form, neutral_tolerance, threads)
-    if _is_scalar_call(params, speed_kmh, gains) and gains is not None and np.ndim(delay_s) == 0:
-        return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]))
-    return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int))
+    nodes = integer(nodes, "nodes", 2, MAX_NODES)
+    if is_empty_batch(params, speed_kmh, gains, delay_s):
+        return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
+    table = _core.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains), delays_s(delay_s),
+                                      nodes, band_rad_per_s(band_hz), form, neutral_tolerance, thread_count(threads),
+                                      check_nodes_for(nodes) if check else 0)
+    spread = table[:, 3] if check else None
+    if check:
+        warn_unconverged(spread, nodes, "delayed_index")
+    if is_scalar_call(params, speed_kmh, gains) and gains is not None and np.ndim(delay_s) == 0:
+        return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]),
+                          float(spread[0]) if check else None)
+    return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int), spread)
 
 
 def delayed_zeta_max(*args, **kwargs) -> float | np.ndarray:
@@ -88,8 +108,9 @@ def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay
     """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
     if form not in FORMS:
         raise ValueError(f"form must be one of {FORMS}, got {form!r}")
-    return _core.delayed_system_matrix(_core_params(params), _speeds(speed_kmh), gains_array(gains),
-                                       _delays(delay_s), 0, int(nodes), _core.DEFAULT_DELAY_BAND, form)
+    return _core.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+                                       delays_s(delay_s), 0, integer(nodes, "nodes", 2, MAX_NODES),
+                                       _core.DEFAULT_DELAY_BAND, form)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -114,14 +135,13 @@ class DelayedRootLocus:
 
     def to_csv(self, path) -> None:
         """One row per root: speed, real, imaginary, damping ratio, frequency, hunting flag."""
-        from pathlib import Path
 
         rows = ["speed_kmh,real_per_s,imag_rad_per_s,damping_ratio,frequency_hz,hunting"]
         for speed, roots, h in zip(self.speeds_kmh, self.roots, self.hunting):
             for lam in roots:
                 rows.append(f"{speed:.6g},{lam.real:.10g},{lam.imag:.10g},{lam.real / abs(lam):.10g},"
                             f"{lam.imag / (2 * np.pi):.10g},{int(lam == h)}")
-        Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")
+        write_atomically(path, "\n".join(rows) + "\n")
 
 
 def delayed_root_locus(
@@ -148,13 +168,13 @@ def delayed_root_locus(
 def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: float, nodes: int, band_hz: float):
     """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
     root's index (the rule of the undelayed analysis), from one C++ batch."""
-    band = _band(band_hz)
-    cases = _core.delayed_modes_batch(_core_params(params), _speeds(speeds), gains_array(gains), _delays(delay_s),
-                                      int(nodes), band, "reduced", 0)
+    band = band_rad_per_s(band_hz)
+    cases = _core.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains), delays_s(delay_s),
+                                      integer(nodes, "nodes", 2, MAX_NODES), band, "reduced", 0)
     for speed, (values, vectors) in zip(speeds, cases):
         inside = (np.abs(values.imag) <= band) & (np.abs(values) > DEFAULT_NEUTRAL_TOLERANCE)
         values, vectors = values[inside], vectors[:, inside]
-        yield values, vectors, _hunting_index(params, speed, values, vectors, "with_oscillators")
+        yield values, vectors, hunting_index(params, speed, values, vectors, "with_oscillators")
 
 
 def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float = 350.0,
@@ -242,7 +262,7 @@ def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), d
     limited, unrestricted = [], []
     for n in nodes:
         values = delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form)
-        limited.append(_core.band_limited_index(values, _band(band_hz), DEFAULT_NEUTRAL_TOLERANCE)[0])
+        limited.append(_core.band_limited_index(values, band_rad_per_s(band_hz), DEFAULT_NEUTRAL_TOLERANCE)[0])
         unrestricted.append(_core.band_limited_index(values, np.inf, DEFAULT_NEUTRAL_TOLERANCE)[0])
     return {"nodes": np.asarray(nodes), "band_limited": np.asarray(limited), "unrestricted": np.asarray(unrestricted)}
 
@@ -272,12 +292,11 @@ class CtaAccuracy:
 
     def to_csv(self, path) -> None:
         """One row per number of nodes: the largest relative root error of each form."""
-        from pathlib import Path
 
         forms = list(self.errors)
         rows = ["nodes," + ",".join(f"{f}_relative_error" for f in forms)]
         rows += [f"{n}," + ",".join(f"{self.errors[f][i]:.6e}" for f in forms) for i, n in enumerate(self.nodes)]
-        Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")
+        write_atomically(path, "\n".join(rows) + "\n")
 
 
 def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0,
@@ -289,7 +308,7 @@ def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     if not delay_s > 0:
         raise ValueError(f"delay_s = {delay_s} must be > 0 s for an accuracy study")
-    band = _band(band_hz)
+    band = band_rad_per_s(band_hz)
     A0, A1 = delay_system(params, speed_kmh, gains)
     start = delayed_eigenvalues(params, speed_kmh, gains, delay_s, nodes=60)
     start = start[(np.abs(start.imag) <= band) & (start.imag >= 0)]

@@ -20,6 +20,7 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from bogie._json import JsonRecord
+from bogie.delay import delayed_index
 from bogie.optimize import (DEFAULT_GAIN_BOUND, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort, optimize_gains,
                             stability_index)
 from bogie.parameters import BogieParameters, check_conditions, field_names
@@ -150,6 +151,8 @@ def select_gains(
         if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
             gains, zeta = candidate, candidate_zeta
         evaluations += count
+    if delays:  # the search ran unchecked; the design it reports is checked for the CTA's convergence (warns)
+        delayed_index(params, speed_kmh, gains, np.asarray(delays), threads=threads)
     return {"gains": gains.tolist(), "zeta_max": zeta, "effort": float(np.sum(gains**2)), "zeta_set": zeta_set,
             "zeta_min": best["zeta_max"], "gains_min": best["gains"], "evaluations": int(evaluations)}
 

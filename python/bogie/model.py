@@ -7,6 +7,7 @@ from typing import Literal, Sequence
 import numpy as np
 
 from bogie import _core
+from bogie._inputs import MAX_GAIN, check_speed_kmh
 from bogie._units import kmh_to_ms
 from bogie.parameters import BogieParameters
 
@@ -54,8 +55,10 @@ def gains_array(gains: Sequence[float] | np.ndarray | None) -> np.ndarray:
         array = array[np.newaxis, :]
     if array.ndim != 2 or array.shape[1] != 4:
         raise ValueError(f"gains must have shape (4,) or (n, 4) [k1, k2, k3, k4], got {np.shape(gains)}")
-    if not np.all(np.isfinite(array)):
-        raise ValueError("gains must be finite, in (-inf, inf)")
+    bad = ~(np.abs(array) <= MAX_GAIN)  # also NaN
+    if bad.any():
+        raise ValueError(f"gains = {array[bad][0]:g} is outside the allowed range [-{MAX_GAIN:g}, {MAX_GAIN:g}] "
+                         "N/m (k1, k3) or N s/m (k2, k4) and must be finite")
     return array
 
 
@@ -82,7 +85,7 @@ class LinearModel:
         configuration: Configuration = "with_oscillators",
     ) -> None:
         self.params = params or BogieParameters()
-        self.speed_kmh = float(speed_kmh)
+        self.speed_kmh = check_speed_kmh(speed_kmh)
         self.configuration = configuration
         self._second = _core.assemble(self.params._core, float(kmh_to_ms(speed_kmh)), core_configuration(configuration))
         self._ss = _core.state_space(self._second)

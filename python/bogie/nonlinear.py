@@ -12,6 +12,7 @@ runs over all cores. See ``docs/nonlinear.md``.
 from __future__ import annotations
 
 import dataclasses
+import io
 import math
 from pathlib import Path
 from typing import Literal, Sequence
@@ -19,6 +20,8 @@ from typing import Literal, Sequence
 import numpy as np
 
 from bogie import _core
+from bogie._atomic import write_atomically
+from bogie._inputs import MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, is_empty_batch
 from bogie._units import kmh_to_ms
 from bogie.model import configuration_for, core_configuration, gains_array, state_names
 from bogie.parameters import BogieParameters
@@ -182,6 +185,18 @@ class Simulation:
     state_names: tuple[str, ...]
     speed_rate_kmh_per_s: float = 0.0
     final_history: np.ndarray | None = None  # u [N] at history_nodes before end_time_s (given an initial history)
+    limit: "LimitCrossing | None" = None     # what stopped a run that did not complete
+
+    @property
+    def completed(self) -> bool:
+        """True when the run reached its duration (no divergence, no flange limit)."""
+        return self.status == "completed"
+
+    def describe_end(self) -> str:
+        """One line on how the run ended: its duration, or the time and the state that crossed a limit."""
+        if self.limit is None:
+            return f"completed {self.end_time_s:g} s"
+        return f"{self.status} at t = {self.end_time_s:.4g} s: {self.limit}"
 
     def state(self, name: str) -> np.ndarray:
         """The kept samples of one state, by name (``"y_w1"``, ``"dy_f/dt"``, ...)."""
@@ -199,7 +214,110 @@ class Simulation:
         """Time [s] and every state (SI), with a header naming them."""
         data = np.column_stack([self.times_s, self.states])
         header = ",".join(["t_s", *self.state_names])
-        np.savetxt(path, data, delimiter=",", header=header, comments="")
+        text = io.StringIO()
+        np.savetxt(text, data, delimiter=",", header=header, comments="")
+        write_atomically(path, text.getvalue())
+
+
+@dataclasses.dataclass(frozen=True)
+class LimitCrossing:
+    """The state that crossed a stop limit, its value at the end of the run and the limit (SI)."""
+
+    state: str
+    value: float
+    limit: float
+
+    def __str__(self) -> str:
+        return f"{self.state} = {self.value:.4g} beyond the limit {self.limit:.4g}"
+
+    def to_dict(self) -> dict:
+        """A JSON-ready form (a non-finite value as its text: JSON has no NaN)."""
+        value = self.value if math.isfinite(self.value) else str(self.value)
+        return {"state": self.state, "value": value, "limit": self.limit}
+
+
+def _limit_crossing(status: str, final_state: np.ndarray, names: Sequence[str], params: BogieParameters,
+                    settings: SimulationSettings) -> LimitCrossing | None:
+    """Which state stopped a run (the C++ core ends on the first step that crosses a limit)."""
+    if status == "completed":
+        return None
+    if status == "flange_exceeded":
+        wheelset = 0 if abs(final_state[0]) >= abs(final_state[2]) else 2
+        return LimitCrossing(names[wheelset], float(final_state[wheelset]),
+                             params.flange_clearance + settings.flange_margin_m)
+    magnitude = np.where(np.isfinite(final_state), np.abs(final_state), np.inf)
+    worst = int(np.argmax(magnitude))
+    return LimitCrossing(names[worst], float(final_state[worst]), settings.divergence_limit)
+
+
+#: The most memory the kept samples of one :func:`simulate_many` call may take [bytes].
+MAX_KEPT_BYTES = 4 * 2**30
+#: |R(h lambda)| of classical RK4, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24: a step is stable for a
+#: decaying mode when |R| <= 1 (on the real axis up to h |lambda| = 2.785, on the imaginary 2.828).
+_RK4_COEFFICIENTS = np.array([1 / 24, 1 / 6, 1 / 2, 1.0, 1.0])
+
+
+def _rk4_unstable(step_s: float, eigenvalues: np.ndarray) -> bool:
+    decaying = eigenvalues[eigenvalues.real < 0]
+    return bool(np.any(np.abs(np.polyval(_RK4_COEFFICIENTS, step_s * decaying)) > 1.0 + 1e-12))
+
+
+def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_rows: np.ndarray,
+               settings: SimulationSettings) -> None:
+    """``ValueError`` before any run when the RK4 step is too large for the model's fastest mode.
+
+    The inputs broadcast as in :func:`simulate_many`. The estimate is the linear model's spectrum
+    (creep forces unsaturated, their stiffest) at each run's first and last speed, with the control
+    undelayed, plus the flange spring as an undamped oscillator of the wheelset: saturation only
+    softens the contact, so a refused step would make decaying motion grow. The message gives the
+    largest stable step.
+    """
+    from bogie.stability import eigenvalues
+
+    n = max(len(params), speeds_kmh.size, gain_rows.shape[0], 1)
+    index = np.arange(n)
+    pick = lambda count: index if count > 1 else np.zeros(n, dtype=int)  # noqa: E731 - broadcasting
+    p_index, s_index, g_index = pick(len(params)), pick(speeds_kmh.size), pick(gain_rows.shape[0])
+    cases = {(p, s, g) for p, s, g in zip(p_index, s_index, g_index)}
+    rows = sorted(cases)
+    start = np.array([speeds_kmh[s] for _, s, _ in rows])
+    end = start + settings.speed_rate_kmh_per_s * settings.duration_s
+    case_params = [params[p] for p, _, _ in rows] * 2
+    case_gains = np.array([gain_rows[g] for _, _, g in rows] * 2) if gain_rows.shape[0] else None
+    spectrum = np.ravel(eigenvalues(case_params, np.concatenate([start, end]), case_gains,
+                                    configuration_for(gain_rows), threads=1))  # a few cases: no thread start-up
+    flange = [1j * math.sqrt((p.primary_lateral_stiffness + p.flange_stiffness) / p.wheelset_mass) for p in params]
+    spectrum = np.concatenate([spectrum, np.array(flange) - 1e-12])
+    if not _rk4_unstable(settings.step_s, spectrum):
+        return
+    low, high = 0.0, settings.step_s
+    for _ in range(60):  # the largest stable step, by bisection
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if _rk4_unstable(middle, spectrum) else (middle, high)
+    fastest = float(np.max(np.abs(spectrum)))
+    raise ValueError(f"step_s = {settings.step_s:g} s is too large for this model: its fastest mode (|lambda| = "
+                     f"{fastest:.4g} 1/s, linear model with the flange spring) makes RK4 grow motion that decays; "
+                     f"the largest stable step is {low:.3g} s (a quarter of it for accuracy)")
+
+
+def _check_ramp(speed_kmh: float, settings: SimulationSettings) -> None:
+    """``ValueError`` when a ramp leaves the model's speed range before the run ends."""
+    final = speed_kmh + settings.speed_rate_kmh_per_s * settings.duration_s
+    if not MIN_SPEED_KMH <= final <= MAX_SPEED_KMH:
+        raise ValueError(f"speed_rate_kmh_per_s = {settings.speed_rate_kmh_per_s:g} km/h per s brings the speed from "
+                         f"{speed_kmh:g} to {final:g} km/h by the end of the run: it must stay in {SPEED_RANGE_TEXT}")
+
+
+def check_memory(runs: int, state_count: int, settings: SimulationSettings) -> None:
+    """``ValueError`` naming the size when the kept samples of ``runs`` runs exceed ``MAX_KEPT_BYTES``."""
+    if settings.decimation == 0:
+        return
+    samples = int(round(settings.duration_s / settings.step_s)) // settings.decimation + 2
+    needed = runs * samples * (state_count + 1) * 8
+    if needed > MAX_KEPT_BYTES:
+        raise ValueError(f"the kept samples of {runs} run(s) would take {needed / 2**30:.1f} GiB (limit "
+                         f"{MAX_KEPT_BYTES / 2**30:.0f} GiB): {samples} samples of {state_count} states each; raise "
+                         f"decimation (now {settings.decimation}) or step_s, or shorten duration_s")
 
 
 def initial_state(configuration: str, wheelset_lateral_m: float = 0.0, **values: float) -> np.ndarray:
@@ -249,6 +367,14 @@ def simulate_many(
         if histories.ndim not in (2, 3) or histories.shape[-1] != 2:
             raise ValueError(f"initial_histories must have shape (nodes, 2) or (n, nodes, 2), got {histories.shape}")
         histories = histories.reshape(-1 if histories.ndim == 3 else 1, 2 * histories.shape[-2])
+    settings.core()  # validates the settings before the checks below use them
+    if is_empty_batch(param_list, speeds, gains, delays) or states.shape[0] == 0:
+        return []
+    for speed in speeds:
+        _check_ramp(check_speed_kmh(speed), settings)
+    check_step(param_list, speeds, gain_rows, settings)
+    check_memory(max(len(param_list), speeds.size, gain_rows.shape[0], delays.size, states.shape[0]),
+                 len(state_names(configuration)), settings)
     raw = _core.simulate_batch(
         [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
         delays, states, geometry.core() if geometry is not None else None,
@@ -257,14 +383,16 @@ def simulate_many(
     out = []
     for i, r in enumerate(raw):
         pick = lambda a: a[0] if len(a) == 1 else a[i]  # noqa: E731 - broadcasting
+        final_state = np.asarray(r["final_state"])
         out.append(Simulation(
             speed_kmh=float(pick(speeds)), delay_s=float(pick(delays)),
             gains=None if gain_rows.shape[0] == 0 else tuple(float(g) for g in pick(gain_rows)),
             status=r["status"], end_time_s=float(r["end_time"]), times_s=np.asarray(r["times"]),
-            states=np.asarray(r["states"]), final_state=np.asarray(r["final_state"]),
+            states=np.asarray(r["states"]), final_state=final_state,
             amplitude_m=float(r["amplitude"]), previous_amplitude_m=float(r["previous_amplitude"]),
             state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s,
-            final_history=np.asarray(r["final_history"]) if initial_histories is not None else None))
+            final_history=np.asarray(r["final_history"]) if initial_histories is not None else None,
+            limit=_limit_crossing(r["status"], final_state, names, pick(param_list), settings)))
     return out
 
 
@@ -306,5 +434,6 @@ def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray,
                                                  np.zeros(2), 0.0))
 
 
-__all__ = ["ContactGeometry", "Disturbance", "Simulation", "SimulationSettings", "history_nodes", "initial_state",
+__all__ = ["ContactGeometry", "Disturbance", "LimitCrossing", "Simulation", "SimulationSettings", "check_memory",
+           "check_step", "history_nodes", "initial_state",
            "simulate", "simulate_many", "state_names", "wheel_rail_rhs"]

@@ -11,20 +11,26 @@ point of least effort with ``zeta_max <= zeta_set``.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
+import io
 import json
-import pickle
 import time
+import warnings
+import zipfile
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
 import numpy as np
 from pymoo.algorithms.moo.nsga2 import NSGA2
+from pymoo.core.population import Population
 from pymoo.core.problem import Problem
 
 from bogie._atomic import write_atomically
+from bogie._lock import folder_lock
 from bogie.parameters import BogieParameters
-from bogie.stability import _delays, zeta_max
+from bogie._inputs import check_speed_kmh, delays_s as checked_delays, integer, real
+from bogie.stability import zeta_max
 
 #: The paper's NSGA-II settings (section 3.1).
 PAPER_POPULATION = 500
@@ -34,8 +40,12 @@ DEFAULT_GAIN_BOUND = 1.0e5
 DRIVERS = ("pymoo", "pygmo")
 #: zeta_set of Eq. 13 before the front's own minimum is taken into account.
 PAPER_ZETA_LIMIT = -0.15
+#: The largest seed NumPy's and pygmo's generators take.
+MAX_SEED = 2**32 - 1
 
 Progress = Callable[[int, int, float], None]  # (generation, generations, best zeta_max so far)
+#: The mark of an optimiser checkpoint (an NPZ file of plain arrays, read without pickle).
+CHECKPOINT_FORMAT = "bogie NSGA-II checkpoint, version 1"
 
 
 def gain_bounds(bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)
@@ -58,7 +68,7 @@ def delays_tuple(delays_s: float | Sequence[float] | None) -> tuple[float, ...]:
     """Design delays as a tuple [s] (empty: no delay); ``ValueError`` for negative or non-finite ones."""
     if delays_s is None:
         return ()
-    return tuple(float(d) for d in _delays(delays_s, "delays_s"))
+    return tuple(float(d) for d in checked_delays(delays_s, "delays_s"))
 
 
 def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray,
@@ -71,7 +81,8 @@ def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray
 
     m = len(delays_s)
     tiled = np.repeat(np.asarray(gains, dtype=float), m, axis=0)
-    index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)), threads=threads)
+    index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)), threads=threads,
+                          check=False)  # thousands of candidates: the reported design is checked
     return np.asarray(index.zeta_max).reshape(len(gains), m).max(axis=1)
 
 
@@ -112,6 +123,7 @@ def select_design(gains: np.ndarray, zeta: np.ndarray, effort: np.ndarray,
                   zeta_limit: float = PAPER_ZETA_LIMIT) -> SelectedDesign:
     """Eq. 13: ``zeta_set = max(min zeta, zeta_limit)``, then the least effort with ``zeta <= zeta_set``."""
     zeta, effort = np.asarray(zeta, dtype=float), np.asarray(effort, dtype=float)
+    zeta_limit = real(zeta_limit, "zeta_limit")  # NaN would select nothing and say nothing
     if zeta.size == 0:
         raise ValueError("the Pareto set is empty: nothing to select from")
     zeta_set = max(float(zeta.min()), float(zeta_limit))
@@ -148,19 +160,19 @@ class ParetoFront:
         (settings and the selected design). Returns the stem."""
         stem = Path(path).with_suffix("")
         stem.parent.mkdir(parents=True, exist_ok=True)
-        np.savez(stem.with_suffix(".npz"), gains=self.gains, zeta_max=self.zeta_max, effort=self.effort)
+        write_atomically(stem.with_suffix(".npz"), _npz(gains=self.gains, zeta_max=self.zeta_max, effort=self.effort))
         rows = ["k1_N_per_m,k2_Ns_per_m,k3_N_per_m,k4_Ns_per_m,zeta_max,effort"]
         rows += [",".join(f"{x:.10g}" for x in (*g, z, e)) for g, z, e in zip(self.gains, self.zeta_max, self.effort)]
-        stem.with_suffix(".csv").write_text("\n".join(rows) + "\n", encoding="utf-8")
+        write_atomically(stem.with_suffix(".csv"), "\n".join(rows) + "\n")
         meta = {"settings": self.settings, "selected": self.select().to_dict()}
-        stem.with_suffix(".json").write_text(json.dumps(meta, indent=2), encoding="utf-8")
+        write_atomically(stem.with_suffix(".json"), json.dumps(meta, indent=2))
         return stem
 
     @classmethod
     def load(cls, path: str | Path) -> "ParetoFront":
         """The front written by :meth:`save` (``path`` with or without suffix)."""
         stem = Path(path).with_suffix("")
-        arrays = np.load(stem.with_suffix(".npz"))
+        arrays = np.load(stem.with_suffix(".npz"), allow_pickle=False)
         meta = json.loads(stem.with_suffix(".json").read_text(encoding="utf-8"))
         return cls(gains=arrays["gains"], zeta_max=arrays["zeta_max"], effort=arrays["effort"], settings=meta["settings"])
 
@@ -199,18 +211,21 @@ def optimize_gains(
     ``driver``: ``"pymoo"`` or ``"pygmo"`` (pygmo's population must be a multiple of 4).
     ``delays_s``: design for a delayed control: one delay [s], or several for the worst case over
     them (e.g. ``np.linspace(0, 0.02, 5)``); zeta_max is then the band-limited index (bogie.delay).
-    ``seed`` makes a run reproducible. With ``checkpoint``, the algorithm's whole state is written
-    there every ``checkpoint_every`` generations, and a run started with an existing checkpoint of
-    the same settings continues from it: an interrupted run loses at most that many generations and
-    ends with the same front as an uninterrupted one. The checkpoint is removed when the run ends.
+    ``seed`` makes a run reproducible. With ``checkpoint`` (a file path), the state needed to
+    continue (the population, its ranks, the generation, the evaluation count, the random
+    generator's state) is written there every ``checkpoint_every`` generations as plain arrays
+    (NPZ, read without pickle), and a run started with an existing checkpoint of the same settings
+    continues from it: an interrupted run loses at most that many generations and ends with the
+    same front as an uninterrupted one. A checkpoint that cannot be read, or of other settings, is
+    refused (``ValueError``). The checkpoint is locked while the run lasts (a second run on it
+    raises :class:`bogie._lock.FolderInUseError`) and removed when the run ends.
     """
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
-    if not (np.isfinite(speed_kmh) and speed_kmh > 0):
-        raise ValueError(f"speed_kmh = {speed_kmh} is outside the allowed range (0, inf)")
-    if int(population) != population or population < 4:
-        raise ValueError(f"population = {population} is not allowed: NSGA-II needs a whole number >= 4")
-    if int(generations) != generations or generations < 1:
-        raise ValueError(f"generations = {generations} is not allowed: a whole number >= 1")
+    check_speed_kmh(speed_kmh)
+    population = integer(population, "population", 4)
+    generations = integer(generations, "generations", 1)
+    checkpoint_every = integer(checkpoint_every, "checkpoint_every", 1)
+    seed = integer(seed, "seed", 0, MAX_SEED)
     if driver not in DRIVERS:
         raise ValueError(f"driver must be one of {DRIVERS}, got {driver!r}")
     if driver == "pygmo" and population % 4:
@@ -226,35 +241,62 @@ def optimize_gains(
     problem = GainDesignProblem(params, speed_kmh, low, high, threads, delays)
     start = time.perf_counter()
     run = _run_pymoo if driver == "pymoo" else _run_pygmo
-    X, F = run(problem, settings, progress, checkpoint)
-    if checkpoint is not None and Path(checkpoint).exists():
-        Path(checkpoint).unlink()
+    checkpoint = Path(checkpoint) if checkpoint is not None else None
+    with _checkpoint_lock(checkpoint):
+        X, F = run(problem, settings, progress, checkpoint)
+        if checkpoint is not None and checkpoint.exists():
+            checkpoint.unlink()
     order = np.argsort(F[:, 0], kind="stable")
     settings.update(seconds=time.perf_counter() - start, evaluations=problem.evaluations,
                     evaluation_seconds=problem.seconds)
     return ParetoFront(gains=X[order], zeta_max=F[order, 0], effort=F[order, 1], settings=settings)
 
 
-def _run_pymoo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None, checkpoint):
-    population, generations = settings["population"], settings["generations"]
-    state = _resume(checkpoint, settings)
-    algorithm = state["algorithm"] if state else None
-    if state:
-        problem.evaluations = state["evaluations"]
-    if algorithm is None:
-        algorithm = NSGA2(pop_size=population)
-        algorithm.setup(problem, termination=("n_gen", generations), seed=settings["seed"], verbose=False)
-    else:
-        algorithm.problem = problem
+def _checkpoint_lock(checkpoint: Path | None):
+    """The lock of a checkpoint (``<checkpoint>.lock``), so that two runs never share one."""
+    if checkpoint is None:
+        return contextlib.nullcontext()
+    return folder_lock(checkpoint.parent, f"optimiser checkpoint {checkpoint.name}", name=f"{checkpoint.name}.lock")
+
+
+def _run_pymoo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None,
+               checkpoint: Path | None):
+    generations = settings["generations"]
+    algorithm = NSGA2(pop_size=settings["population"])
+    algorithm.setup(problem, termination=("n_gen", generations), seed=settings["seed"], verbose=False)
+    saved = _resume(checkpoint, settings, ("X", "F", "rank", "crowding"), ("generation", "evaluations", "random"))
+    if saved is not None:
+        _restore_pymoo(algorithm, problem, *saved)
     while algorithm.has_next():
         algorithm.next()
         generation = algorithm.n_gen - 1 if algorithm.has_next() else generations
         if progress is not None:
             progress(generation, generations, float(algorithm.opt.get("F")[:, 0].min()))
         if checkpoint is not None and algorithm.has_next() and generation % settings["checkpoint_every"] == 0:
-            _write_checkpoint(checkpoint, settings, {"algorithm": algorithm, "evaluations": problem.evaluations})
+            pop = algorithm.pop
+            _write_checkpoint(checkpoint, settings,
+                              {"generation": generation, "evaluations": problem.evaluations,
+                               "random": algorithm.random_state.bit_generator.state},
+                              {"X": pop.get("X"), "F": pop.get("F"), "rank": pop.get("rank"),
+                               "crowding": pop.get("crowding")})
     result = algorithm.result()
     return np.atleast_2d(result.X), np.atleast_2d(result.F)
+
+
+def _restore_pymoo(algorithm: NSGA2, problem: GainDesignProblem, state: dict[str, Any],
+                   arrays: dict[str, np.ndarray]) -> None:
+    """Put a set-up NSGA-II where it was after generation ``state["generation"]``: the population
+    in its order with the ranks and crowding distances of its survival, the random generator."""
+    pop = Population.new(X=arrays["X"], F=arrays["F"], rank=arrays["rank"], crowding=arrays["crowding"])
+    pop.set(G=np.zeros((len(pop), 0)), H=np.zeros((len(pop), 0)))  # no constraints, as evaluated
+    pop.apply(lambda individual: individual.evaluated.update({"F", "G", "H"}))
+    algorithm.pop, algorithm.is_initialized, algorithm.start_time = pop, True, time.time()
+    algorithm.random_state.bit_generator.state = state["random"]
+    algorithm.n_gen = state["generation"]
+    algorithm._set_optimum()
+    algorithm.termination.update(algorithm)
+    algorithm.n_gen += 1  # what the end of a generation's advance does
+    problem.evaluations = state["evaluations"]
 
 
 class _PygmoProblem:
@@ -279,36 +321,37 @@ class _PygmoProblem:
         return 2
 
 
-def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None, checkpoint):
+def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: Progress | None,
+               checkpoint: Path | None):
     try:
         import pygmo as pg
     except ImportError as error:  # pragma: no cover - depends on the environment
         raise ImportError("driver='pygmo' needs pygmo: pip install 'bogie[pygmo]'") from error
-    generations, chunk = settings["generations"], settings["checkpoint_every"]
+    generations, chunk, seed = settings["generations"], settings["checkpoint_every"], settings["seed"]
     bfe = pg.bfe(pg.member_bfe())
-    state = _resume(checkpoint, settings)
-    if state:
-        algorithm, population, done = state["algorithm"], state["population"], state["generation"]
-        problem.evaluations = state["evaluations"]
+    saved = _resume(checkpoint, settings, ("X", "F"), ("generation", "evaluations"))
+    done = saved[0]["generation"] if saved else 0
+    problem.evaluations = saved[0]["evaluations"] if saved else 0  # before pygmo copies the problem
+    if saved:
+        population = pg.population(pg.problem(_PygmoProblem(problem)), seed=seed)
+        for x, f in zip(saved[1]["X"], saved[1]["F"]):
+            population.push_back(x, f)  # with its fitness: not evaluated again
     else:
-        nsga2 = pg.nsga2(gen=chunk, seed=settings["seed"])
-        nsga2.set_bfe(bfe)
-        algorithm, done = pg.algorithm(nsga2), 0
-        population = pg.population(pg.problem(_PygmoProblem(problem)), size=settings["population"],
-                                   seed=settings["seed"], b=bfe)
-    # Every run evolves in chunks of the checkpoint interval, so a resumed run repeats the same steps.
+        population = pg.population(pg.problem(_PygmoProblem(problem)), size=settings["population"], seed=seed, b=bfe)
+    # Every run evolves in chunks of the checkpoint interval, each by a new NSGA-II seeded from the
+    # generation count: the state between chunks is the population alone, so a resumed run repeats
+    # the same steps.
     while done < generations:
-        if generations - done < chunk:
-            nsga2 = pg.nsga2(gen=generations - done, seed=settings["seed"] + done)
-            nsga2.set_bfe(bfe)
-            algorithm = pg.algorithm(nsga2)
-        population = algorithm.evolve(population)
+        nsga2 = pg.nsga2(gen=min(chunk, generations - done), seed=seed + done)
+        nsga2.set_bfe(bfe)
+        population = pg.algorithm(nsga2).evolve(population)
         done = min(generations, done + chunk)
         if progress is not None:
             progress(done, generations, float(population.get_f()[:, 0].min()))
         if checkpoint is not None and done < generations:
-            _write_checkpoint(checkpoint, settings, {"algorithm": algorithm, "population": population,
-                                                    "generation": done, "evaluations": problem.evaluations})
+            evaluations = population.problem.extract(_PygmoProblem).problem.evaluations
+            _write_checkpoint(checkpoint, settings, {"generation": done, "evaluations": evaluations},
+                              {"X": population.get_x(), "F": population.get_f()})
     # pygmo evaluates a copy of the problem: take its counters back.
     evaluated = population.problem.extract(_PygmoProblem).problem
     problem.evaluations, problem.seconds = evaluated.evaluations, evaluated.seconds
@@ -317,17 +360,60 @@ def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: P
     return population.get_x()[front], F[front]
 
 
-def _write_checkpoint(path: str | Path, settings: dict[str, Any], state: dict[str, Any]) -> None:
-    path = Path(path)
+def _npz(**arrays: np.ndarray) -> bytes:
+    """The bytes of an NPZ file of ``arrays``."""
+    buffer = io.BytesIO()
+    np.savez(buffer, **arrays)
+    return buffer.getvalue()
+
+
+def _write_checkpoint(path: Path, settings: dict[str, Any], state: dict[str, Any],
+                      arrays: dict[str, np.ndarray]) -> None:
+    """An NPZ file of ``arrays`` and a JSON ``state`` (with the format mark and the settings)."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomically(path, pickle.dumps({"settings": settings, **state}))  # a crash keeps the previous one
+    meta = json.dumps({"format": CHECKPOINT_FORMAT, "settings": settings, **state})
+    write_atomically(path, _npz(state=np.array(meta), **arrays))  # a crash keeps the previous one
 
 
-def _resume(path: str | Path | None, settings: dict[str, Any]):
-    if path is None or not Path(path).exists():
+def _resume(path: Path | None, settings: dict[str, Any], names: Sequence[str], keys: Sequence[str]):
+    """``(state, arrays)`` of the checkpoint at ``path`` (``None`` if there is none), with the arrays
+    ``names`` and the state ``keys`` a driver needs; ``ValueError`` for one that cannot be read or was
+    written for other settings. Never unpickles anything."""
+    if path is None:
         return None
-    with open(path, "rb") as handle:
-        saved = pickle.load(handle)
-    if saved.pop("settings") != settings:
+    legacy = path.with_suffix(".pkl")
+    if legacy != path and legacy.exists():
+        warnings.warn(f"{legacy} is a checkpoint of an older bogie (a pickle, which could run code): it is "
+                      "never loaded; remove it", stacklevel=3)
+    if not path.exists():
+        return None
+    try:
+        with np.load(path, allow_pickle=False) as saved:
+            arrays = {name: saved[name] for name in names}
+            state = json.loads(str(saved["state"]))
+        if not isinstance(state, dict) or state.get("format") != CHECKPOINT_FORMAT:
+            raise ValueError(f"no {CHECKPOINT_FORMAT!r} mark")
+        _check_state(arrays, state, keys, settings["generations"])
+    except (OSError, EOFError, KeyError, TypeError, ValueError, zipfile.BadZipFile) as error:
+        raise ValueError(f"checkpoint {path} cannot be used ({type(error).__name__}: {error}): it is damaged or "
+                         "not a bogie checkpoint; remove it to start afresh") from None
+    if state.get("settings") != settings:
         raise ValueError(f"checkpoint {path} was written for other settings; remove it or use another path")
-    return saved
+    return state, arrays
+
+
+def _check_state(arrays: dict[str, np.ndarray], state: dict[str, Any], keys: Sequence[str], generations: int) -> None:
+    """``ValueError`` unless a checkpoint's arrays form a population of gains with their objectives,
+    its state has ``keys``, its generation lies inside the run and its random state is one."""
+    size = arrays["X"].shape[0] if arrays["X"].ndim else 0
+    shapes = {"X": (size, 4), "F": (size, 2), "rank": (size,), "crowding": (size,)}
+    wrong = [name for name, a in arrays.items() if a.shape != shapes[name] or a.dtype.kind not in "iuf"]
+    if size == 0 or wrong:
+        raise ValueError(f"arrays {wrong or ['X']} do not form a population")
+    missing = [key for key in keys if key not in state]
+    if missing:
+        raise ValueError(f"the state has no {missing}")
+    if not (isinstance(state["generation"], int) and 1 <= state["generation"] < generations):
+        raise ValueError(f"generation {state['generation']!r} is not inside the run of {generations}")
+    if "random" in keys:  # pymoo's generator (PCG64) takes it, or raises
+        np.random.Generator(np.random.PCG64()).bit_generator.state = state["random"]

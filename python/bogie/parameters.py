@@ -13,9 +13,12 @@ import sys
 from pathlib import Path
 from typing import Any, Mapping
 
+import numpy as np
 import tomli_w
 
 from bogie import _core
+from bogie._atomic import write_atomically
+from bogie._inputs import check_speed_kmh, real
 
 if sys.version_info >= (3, 11):
     import tomllib
@@ -77,11 +80,14 @@ class BogieParameters:
     def __post_init__(self) -> None:
         for spec in PARAMETER_SPECS:
             value = getattr(self, spec["name"])
-            if isinstance(value, bool) or not isinstance(value, (int, float)):
-                raise ValueError(
-                    f"{spec['name']} must be a number in {spec['range']} {spec['unit']}, got {value!r}"
-                )
-            object.__setattr__(self, spec["name"], float(value))
+            try:  # Python or NumPy integers and floats alike
+                number = real(value, spec["name"])
+            except ValueError:
+                raise ValueError(f"{spec['name']} must be a number in {spec['range']} {spec['unit']}, "
+                                 f"got {value!r}") from None
+            object.__setattr__(self, spec["name"], number)
+        if isinstance(self.yaw_damper_fault, np.bool_):
+            object.__setattr__(self, "yaw_damper_fault", bool(self.yaw_damper_fault))
         if not isinstance(self.yaw_damper_fault, bool):
             raise ValueError(f"yaw_damper_fault must be true or false, got {self.yaw_damper_fault!r}")
         object.__setattr__(self, "_core", _core.BogieParameters(**self.to_dict()))
@@ -138,17 +144,30 @@ class BogieParameters:
         text = "# bogie parameters, SI units (see `bogie params` for names, units and meanings)\n"
         text += tomli_w.dumps(self.to_dict())
         if path is not None:
-            Path(path).write_text(text, encoding="utf-8")
+            write_atomically(path, text)
         return text
 
     @classmethod
     def from_toml(cls, path: str | Path) -> "BogieParameters":
         """Read a TOML file of ``name = value`` lines; names not given keep the defaults."""
+        path = Path(path)
         try:
-            values = tomllib.loads(Path(path).read_text(encoding="utf-8"))
+            values = tomllib.loads(path.read_text(encoding="utf-8"))
+        except FileNotFoundError:
+            raise ValueError(f"parameter file {path} does not exist") from None
+        except IsADirectoryError:
+            raise ValueError(f"parameter file {path} is a folder, not a TOML file") from None
+        except PermissionError:
+            raise ValueError(f"parameter file {path} cannot be read (permission denied)") from None
+        except UnicodeDecodeError as error:
+            raise ValueError(f"parameter file {path} is not UTF-8 text (byte {error.start}): "
+                             "save it as UTF-8 TOML") from None
         except tomllib.TOMLDecodeError as error:
-            raise ValueError(f"parameter file {path}: {error}") from error
-        return cls.from_dict(values)
+            raise ValueError(f"parameter file {path}: {error}") from None
+        try:
+            return cls.from_dict(values)
+        except ValueError as error:
+            raise ValueError(f"parameter file {path}: {error}") from None
 
     def table(self) -> str:
         """A readable table of every parameter with its unit and meaning."""
@@ -184,12 +203,14 @@ def field_names() -> tuple[str, ...]:
 
 def check_conditions(params: BogieParameters, points) -> None:
     """``ValueError`` for the first grid point that is not a valid condition: its parameter values
-    (every key but ``speed_kmh`` and ``delay_s``) over ``params``, ``speed_kmh > 0``, ``delay_s >= 0``.
+    (every key but ``speed_kmh`` and ``delay_s``) over ``params``, ``speed_kmh`` in the model's range, ``delay_s >= 0``.
     The studies call it so that bad input fails before any work starts."""
     for point in points:
-        speed, delay = point.get("speed_kmh", 1.0), point.get("delay_s", 0.0)
-        if not (math.isfinite(speed) and speed > 0):
-            raise ValueError(f"speed_kmh = {speed} is outside the allowed range (0, inf) km/h (grid point {point})")
+        speed, delay = point.get("speed_kmh", 350.0), point.get("delay_s", 0.0)
+        try:
+            check_speed_kmh(speed)
+        except ValueError as error:
+            raise ValueError(f"{error} (grid point {point})") from None
         if not (math.isfinite(delay) and delay >= 0):
             raise ValueError(f"delay_s = {delay} is outside the allowed range [0, inf) s (grid point {point})")
         params.replace(**{k: v for k, v in point.items() if k not in ("speed_kmh", "delay_s")})

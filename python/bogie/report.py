@@ -15,6 +15,7 @@ from typing import Any, Callable
 
 import numpy as np
 
+from bogie._atomic import save_figure, write_atomically
 from bogie.model import PAPER_GAINS
 from bogie.parameters import BogieParameters
 from bogie.stability import critical_speed, modal_analysis, root_locus, zeta_max
@@ -101,7 +102,7 @@ def linear_report(
         locus.plot(ax=ax, max_frequency_hz=40.0)
     fig.suptitle("Root loci, 30 speeds 20-600 km/h (cf. the paper's Fig. 9)")
     fig.tight_layout()
-    fig.savefig(out / "root_loci.png", dpi=120)
+    save_figure(fig, out / "root_loci.png", dpi=120)
     plt.close(fig)
 
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -113,14 +114,14 @@ def linear_report(
     ax.set_title("Stability index against speed")
     ax.legend()
     fig.tight_layout()
-    fig.savefig(out / "zeta_max_vs_speed.png", dpi=120)
+    save_figure(fig, out / "zeta_max_vs_speed.png", dpi=120)
     plt.close(fig)
 
     summary = {"parameters": params.to_dict(), "operating_speed_kmh": OPERATING_SPEED_KMH, "cases": rows,
                "figures": ["root_loci.png", "zeta_max_vs_speed.png"]}
-    (out / "summary.json").write_text(json.dumps(summary, indent=2), encoding="utf-8")
-    (out / "summary.md").write_text(summary_table(summary) + "\n", encoding="utf-8")
-    params.to_toml(out / "parameters.toml")
+    write_atomically(out / "summary.json", json.dumps(summary, indent=2))
+    write_atomically(out / "summary.md", summary_table(summary) + "\n")
+    write_atomically(out / "parameters.toml", params.to_toml())
     return summary
 
 

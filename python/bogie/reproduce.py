@@ -23,7 +23,8 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from bogie._atomic import write_atomically
+from bogie._atomic import own_folder, write_atomically
+from bogie._lock import folder_lock
 from bogie.parameters import BogieParameters
 from bogie.sweep import SweepInterrupted
 
@@ -120,18 +121,69 @@ def steps(level: str = "paper") -> tuple[Step, ...]:
 
 def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:
     """The output folder belongs to one level and one bogie: a rerun with others would mix them."""
-    out.mkdir(parents=True, exist_ok=True)
     wanted = {"level": level, "parameters": params.to_dict()}
     path = out / SETTINGS_FILE
     if path.exists():
-        found = json.loads(path.read_text(encoding="utf-8"))
-        if found != wanted:
-            what = "settings" if found.get("level") != level else "parameters"
-            raise ValueError(f"output folder {out} holds a reproduction with other {what}; "
-                             "give another --out, or delete the folder")
+        try:
+            found = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError as error:
+            raise ValueError(f"{path} cannot be read ({error}); delete the folder, or give another --out") from None
+        what, differences = _differences(found if isinstance(found, dict) else {}, wanted)
+        if differences:
+            raise ValueError(f"output folder {out} holds a reproduction with other {what}: "
+                             f"{'; '.join(differences)} (the folder's vs this run's); give another --out, "
+                             "or delete the folder")
     else:
-        path.write_text(json.dumps(wanted, indent=1), encoding="utf-8")
-    params.to_toml(out / PARAMETERS_FILE)
+        write_atomically(path, json.dumps(wanted, indent=1))
+    write_atomically(out / PARAMETERS_FILE, params.to_toml())
+
+
+def _differences(found: dict[str, Any], wanted: dict[str, Any]) -> tuple[str, list[str]]:
+    """What differs between the settings of a folder and those of this run: ``"settings"`` or
+    ``"parameters"``, and one phrase per difference."""
+    if found.get("level") != wanted["level"]:
+        return "settings", [f"level {found.get('level')} vs {wanted['level']}"]
+    theirs = found.get("parameters") if isinstance(found.get("parameters"), dict) else {}
+    ours = wanted["parameters"]
+    return "parameters", [f"{name} {_shown(theirs.get(name))} vs {_shown(ours.get(name))}"
+                          for name in sorted(set(theirs) | set(ours)) if theirs.get(name) != ours.get(name)]
+
+
+def _shown(value: Any) -> str:
+    """A parameter value in a message: numbers short (1.2e+04), a missing one as such."""
+    if value is None:
+        return "(none)"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _finished(step: Step, folder: Path) -> dict[str, Any] | None:
+    """The ``done.json`` of a step that finished with its current command, else ``None``."""
+    try:
+        finished = json.loads((folder / "done.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):  # none, or unreadable: the step is run (again)
+        return None
+    return finished if isinstance(finished, dict) and finished.get("command") == step.shown() else None
+
+
+def _record(step: Step, seconds: float) -> dict[str, Any]:
+    """A step's record: its command, what its settings change, its figures and time."""
+    return {"name": step.name, "title": step.title, "command": step.shown(), "differs": step.differs,
+            "figures": list(step.figures), "seconds": seconds}
+
+
+def _with_numbers(record: dict[str, Any], folder: Path) -> dict[str, Any]:
+    """``record`` with the headline numbers read from the step's files (or the error of reading them)."""
+    from bogie.reproduce_numbers import headline_numbers
+
+    try:
+        return {**record, "numbers": headline_numbers(record["name"], folder)}
+    except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
+        return {**record, "error": f"reading the results: {type(error).__name__}: {error}"}
+
+
+def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
+    """A step's folder, ``steps/NAME``; ``ValueError`` if it or ``steps/`` is a symbolic link."""
+    return own_folder(own_folder(out / "steps", create) / step.name, create)
 
 
 def run_step(step: Step, out: Path, run_command: Callable[[Sequence[str]], int]) -> dict[str, Any]:
@@ -139,31 +191,19 @@ def run_step(step: Step, out: Path, run_command: Callable[[Sequence[str]], int])
 
     ``done.json`` records that the command finished (and its time); the numbers are read from the
     step's files each time, so a better reader serves runs made before it."""
-    from bogie.reproduce_numbers import headline_numbers
-
-    folder = out / "steps" / step.name
-    done = folder / "done.json"
-    record: dict[str, Any] = {"name": step.name, "title": step.title, "command": step.shown(),
-                              "differs": step.differs, "figures": list(step.figures)}
-    finished = json.loads(done.read_text(encoding="utf-8")) if done.exists() else {}
-    if finished.get("command") == step.shown():
-        record["seconds"] = finished["seconds"]
-    else:
-        folder.mkdir(parents=True, exist_ok=True)
-        start = time.perf_counter()
-        code = run_command(step.arguments(folder.resolve(), (out / PARAMETERS_FILE).resolve()))
-        record["seconds"] = time.perf_counter() - start
-        if code == 130:
-            raise SweepInterrupted(f"interrupted in step {step.name}; rerun the same command to resume")
-        if code != 0:
-            record["error"] = f"the command ended with status {code} (see its message above)"
-            return record  # not marked done: a rerun tries again
-        write_atomically(done, json.dumps({"command": step.shown(), "seconds": record["seconds"]}, indent=1))
-    try:
-        record["numbers"] = headline_numbers(step.name, folder)
-    except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
-        record["error"] = f"reading the results: {type(error).__name__}: {error}"
-    return record
+    folder = _step_folder(out, step)
+    finished = _finished(step, folder)
+    if finished is not None:
+        return _with_numbers(_record(step, finished["seconds"]), folder)
+    start = time.perf_counter()
+    code = run_command(step.arguments(folder.resolve(), (out / PARAMETERS_FILE).resolve()))
+    seconds = time.perf_counter() - start
+    if code == 130:
+        raise SweepInterrupted(f"interrupted in step {step.name}; rerun the same command to resume")
+    if code != 0:  # not marked done: a rerun tries again
+        return {**_record(step, seconds), "error": f"the command ended with status {code} (see its message above)"}
+    write_atomically(folder / "done.json", json.dumps({"command": step.shown(), "seconds": seconds}, indent=1))
+    return _with_numbers(_record(step, seconds), folder)
 
 
 def reproduce(
@@ -175,32 +215,50 @@ def reproduce(
     run_command: Callable[[Sequence[str]], int] | None = None,
 ) -> dict[str, Any]:
     """Run every step (or those named in ``only``) at settings ``level`` (:data:`LEVELS`) into
-    ``out``, then write ``summary.json`` and ``report.html``. Finished steps are not run again; an
-    interrupted run raises :class:`bogie.sweep.SweepInterrupted` and resumes when called again.
-    ``progress`` receives a line per step. Returns the summary."""
+    ``out``, then write ``summary.json`` and ``report.html``, which cover every finished step of
+    the folder (``only`` chooses what runs, not what is reported). Finished steps are not run
+    again; an interrupted run raises :class:`bogie.sweep.SweepInterrupted` and resumes when called
+    again. ``progress`` receives a line per step. Returns the summary.
+
+    The folder is locked while the run lasts (a second run on it raises
+    :class:`bogie._lock.FolderInUseError`); ``ValueError`` if it, ``steps/`` or a step's folder is a
+    symbolic link."""
     from bogie.cli import main
-    from bogie.reproduce_report import write_report
 
     params = params if params is not None else BogieParameters()
     out = Path(out)
-    chosen = steps(level)
-    names = [s.name for s in chosen]
+    every = steps(level)
+    names = [s.name for s in every]
     if only:
         unknown = sorted(set(only) - set(names))
         if unknown:
             raise ValueError(f"unknown steps {unknown}; steps: {', '.join(names)}")
-        chosen = tuple(s for s in chosen if s.name in only)
-    _claim_folder(out, level, params)  # after the checks: a refused call leaves no folder behind
-    say = progress or (lambda line: None)
-    records = []
+    chosen = [s for s in every if not only or s.name in only]
+    with folder_lock(own_folder(out), "bogie reproduce"):  # after the checks: a refused call leaves no folder
+        _claim_folder(out, level, params)
+        return _run_steps(out, level, params, every, chosen, progress or (lambda line: None), run_command or main)
+
+
+def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[Step], chosen: Sequence[Step],
+               say: Callable[[str], None], run_command: Callable[[Sequence[str]], int]) -> dict[str, Any]:
+    """Run the ``chosen`` steps; write the summary and the report of every finished step."""
+    from bogie.reproduce_report import write_report
+
+    records = {}
     for i, step in enumerate(chosen, 1):
         say(f"[{i}/{len(chosen)}] {step.title}\n    {step.shown()}")
-        records.append(run_step(step, out, run_command or main))
-        if "error" in records[-1]:
-            say(f"    failed: {records[-1]['error']}")
-    summary = {"level": level, "parameters": params.to_dict(), "steps": records,
-               "headline": [row for r in records for row in r.get("numbers", [])],
-               "seconds": sum(r["seconds"] for r in records)}
+        records[step.name] = run_step(step, out, run_command)
+        if "error" in records[step.name]:
+            say(f"    failed: {records[step.name]['error']}")
+    for step in every:  # the steps not run now that finished before
+        folder = _step_folder(out, step, create=False)
+        finished = _finished(step, folder) if step.name not in records else None
+        if finished is not None:
+            records[step.name] = _with_numbers(_record(step, finished["seconds"]), folder)
+    ordered = [records[s.name] for s in every if s.name in records]
+    summary = {"level": level, "parameters": params.to_dict(), "steps": ordered,
+               "headline": [row for r in ordered for row in r.get("numbers", [])],
+               "seconds": sum(r["seconds"] for r in ordered)}
     write_atomically(out / "summary.json", json.dumps(summary, indent=1))
     write_report(summary, out)
     return summary

@@ -213,8 +213,14 @@ def _critical_15ms(folder: Path) -> list[dict[str, Any]]:
 
 def _fig10(folder: Path) -> list[dict[str, Any]]:
     cases = {c["case"]: c for c in _json(folder, "fig10.json")["cases"]}
-    amplitude = lambda name: cases[name]["final_amplitude_m"] * 1e3  # noqa: E731
-    rate = lambda name: -np.inf if cases[name]["growth_rate_per_s"] is None else cases[name]["growth_rate_per_s"]  # noqa: E731 - None: died out
+    # A run stopped at a limit (None) grew beyond the flange or diverged: its amplitude is the limit's.
+    amplitude = lambda name: (abs(cases[name]["limit"]["limit"]) if cases[name]["final_amplitude_m"] is None  # noqa: E731
+                              else cases[name]["final_amplitude_m"]) * 1e3
+    def rate(name: str) -> float:  # a run stopped at a limit grew without bound; None otherwise: it died out
+        row = cases[name]
+        if row["growth_rate_per_s"] is not None:
+            return row["growth_rate_per_s"]
+        return np.inf if row.get("limit") else -np.inf
     return [
         _row("fig10-fault-hunts", "Fig. 10 a, section 6", "350 km/h, no control, with fault: hunts (last 2 s "
              "amplitude)", "mm", amplitude("passive-fault"), paper_text="hunts", agrees=amplitude("passive-fault") > 1,

@@ -12,6 +12,7 @@ import html
 from pathlib import Path
 from typing import Any
 
+from bogie._atomic import write_atomically
 from bogie.parameters import PARAMETER_SPECS
 
 STYLE = """
@@ -54,6 +55,8 @@ def _headline_table(rows: list[dict[str, Any]]) -> str:
 
 
 def _figure(path: Path) -> str:
+    if path.is_symlink():  # the commands write figures by replacing them: a link was planted
+        return f'<p class="error">figure {html.escape(path.name)} is a symbolic link: not shown</p>'
     if not path.exists():
         return f'<p class="error">missing figure {html.escape(path.name)}</p>'
     data = base64.b64encode(path.read_bytes()).decode("ascii")
@@ -112,5 +115,5 @@ def write_report(summary: dict[str, Any], out: str | Path) -> Path:
     page += [_step_section(step, out) for step in summary["steps"]]
     page += ["<h2>Parameters</h2>", _parameter_table(summary["parameters"]), "</body></html>"]
     path = out / "report.html"
-    path.write_text("\n".join(page), encoding="utf-8")
+    write_atomically(path, "\n".join(page))
     return path

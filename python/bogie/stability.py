@@ -10,13 +10,17 @@ All eigen-solves run in the C++ core, in batches spread over all cores.
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
 from bogie import _core
+from bogie._atomic import write_atomically
+from bogie._json import dumps
+from bogie._convergence import MAX_NODES, check_nodes_for, warn_unconverged
+from bogie._inputs import (band_rad_per_s, check_speed_kmh, core_params, delays_s, integer, is_empty_batch,
+                           is_scalar_call, real, speeds_ms, threads as thread_count)
 from bogie._units import kmh_to_ms, ms_to_kmh
 from bogie.model import DOF_NAMES, Configuration, core_configuration, gains_array
 from bogie.parameters import BogieParameters
@@ -27,55 +31,8 @@ DEFAULT_NEUTRAL_TOLERANCE: float = _core.DEFAULT_NEUTRAL_TOLERANCE
 PAPER_ROOT_LOCUS_SPEEDS_KMH = np.linspace(20.0, 600.0, 30)
 
 
-def _core_params(params) -> list:
-    if params is None:
-        return [BogieParameters()._core]
-    if isinstance(params, BogieParameters):
-        return [params._core]
-    items = list(params)
-    if not items or not all(isinstance(p, BogieParameters) for p in items):
-        raise ValueError("params must be a BogieParameters or a non-empty sequence of them")
-    return [p._core for p in items]
-
-
-def _speeds(speed_kmh) -> np.ndarray:
-    speeds = np.atleast_1d(np.asarray(speed_kmh, dtype=float))
-    if speeds.ndim != 1:
-        raise ValueError(f"speed_kmh must be a scalar or a 1-D array, got shape {np.shape(speed_kmh)}")
-    bad = ~(np.isfinite(speeds) & (speeds > 0))
-    if bad.any():
-        raise ValueError(f"speed_kmh = {speeds[bad][0]} is outside the allowed range (0, inf) km/h")
-    return kmh_to_ms(speeds)
-
-
-def _delays(delay_s, name: str = "delay_s") -> np.ndarray:
-    """Delays [s] as a 1-D array; ``ValueError`` naming ``name`` for negative or non-finite ones."""
-    delays = np.atleast_1d(np.asarray(delay_s, dtype=float))
-    if delays.ndim != 1 or delays.size == 0:
-        raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got shape {np.shape(delay_s)}")
-    bad = ~(np.isfinite(delays) & (delays >= 0))
-    if bad.any():
-        raise ValueError(f"{name} = {delays[bad][0]} is outside the allowed range [0, inf) s")
-    return delays
-
-
-def _band(band_hz: float) -> float:
-    """The frequency band of the delayed index, Hz to rad/s; ``ValueError`` unless positive."""
-    if not band_hz > 0:
-        raise ValueError(f"band_hz = {band_hz} is outside the allowed range (0, inf]")
-    return 2 * np.pi * float(band_hz)
-
-
 def _batch_args(params, speed_kmh, gains, configuration):
-    return _core_params(params), _speeds(speed_kmh), gains_array(gains), core_configuration(configuration)
-
-
-def _is_scalar_call(params, speed_kmh, gains) -> bool:
-    return (
-        (params is None or isinstance(params, BogieParameters))
-        and np.ndim(speed_kmh) == 0
-        and (gains is None or np.ndim(gains) == 1)
-    )
+    return core_params(params), speeds_ms(speed_kmh), gains_array(gains), core_configuration(configuration)
 
 
 def zeta_max(
@@ -91,10 +48,13 @@ def zeta_max(
     Any of ``params`` (a sequence), ``speed_kmh`` (an array) and ``gains`` (shape ``(n, 4)``) may
     hold n cases; size-1 inputs broadcast. One C++ call, all cores (``threads=0``), GIL released.
     ``gains=None`` is the open loop (oscillators attached, no control). Returns a float for a single
-    case, else an array of shape ``(n,)``.
+    case, else an array of shape ``(n,)`` (empty when any batch input is empty).
     """
-    result = _core.zeta_max_batch(*_batch_args(params, speed_kmh, gains, configuration), neutral_tolerance, threads)
-    return float(result[0]) if _is_scalar_call(params, speed_kmh, gains) else result
+    if is_empty_batch(params, speed_kmh, gains):
+        return np.empty(0)
+    result = _core.zeta_max_batch(*_batch_args(params, speed_kmh, gains, configuration), neutral_tolerance,
+                                  thread_count(threads))
+    return float(result[0]) if is_scalar_call(params, speed_kmh, gains) else result
 
 
 def eigenvalues(
@@ -105,8 +65,10 @@ def eigenvalues(
     threads: int = 0,
 ) -> np.ndarray:
     """Eigenvalues [rad/s] of one case ``(s,)`` or of a batch ``(n, s)`` (broadcast as :func:`zeta_max`)."""
-    result = _core.eigenvalues_batch(*_batch_args(params, speed_kmh, gains, configuration), threads)
-    return result[0] if _is_scalar_call(params, speed_kmh, gains) else result
+    if is_empty_batch(params, speed_kmh, gains):
+        return np.empty((0, 2 * (6 if configuration == "passive" else 8)), dtype=complex)
+    result = _core.eigenvalues_batch(*_batch_args(params, speed_kmh, gains, configuration), thread_count(threads))
+    return result[0] if is_scalar_call(params, speed_kmh, gains) else result
 
 
 def _masses(params: BogieParameters, configuration: str) -> np.ndarray:
@@ -115,7 +77,8 @@ def _masses(params: BogieParameters, configuration: str) -> np.ndarray:
     return m[:6] if configuration == "passive" else m
 
 
-def _hunting_index(params: BogieParameters, speed_kmh: float, values, vectors, configuration: str) -> int:
+def hunting_index(params: BogieParameters, speed_kmh: float, values, vectors, configuration: str) -> int:
+    """The index of the hunting mode among ``values`` (eigenvalues) with their ``vectors`` (columns)."""
     kinematic_hz = klingel_frequency_hz(float(kmh_to_ms(speed_kmh)), params.wheel_radius,
                                         params.contact_semispacing, max(params.equivalent_conicity, 1e-12))
     return find_hunting(values, vectors, _masses(params, configuration), kinematic_hz)
@@ -189,7 +152,7 @@ def modal_analysis(
     params = params or BogieParameters()
     values, vectors = _core.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
-    hunting_index = _hunting_index(params, speed_kmh, values, vectors, configuration)
+    hunting_j = hunting_index(params, speed_kmh, values, vectors, configuration)
     shares = participation(vectors, _masses(params, configuration))
     names = DOF_NAMES[: shares.shape[0]]
     modes = []
@@ -202,11 +165,11 @@ def modal_analysis(
         mode = Mode(
             eigenvalue=lam, frequency_hz=abs(lam.imag) / (2 * np.pi),
             damping_ratio=0.0 if neutral else lam.real / abs(lam),
-            description="hunting" if j == hunting_index else describe(shares[:, j]),
+            description="hunting" if j == hunting_j else describe(shares[:, j]),
             shares={name: float(share) for name, share in zip(names, shares[:, j])}, neutral=neutral,
         )
         modes.append(mode)
-        if j == hunting_index:
+        if j == hunting_j:
             hunting = mode
     modes.sort(key=lambda m: (m.frequency_hz, m.damping_ratio))
     return ModalAnalysis(
@@ -227,7 +190,7 @@ def hunting_mode_shape(
     params = params or BogieParameters()
     values, vectors = _core.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
-    vector = vectors[:, _hunting_index(params, speed_kmh, values, vectors, configuration)]
+    vector = vectors[:, hunting_index(params, speed_kmh, values, vectors, configuration)]
     return vector / vector[0]
 
 
@@ -240,6 +203,7 @@ class CriticalSpeed:
     bracket_kmh: tuple[float, float]
     speed_range_kmh: tuple[float, float]
     evaluations: int
+    node_spread: float | None = None  #: with a delay: the CTA's index spread at the answer (N vs N + 10)
 
     def __str__(self) -> str:
         lo, hi = self.speed_range_kmh
@@ -270,13 +234,16 @@ def critical_speed(
     With ``delay_s`` [s] (needs gains), the index is the band-limited one of the delayed loop's CTA
     (``nodes``, ``band_hz``; see :mod:`bogie.delay`).
     """
-    lo, hi = (float(v) for v in speed_range_kmh)
-    if not (np.isfinite(lo) and np.isfinite(hi) and 0 < lo < hi):
-        raise ValueError(f"speed_range_kmh must satisfy 0 < lowest < highest, got {speed_range_kmh}")
-    if not (np.isfinite(tolerance_kmh) and tolerance_kmh > 0):
-        raise ValueError(f"tolerance_kmh = {tolerance_kmh} is outside the allowed range (0, inf)")
+    lo, hi = (check_speed_kmh(v, "speed_range_kmh") for v in speed_range_kmh)
+    if not lo < hi:
+        raise ValueError(f"speed_range_kmh must satisfy lowest < highest, got {speed_range_kmh}")
+    tolerance = real(tolerance_kmh, "tolerance_kmh")
+    if not tolerance > 0:
+        raise ValueError(f"tolerance_kmh = {tolerance_kmh} is outside the allowed range (0, inf) km/h")
     core_params = (params or BogieParameters())._core
-    search = (float(kmh_to_ms(lo)), float(kmh_to_ms(hi)), int(grid_points), float(kmh_to_ms(tolerance_kmh)))
+    search = (float(kmh_to_ms(lo)), float(kmh_to_ms(hi)), integer(grid_points, "grid_points", 2, 100000),
+              float(kmh_to_ms(tolerance)))
+    spread = None
     if delay_s is None:
         result = _core.critical_speed(core_params, gains_array(gains), core_configuration(configuration), *search,
                                       neutral_tolerance, 0)
@@ -285,13 +252,16 @@ def critical_speed(
             raise ValueError("delay_s acts in the feedback: give gains (configuration 'with_oscillators')")
         if np.ndim(delay_s) != 0:
             raise ValueError(f"delay_s must be one delay [s], got shape {np.shape(delay_s)}")
-        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(_delays(delay_s)[0]), int(nodes),
-                                              _band(band_hz), "reduced", *search, 0)
+        nodes = integer(nodes, "nodes", 2, MAX_NODES)
+        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(delays_s(delay_s)[0]), nodes,
+                                              band_rad_per_s(band_hz), "reduced", *search, 0, check_nodes_for(nodes))
+        spread = float(result.node_spread)
+        warn_unconverged(spread, nodes, f"critical speed with delay {float(delay_s):g} s")
     status = result.status.name
     return CriticalSpeed(
         status=status, speed_kmh=float(ms_to_kmh(result.speed)) if status == "found" else None,
         bracket_kmh=(float(ms_to_kmh(result.lower_speed)), float(ms_to_kmh(result.upper_speed))),
-        speed_range_kmh=(lo, hi), evaluations=int(result.evaluations),
+        speed_range_kmh=(lo, hi), evaluations=int(result.evaluations), node_spread=spread,
     )
 
 
@@ -331,7 +301,7 @@ class RootLocus:
                 lam = self.eigenvalues[i, j]
                 rows.append(f"{self.speeds_kmh[i]:.6g},{j},{lam.real:.10g},{lam.imag:.10g},{zeta[i, j]:.10g},"
                             f"{freq[i, j]:.10g},{int(j == self.hunting_branch)}")
-        Path(path).write_text("\n".join(rows) + "\n", encoding="utf-8")
+        write_atomically(path, "\n".join(rows) + "\n")
 
     def plot(self, ax=None, max_frequency_hz: float | None = None, title: str | None = None):
         """The paper's Fig. 9 view: damping ratio against damped frequency, '+' growing with speed.
@@ -351,7 +321,7 @@ class RootLocus:
 
     def to_json(self, path: str | Path) -> None:
         """Write :meth:`to_dict` to a JSON file."""
-        Path(path).write_text(json.dumps(self.to_dict()), encoding="utf-8")
+        write_atomically(path, dumps(self.to_dict()))
 
 
 def plot_locus(speeds_kmh: np.ndarray, roots: Sequence[np.ndarray], hunting: np.ndarray, ax=None,
@@ -409,5 +379,5 @@ def root_locus(
     order = track(values, vectors)
     values = np.take_along_axis(values, order, axis=1)
     vectors = np.take_along_axis(vectors, order[:, np.newaxis, :], axis=2)
-    hunting = _hunting_index(params, speeds[-1], values[-1], vectors[-1], configuration)
+    hunting = hunting_index(params, speeds[-1], values[-1], vectors[-1], configuration)
     return RootLocus(speeds_kmh=speeds, eigenvalues=values, hunting_branch=hunting, label=label)

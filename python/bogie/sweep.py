@@ -5,6 +5,8 @@ cores; :func:`dask_executor` gives one on a Dask distributed cluster (``bogie[da
 finished point is appended to a JSON-lines store at once (flushed and synced), so a sweep stopped
 by Ctrl-C, a killed worker or a crash resumes where it stopped: points already in the store are
 not computed again. On Ctrl-C the points already running are finished and saved before stopping.
+A store is rewritten only atomically, read strictly (see :class:`_Store`), and locked while a
+sweep runs on it; the worker processes end when the sweep's process dies, however it dies.
 """
 
 from __future__ import annotations
@@ -12,18 +14,26 @@ from __future__ import annotations
 import concurrent.futures as cf
 from concurrent.futures.process import BrokenProcessPool
 import contextlib
+import ctypes
 import dataclasses
 import itertools
 import json
 import os
 import signal
+import sys
+import threading
+import time
 from pathlib import Path
 from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 
+from bogie._atomic import NO_LINK, refuse_link, write_atomically
+from bogie._lock import folder_lock
+
 Task = Callable[[Mapping[str, Any]], Mapping[str, Any]]
 Progress = Callable[[int, int], None]  # (points done, points in the grid)
+_PR_SET_PDEATHSIG = 1  # prctl option, from <linux/prctl.h>
 
 
 class SweepInterrupted(RuntimeError):
@@ -86,33 +96,49 @@ class SweepResult:
 
 
 class _Store:
-    """JSON lines: a header naming the sweep, then one line per finished point."""
+    """JSON lines: a header naming the sweep, then one line per finished point.
+
+    Every line is written whole, ending in a newline, and synced. When a store is read, a last line
+    cut short (no newline, not a record) is what a kill mid-write leaves: it is dropped and its
+    point computed again. Any other line that is not a record is damage: the store is refused,
+    naming the file and the line. A store that does not end in a newline is rewritten (atomically)
+    before anything is appended, so that every record starts on a line of its own.
+    """
 
     def __init__(self, path: str | Path, header: Mapping[str, Any]) -> None:
         self.path = Path(path)
         self.done: dict[str, Mapping[str, Any]] = {}
-        header_line = json.dumps({"sweep": dict(header)}, sort_keys=True)
+        header_line = json.dumps({"sweep": dict(header)}, sort_keys=True).encode("utf-8")
+        refuse_link(self.path, "store")
         if self.path.exists() and self.path.stat().st_size > 0:
-            lines = self.path.read_text(encoding="utf-8").splitlines()
-            if lines[0] != header_line:
-                raise ValueError(f"store {self.path} belongs to another sweep ({lines[0][:200]}); "
-                                 "use another path or remove it")
-            cut = False
-            for line in lines[1:]:
-                try:
-                    entry = json.loads(line)
-                except json.JSONDecodeError:  # a line cut by a crash mid-write: that point is redone
-                    cut = True
-                    continue
-                self.done[_key(entry["point"])] = entry["result"]
-            if cut:  # rewrite without the cut line, so that appends start on a fresh line
-                self.path.write_text("\n".join([header_line] + [json.dumps({"point": json.loads(k), "result": r})
-                                                               for k, r in self.done.items()]) + "\n",
-                                     encoding="utf-8")
+            self._read(header_line)
         else:
             self.path.parent.mkdir(parents=True, exist_ok=True)
-            self.path.write_text(header_line + "\n", encoding="utf-8")
-        self._handle = open(self.path, "a", encoding="utf-8")
+            write_atomically(self.path, header_line + b"\n")
+        self._handle = os.fdopen(os.open(self.path, _APPEND), "a", encoding="utf-8")
+
+    def _read(self, header_line: bytes) -> None:
+        data = self.path.read_bytes()
+        lines = data.split(b"\n")
+        ended = lines[-1] == b""  # the file ends in a newline
+        if ended:
+            lines.pop()
+        if lines[0] != header_line:
+            raise ValueError(f"store {self.path} belongs to another sweep ({lines[0][:200]!r}); "
+                             "use another path or remove it")
+        kept = lines[:1]
+        for number, line in enumerate(lines[1:], 2):
+            try:
+                point, result = _record(line)
+            except ValueError as error:
+                if isinstance(error, _Unreadable) and number == len(lines) and not ended:
+                    continue  # cut by a kill mid-write: that point is computed again
+                raise ValueError(f"store {self.path}, line {number}: {error}. The store is damaged: delete "
+                                 "that line (its point is computed again) or the file (every point is)") from None
+            self.done[_key(point)] = result
+            kept.append(line)
+        if not ended:
+            write_atomically(self.path, b"\n".join(kept) + b"\n")
 
     def add(self, point: Mapping[str, Any], result: Mapping[str, Any]) -> None:
         self._handle.write(json.dumps({"point": dict(point), "result": dict(result)}) + "\n")
@@ -122,6 +148,27 @@ class _Store:
 
     def close(self) -> None:
         self._handle.close()
+
+
+#: Appends to a store: never through a symbolic link planted after it was checked.
+_APPEND = os.O_WRONLY | os.O_APPEND | NO_LINK
+
+
+class _Unreadable(ValueError):
+    """A line that is not JSON text, as a line cut short is (a record is a JSON object)."""
+
+
+def _record(line: bytes) -> tuple[Mapping[str, Any], Mapping[str, Any]]:
+    """The point and result of a line of a store; ``ValueError`` saying what is wrong with it."""
+    try:
+        entry = json.loads(line.decode("utf-8"))
+    except UnicodeDecodeError:
+        raise _Unreadable("not UTF-8 text") from None
+    except json.JSONDecodeError as error:
+        raise _Unreadable(f"not JSON ({error.msg}, column {error.colno})") from None
+    if not (isinstance(entry, dict) and isinstance(entry.get("point"), dict) and isinstance(entry.get("result"), dict)):
+        raise ValueError(f"not a record of a point and its result: {line[:120].decode('utf-8', 'replace')}")
+    return entry["point"], entry["result"]
 
 
 def run_sweep(
@@ -138,21 +185,34 @@ def run_sweep(
     ``task`` must be picklable (a module-level function) and return a JSON-serialisable mapping.
     ``header`` identifies the sweep (task and settings) in the store, so that a store is never
     resumed by a different sweep. ``executor``: any ``concurrent.futures`` executor (default: a
-    process pool of ``max_workers`` processes, all cores).
+    process pool of ``max_workers`` processes, all cores, which end if this process dies).
+    The store is locked (``<store>.lock``) while the sweep runs: a second sweep on it raises
+    :class:`bogie._lock.FolderInUseError`.
     """
     if header is None:
         function = getattr(task, "func", task)  # functools.partial: name the function it wraps
         header = {"task": f"{function.__module__}.{function.__qualname__}"}
     header = dict(header)
     header["grid"] = {name: list(values) for name, values in grid.axes.items()}
-    points = grid.points()
-    saved = _Store(store, header)
+    store, points = Path(store), grid.points()
+    with folder_lock(store.parent, f"sweep store {store.name}", name=f"{store.name}.lock"):
+        saved = _Store(store, header)
+        try:
+            computed = _evaluate(task, points, saved, executor, max_workers, progress)
+        finally:
+            saved.close()
+    return SweepResult(grid=grid, results=[saved.done[_key(p)] for p in points], computed=computed)
+
+
+def _evaluate(task: Task, points: list[dict[str, Any]], saved: _Store, executor: cf.Executor | None,
+              max_workers: int | None, progress: Progress | None) -> int:
+    """Run the points not in the store, saving each as it finishes; returns how many were run."""
     pending = [p for p in points if _key(p) not in saved.done]
     total, computed = len(points), 0
     if progress is not None:
         progress(total - len(pending), total)
     owned = executor is None and pending
-    pool = (cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count(), initializer=_ignore_interrupts)
+    pool = (cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count(), initializer=_init_worker)
             if owned else executor)
     futures: dict[cf.Future, Mapping[str, Any]] = {}
     try:
@@ -164,21 +224,39 @@ def run_sweep(
                 progress(total - len(pending) + computed, total)
     except KeyboardInterrupt:
         computed += _drain(futures, saved)
-        raise SweepInterrupted(f"interrupted: {len(saved.done)} of {total} points are saved in {store}; "
+        raise SweepInterrupted(f"interrupted: {len(saved.done)} of {total} points are saved in {saved.path}; "
                                "run again to resume") from None
     except BrokenProcessPool as error:
         raise SweepInterrupted(f"a worker process died: {len(saved.done)} of {total} points are saved in "
-                               f"{store}; run again to resume") from error
+                               f"{saved.path}; run again to resume") from error
     finally:
-        saved.close()
         if owned:
             pool.shutdown(wait=True, cancel_futures=True)
-    return SweepResult(grid=grid, results=[saved.done[_key(p)] for p in points], computed=computed)
+    return computed
 
 
-def _ignore_interrupts() -> None:
+def _init_worker() -> None:
+    """Initializer of the sweep's worker processes."""
     # Ctrl-C reaches every process of the terminal: workers finish their point, the parent stops.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _end_with_parent()
+
+
+def _end_with_parent() -> None:
+    """End this process when its parent dies, even by SIGKILL (which runs no clean-up in the parent)."""
+    parent = os.getppid()
+    if sys.platform.startswith("linux"):  # the kernel sends SIGKILL when the parent dies
+        with contextlib.suppress(OSError, AttributeError):
+            ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    threading.Thread(target=_watch_parent, args=(parent,), name="bogie-parent-watch", daemon=True).start()
+
+
+def _watch_parent(parent: int) -> None:
+    """Elsewhere (and as a second guard): an orphan is adopted by another process, so its parent
+    pid changes; checked once a second."""
+    while os.getppid() == parent:
+        time.sleep(1.0)
+    os.kill(os.getpid(), signal.SIGKILL)
 
 
 def _drain(futures: dict[cf.Future, Mapping[str, Any]], saved: _Store) -> int:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from bogie._atomic import write_atomically
+from bogie._json import dumps
 from bogie.nonlinear import ContactGeometry, Disturbance, Simulation, SimulationSettings, initial_state, simulate_many
 from bogie.nonlinear_cases import NonlinearCase, require_gains
 from bogie.parameters import BogieParameters
@@ -27,14 +28,18 @@ class TimeHistories:
     window_s: float
 
     def summary(self) -> list[dict[str, Any]]:
-        """Per case: how the run ended, the final amplitude and the envelope's growth rate (None
-        when a window's amplitude is exactly 0: the motion died out; JSON has no infinity)."""
+        """Per case: how the run ended, the final amplitude and the envelope's growth rate. A run that
+        stopped at a limit (diverged, flange exceeded) has neither (None) but the time and the state
+        that crossed (``limit``); a growth rate is also None when a window's amplitude is exactly 0
+        (the motion died out; JSON has no infinity)."""
         rows = []
         for case, run in zip(self.cases, self.runs):
-            grows = (float(np.log(run.amplitude_m / run.previous_amplitude_m) / self.window_s)
-                     if run.amplitude_m > 0 and run.previous_amplitude_m > 0 else None)
+            measured = run.completed and run.amplitude_m > 0 and run.previous_amplitude_m > 0
+            grows = float(np.log(run.amplitude_m / run.previous_amplitude_m) / self.window_s) if measured else None
             rows.append({"case": case.name, "title": case.title, "gains": case.gains, "delay_s": case.delay_s,
-                         "status": run.status, "end_time_s": run.end_time_s, "final_amplitude_m": run.amplitude_m,
+                         "status": run.status, "end_time_s": run.end_time_s, "end": run.describe_end(),
+                         "limit": run.limit.to_dict() if run.limit else None,
+                         "final_amplitude_m": run.amplitude_m if run.completed else None,
                          "growth_rate_per_s": grows})
         return rows
 
@@ -44,8 +49,8 @@ class TimeHistories:
         folder.mkdir(parents=True, exist_ok=True)
         for case, run in zip(self.cases, self.runs):
             run.save_csv(folder / f"fig10_{case.name}.csv")
-        (folder / "fig10.json").write_text(json.dumps({"speed_kmh": self.speed_kmh, "initial_m": self.initial_m,
-                                                        "cases": self.summary()}, indent=1), encoding="utf-8")
+        write_atomically(folder / "fig10.json", dumps({"speed_kmh": self.speed_kmh, "initial_m": self.initial_m,
+                                                       "cases": self.summary()}))
 
     def plot(self):
         """Fig. 10: y_w1 against time, one panel per group of cases; returns the figure."""
@@ -55,8 +60,10 @@ class TimeHistories:
         fig, axes = plt.subplots(len(panels), 1, figsize=(7, 2.6 * len(panels)), squeeze=False)
         for case, run in zip(self.cases, self.runs):
             ax = axes[panels.index(case.title.split(")")[0] + ")"), 0]
-            label = case.title.split(") ", 1)[-1] + ("" if run.status == "completed" else f" [{run.status}]")
-            ax.plot(run.times_s, run.state("y_w1") * 1e3, lw=0.8, label=label)
+            label = case.title.split(") ", 1)[-1] + ("" if run.completed else f" [{run.describe_end()}]")
+            line, = ax.plot(run.times_s, run.state("y_w1") * 1e3, lw=0.8, label=label)
+            if not run.completed:  # where it stopped: the run's last kept sample
+                ax.plot(run.times_s[-1:], run.state("y_w1")[-1:] * 1e3, "x", color=line.get_color())
         for ax, panel in zip(axes[:, 0], panels):
             ax.set_ylabel("y_w1 [mm]")
             ax.set_title(f"{panel} {self.speed_kmh:g} km/h", fontsize=9, loc="left")

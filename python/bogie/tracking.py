@@ -72,7 +72,8 @@ def find_hunting(values: np.ndarray, vectors: np.ndarray, masses: np.ndarray, ki
     kinematic = values.imag / (2 * np.pi) <= 2.0 * kinematic_hz
     candidates = np.flatnonzero(oscillatory & kinematic & (share >= WHEELSET_SHARE_FOR_HUNTING))
     pool = candidates if candidates.size else (np.flatnonzero(oscillatory) if oscillatory.any() else np.arange(values.size))
-    ratio = values.real[pool] / np.abs(values[pool])
+    modulus = np.abs(values[pool])  # a zero eigenvalue (a free rigid-body mode) has the ratio 0
+    ratio = np.divide(values.real[pool], modulus, out=np.zeros(pool.size), where=modulus > 0)
     return int(pool[np.argmax(ratio)])
 
 

@@ -19,3 +19,16 @@ def crashing_task(point, log_dir):
     if point == {"a": 1, "b": 1} and (Path(log_dir) / "crash").exists():
         os._exit(3)
     return counting_task(point, log_dir)
+
+
+def value_task(point, seconds=0.0):
+    """A value that depends on the point alone (a rerun gives the same), after ``seconds``."""
+    time.sleep(seconds)
+    return {"value": point["a"] * 1000 + point["b"]}
+
+
+def sleeping_task(point, log_dir, seconds):
+    """Write this worker's pid to ``pid_<a>`` in log_dir, then sleep."""
+    (Path(log_dir) / f"pid_{point['a']}").write_text(str(os.getpid()), encoding="utf-8")
+    time.sleep(seconds)
+    return {"value": point["a"]}

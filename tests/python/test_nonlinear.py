@@ -16,7 +16,7 @@ from bogie.stability import eigenvalues
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 # The linear limit: no saturation, constant conicity, no flange.
-LINEAR_LIMIT = FAULT.replace(friction_coefficient=1e9, conicity_quadratic=0.0, flange_stiffness=0.0)
+LINEAR_LIMIT = FAULT.replace(friction_coefficient=1e3, conicity_quadratic=0.0, flange_stiffness=0.0)
 
 
 @pytest.mark.parametrize("gains", [None, PAPER_GAINS])
@@ -54,7 +54,9 @@ def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, 
     # In the linear limit a small motion started along the hunting mode settles on the rightmost
     # root: its envelope's rate and its frequency must be those of the eigen-analysis (the CTA's
     # rightmost root with delay). Measured: both agree to 1e-10 .. 2e-9 (RK4 at 2.5e-4 s, peak
-    # fitting, the other modes' transient); the bound 1e-6 leaves a factor of 500.
+    # fitting, the other modes' transient); the bound 1e-6 leaves a factor of 500. The start is
+    # 1e-10 m so that the fastest-growing motion (x 1e5 in 6 s) stays where friction at the top of
+    # its range (1e3) saturates nothing: the creep force is 1e-8 of mu N at the end.
     if delay_s:
         values = delayed_eigenvalues(LINEAR_LIMIT, speed_kmh, gains, delay_s)
         values = values[np.abs(values.imag) < 2 * np.pi * 60]
@@ -62,7 +64,7 @@ def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, 
         values = eigenvalues(LINEAR_LIMIT, speed_kmh, gains, configuration_for(gains))
     values = values[values.imag > 1.0]
     root = values[np.argmax(values.real)]
-    x0 = mode_states(LINEAR_LIMIT, speed_kmh, gains, [1e-6])[0]
+    x0 = mode_states(LINEAR_LIMIT, speed_kmh, gains, [1e-10])[0]
     run = simulate(LINEAR_LIMIT, speed_kmh, x0, gains, delay_s,
                    settings=SimulationSettings(step_s=2.5e-4, duration_s=6.0, decimation=1, flange_margin_m=math.inf))
     assert run.status == "completed"

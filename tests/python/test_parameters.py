@@ -42,10 +42,13 @@ def test_fault_scenario_quarters_the_yaw_damping():
 @pytest.mark.parametrize(
     "name, value, expected",
     [
-        ("wheelset_mass", 0.0, r"wheelset_mass .*\(0, inf\)"),
-        ("frame_mass", -2400.0, r"frame_mass .*\(0, inf\)"),
-        ("primary_lateral_stiffness", -1.0, r"primary_lateral_stiffness .*\[0, inf\)"),
-        ("yaw_damping", -10.0, r"yaw_damping .*\[0, inf\)"),
+        ("wheelset_mass", 0.0, r"wheelset_mass .*\[10, 10000\]"),
+        ("frame_mass", -2400.0, r"frame_mass .*\[10, 20000\]"),
+        ("primary_lateral_stiffness", -1.0, r"primary_lateral_stiffness .*\[0, 1e\+13\]"),
+        ("yaw_damping", -10.0, r"yaw_damping .*\[0, 1e\+08\]"),
+        ("kalker_lateral", 1e300, r"kalker_lateral .*\[1000, 1e\+09\]"),
+        ("semi_wheelbase", 1e300, r"semi_wheelbase .*\[0.1, 5\]"),
+        ("primary_lateral_stiffness", 1e300, r"primary_lateral_stiffness .*\[0, 1e\+13\]"),
         ("oscillator_damping_ratio", 1.2, r"oscillator_damping_ratio .*\[0, 1\]"),
         ("yaw_damper_fault_factor", -0.1, r"yaw_damper_fault_factor .*\[0, 1\]"),
         ("kalker_lateral", float("nan"), r"kalker_lateral"),
