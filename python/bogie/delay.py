@@ -25,8 +25,8 @@ from bogie import _core
 from bogie._atomic import write_atomically
 from bogie._convergence import CTA_SPREAD_TOLERANCE, CtaConvergenceWarning  # noqa: F401 - public here too
 from bogie._convergence import MAX_NODES, check_nodes_for, warn_unconverged
-from bogie._inputs import (band_rad_per_s, core_params, delays_s, integer, is_empty_batch, is_scalar_call, speeds_ms,
-                           threads as thread_count)
+from bogie._batch import core_params, is_empty_batch, is_scalar_call
+from bogie._inputs import band_rad_per_s, delays_s, integer, speeds_ms, threads as thread_count
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
 from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, hunting_index, plot_locus

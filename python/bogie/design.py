@@ -19,10 +19,11 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._inputs import integer
 from bogie._json import JsonRecord
 from bogie.delay import delayed_index
-from bogie.optimize import (DEFAULT_GAIN_BOUND, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort, optimize_gains,
-                            stability_index)
+from bogie.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort,
+                            optimize_gains, stability_index)
 from bogie.parameters import BogieParameters, check_conditions, field_names
 from bogie.sweep import Grid, Progress, run_sweep
 
@@ -80,7 +81,7 @@ def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, popula
     gains, their value and the number of evaluations."""
     from scipy.optimize import differential_evolution
 
-    count = 0
+    seed, count = integer(seed, "seed", 0, MAX_SEED), 0
 
     def batch(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
         nonlocal count

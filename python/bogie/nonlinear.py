@@ -21,7 +21,8 @@ import numpy as np
 
 from bogie import _core
 from bogie._atomic import write_atomically
-from bogie._inputs import MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, is_empty_batch
+from bogie._batch import is_empty_batch
+from bogie._inputs import MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, threads as thread_count
 from bogie._units import kmh_to_ms
 from bogie.model import configuration_for, core_configuration, gains_array, state_names
 from bogie.parameters import BogieParameters
@@ -378,7 +379,7 @@ def simulate_many(
     raw = _core.simulate_batch(
         [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
         delays, states, geometry.core() if geometry is not None else None,
-        (disturbance or Disturbance()).core(), settings.core(), threads, histories)
+        (disturbance or Disturbance()).core(), settings.core(), thread_count(threads), histories)
     names = state_names(configuration)
     out = []
     for i, r in enumerate(raw):

@@ -19,8 +19,8 @@ from bogie import _core
 from bogie._atomic import write_atomically
 from bogie._json import dumps
 from bogie._convergence import MAX_NODES, check_nodes_for, warn_unconverged
-from bogie._inputs import (band_rad_per_s, check_speed_kmh, core_params, delays_s, integer, is_empty_batch,
-                           is_scalar_call, real, speeds_ms, threads as thread_count)
+from bogie._batch import core_params, is_empty_batch, is_scalar_call
+from bogie._inputs import band_rad_per_s, check_speed_kmh, delays_s, integer, real, speeds_ms, threads as thread_count
 from bogie._units import kmh_to_ms, ms_to_kmh
 from bogie.model import DOF_NAMES, Configuration, core_configuration, gains_array
 from bogie.parameters import BogieParameters

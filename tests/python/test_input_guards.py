@@ -151,8 +151,20 @@ def test_counts_are_integers_not_rounded():
         delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=2.5)
     with pytest.raises(ValueError, match=r"threads = 1.5 must be an integer"):
         zeta_max(FAULT, 350.0, PAPER_GAINS, threads=1.5)
+    with pytest.raises(ValueError, match=r"threads = 1.5 must be an integer"):  # was a raw pybind11 TypeError
+        simulate_many(FAULT, 350.0, np.zeros(12), settings=SimulationSettings(duration_s=0.1), threads=1.5)
     assert delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=np.int64(20)).zeta_max == \
         delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=20.0).zeta_max
+
+
+def test_selecting_a_design_at_a_nan_limit_is_refused():
+    # The probe: select(nan) was accepted (no design is <= NaN, and nothing said so).
+    from bogie.optimize import select_design
+
+    gains, zeta, effort = np.zeros((2, 4)), np.array([-0.2, -0.1]), np.array([2.0, 1.0])
+    with pytest.raises(ValueError, match="zeta_limit = nan must be finite"):
+        select_design(gains, zeta, effort, float("nan"))
+    assert select_design(gains, zeta, effort, -0.15).effort == 2.0
 
 
 def test_a_contact_table_must_hold_the_centred_wheelset():
