@@ -7,8 +7,8 @@
 
 namespace bogie {
 namespace {
-// The largest rolling-radius difference [m] accepted at y = 0: well below a measured profile's
-// noise (about 1e-5 m), far above the spline's rounding.
+// The largest rolling-radius difference [m] accepted at y = 0, far above the spline's rounding: a
+// measured table (noise about 1e-5 m) is re-centred first, as the refusal's message says.
 constexpr double kCentreTolerance = 1e-6;
 }  // namespace
 

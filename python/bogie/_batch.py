@@ -33,7 +33,8 @@ def is_scalar_call(params: Any, speed_kmh: Any, gains: Any) -> bool:
 def is_empty_batch(params: Any, speed_kmh: Any, gains: Any = None, delays: Any = None) -> bool:
     """True when any input given as a batch holds no case: the call returns an empty result
     (``gains=None`` is no gains, not an empty batch)."""
-    empty_params = params is not None and not isinstance(params, BogieParameters) and len(list(params)) == 0
+    empty_params = (params is not None and not isinstance(params, BogieParameters) and hasattr(params, "__len__")
+                    and len(params) == 0)  # an iterator is left whole for core_params
     empty_gains = gains is not None and np.ndim(gains) == 2 and np.shape(gains)[0] == 0
     return (empty_params or np.size(speed_kmh) == 0 or empty_gains
             or (delays is not None and np.ndim(delays) > 0 and np.size(delays) == 0))

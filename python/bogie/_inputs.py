@@ -34,7 +34,7 @@ def check_speed_kmh(value: Any, name: str = "speed_kmh") -> float:
 
 def speeds_ms(speed_kmh: Any, name: str = "speed_kmh") -> np.ndarray:
     """Speeds [km/h] (a scalar or a 1-D array, possibly empty) as m/s; ``ValueError`` naming a bad one."""
-    speeds = np.atleast_1d(np.asarray(speed_kmh, dtype=float))
+    speeds = np.atleast_1d(_floats(speed_kmh, name))
     if speeds.ndim != 1:
         raise ValueError(f"{name} must be a scalar or a 1-D array, got shape {np.shape(speed_kmh)}")
     for value in speeds:
@@ -44,13 +44,21 @@ def speeds_ms(speed_kmh: Any, name: str = "speed_kmh") -> np.ndarray:
 
 def delays_s(delay_s: Any, name: str = "delay_s") -> np.ndarray:
     """Delays [s] as a non-empty 1-D array; ``ValueError`` naming a negative or non-finite one."""
-    delays = np.atleast_1d(np.asarray(delay_s, dtype=float))
+    delays = np.atleast_1d(_floats(delay_s, name))
     if delays.ndim != 1 or delays.size == 0:
         raise ValueError(f"{name} must be a scalar or a non-empty 1-D array, got shape {np.shape(delay_s)}")
     bad = ~(np.isfinite(delays) & (delays >= 0))
     if bad.any():
         raise ValueError(f"{name} = {delays[bad][0]} s is outside the allowed range [0, inf) s")
     return delays
+
+
+def _floats(values: Any, name: str) -> np.ndarray:
+    """``values`` as a float array; ``ValueError`` naming them for text or integers beyond a float."""
+    try:
+        return np.asarray(values, dtype=float)
+    except (OverflowError, TypeError, ValueError):
+        raise ValueError(f"{name} must be numbers (floats), got {values!r}") from None
 
 
 def band_rad_per_s(band_hz: Any) -> float:

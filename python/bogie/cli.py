@@ -102,8 +102,9 @@ def _speed_grid(triple: Sequence[float], option: str) -> np.ndarray:
 def _write_json(path: Path | None, data) -> None:
     """``data`` as JSON at ``path`` (its folder made; written atomically; never NaN), if given."""
     if path is not None:
+        text = dumps(data, indent=2)  # refused before any folder is made
         path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomically(path, dumps(data, indent=2))
+        write_atomically(path, text)
         print(f"wrote {path}")
 
 
@@ -120,16 +121,22 @@ def _write_csv(path: Path, rows: Sequence[dict], fieldnames: Sequence[str]) -> N
 def _output_folder(text: str) -> Path:
     """An ``--out`` folder: a path that is a folder or does not exist yet."""
     path = Path(text)
-    if path.exists() and not path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} exists and is not a folder")
+    try:
+        if path.exists() and not path.is_dir():
+            raise argparse.ArgumentTypeError(f"{text} exists and is not a folder")
+    except OSError as error:  # a name too long, a parent that cannot be searched
+        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
     return path
 
 
 def _output_file(text: str) -> Path:
     """A ``--json``/``--csv``/``--write`` file: not a folder (its missing folders are made)."""
     path = Path(text)
-    if path.is_dir():
-        raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    try:
+        if path.is_dir():
+            raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    except OSError as error:
+        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
     return path
 
 
@@ -593,7 +600,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     from bogie.sweep import SweepInterrupted
 
     prefix = f"bogie {args.command}"
-    warnings.formatwarning = lambda message, category, *_, **__: f"{prefix}: warning: {message}\n"
+    library_format, warnings.formatwarning = warnings.formatwarning, (
+        lambda message, category, *_, **__: f"{prefix}: warning: {message}\n")
     try:
         args.run(args)
     except SweepInterrupted as error:  # says itself what was saved and how to resume
@@ -621,6 +629,8 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"{prefix}: internal error (a bug in bogie, not in your input): please report it with the "
               "command and the traceback above", file=sys.stderr)
         return 1
+    finally:
+        warnings.formatwarning = library_format
     return 0
 
 

@@ -29,12 +29,12 @@ only).
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any, Sequence
 
 import numpy as np
 
+from bogie._json import dumps
 from bogie._atomic import write_atomically
 from bogie.model import LinearModel, state_names
 from bogie.nonlinear import Simulation, SimulationSettings, history_nodes, simulate_many
@@ -304,7 +304,7 @@ class Branch:
 
     def save(self, path: str | Path) -> None:
         """The branch as JSON: summary, and every cycle with its state and multipliers."""
-        write_atomically(path, json.dumps({"summary": self.summary(), **self.to_dict()}, indent=1))
+        write_atomically(path, dumps({"summary": self.summary(), **self.to_dict()}))
 
     def plot(self, ax=None):
         """Stable (solid) and unstable (dashed) cycles' amplitude against speed, folds marked; returns the axes."""

@@ -26,7 +26,7 @@ from bogie._atomic import write_atomically
 from bogie._convergence import CTA_SPREAD_TOLERANCE, CtaConvergenceWarning  # noqa: F401 - public here too
 from bogie._convergence import MAX_NODES, check_nodes_for, warn_unconverged
 from bogie._batch import core_params, is_empty_batch, is_scalar_call
-from bogie._inputs import band_rad_per_s, delays_s, integer, speeds_ms, threads as thread_count
+from bogie._inputs import band_rad_per_s, delays_s, integer, real, speeds_ms, threads as thread_count
 from bogie.model import LinearModel, gains_array
 from bogie.parameters import BogieParameters
 from bogie.stability import DEFAULT_NEUTRAL_TOLERANCE, hunting_index, plot_locus
@@ -70,12 +70,12 @@ def delayed_index(
     """
     if form not in FORMS:
         raise ValueError(f"form must be one of {FORMS}, got {form!r}")
-    nodes = integer(nodes, "nodes", 2, MAX_NODES)
+    nodes, band, threads = integer(nodes, "nodes", 2, MAX_NODES), band_rad_per_s(band_hz), thread_count(threads)
+    neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
     if is_empty_batch(params, speed_kmh, gains, delay_s):
         return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
     table = _core.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains), delays_s(delay_s),
-                                      nodes, band_rad_per_s(band_hz), form, neutral_tolerance, thread_count(threads),
-                                      check_nodes_for(nodes) if check else 0)
+                                      nodes, band, form, neutral_tolerance, threads, check_nodes_for(nodes) if check else 0)
     spread = table[:, 3] if check else None
     if check:
         warn_unconverged(spread, nodes, "delayed_index")

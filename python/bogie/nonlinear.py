@@ -22,7 +22,8 @@ import numpy as np
 from bogie import _core
 from bogie._atomic import write_atomically
 from bogie._batch import is_empty_batch
-from bogie._inputs import MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, threads as thread_count
+from bogie._inputs import (MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, integer,
+                           threads as thread_count)
 from bogie._units import kmh_to_ms
 from bogie.model import configuration_for, core_configuration, gains_array, state_names
 from bogie.parameters import BogieParameters
@@ -162,7 +163,7 @@ class SimulationSettings:
     def core(self) -> "_core.SimulationOptions":
         """The C++ options (the speed rate in m/s^2), validated (``ValueError`` naming a setting)."""
         o = _core.SimulationOptions()
-        o.step, o.duration, o.decimation = self.step_s, self.duration_s, int(self.decimation)
+        o.step, o.duration, o.decimation = self.step_s, self.duration_s, integer(self.decimation, "decimation", 0)
         o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)
         o.flange_margin, o.divergence_limit, o.window = self.flange_margin_m, self.divergence_limit, self.window_s
         _core.validate(o)
@@ -233,8 +234,8 @@ class LimitCrossing:
 
     def to_dict(self) -> dict:
         """A JSON-ready form (a non-finite value as its text: JSON has no NaN)."""
-        value = self.value if math.isfinite(self.value) else str(self.value)
-        return {"state": self.state, "value": value, "limit": self.limit}
+        text = lambda x: x if math.isfinite(x) else str(x)  # noqa: E731
+        return {"state": self.state, "value": text(self.value), "limit": text(self.limit)}
 
 
 def _limit_crossing(status: str, final_state: np.ndarray, names: Sequence[str], params: BogieParameters,

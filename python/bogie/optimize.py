@@ -26,6 +26,7 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.population import Population
 from pymoo.core.problem import Problem
 
+from bogie._json import dumps
 from bogie._atomic import write_atomically
 from bogie._lock import folder_lock
 from bogie.parameters import BogieParameters
@@ -144,7 +145,13 @@ class ParetoFront:
 
     def select(self, zeta_limit: float = PAPER_ZETA_LIMIT) -> SelectedDesign:
         """The paper's design choice (Eq. 13)."""
-        return select_design(self.gains, self.zeta_max, self.effort, zeta_limit)
+        design = select_design(self.gains, self.zeta_max, self.effort, zeta_limit)
+        if self.settings.get("delays_s"):  # the front was evaluated unchecked: check the design it reports (warns)
+            from bogie.delay import delayed_index
+
+            delayed_index(BogieParameters.from_dict(self.settings["params"]), self.settings["speed_kmh"], design.gains,
+                          np.asarray(self.settings["delays_s"]))
+        return design
 
     def hypervolume(self, zeta_reference: float = 0.0) -> float:
         """Hypervolume of the front in (zeta_max, effort / max effort of the box), reference
@@ -165,7 +172,7 @@ class ParetoFront:
         rows += [",".join(f"{x:.10g}" for x in (*g, z, e)) for g, z, e in zip(self.gains, self.zeta_max, self.effort)]
         write_atomically(stem.with_suffix(".csv"), "\n".join(rows) + "\n")
         meta = {"settings": self.settings, "selected": self.select().to_dict()}
-        write_atomically(stem.with_suffix(".json"), json.dumps(meta, indent=2))
+        write_atomically(stem.with_suffix(".json"), dumps(meta, indent=2))
         return stem
 
     @classmethod
@@ -342,7 +349,7 @@ def _run_pygmo(problem: GainDesignProblem, settings: dict[str, Any], progress: P
     # generation count: the state between chunks is the population alone, so a resumed run repeats
     # the same steps.
     while done < generations:
-        nsga2 = pg.nsga2(gen=min(chunk, generations - done), seed=seed + done)
+        nsga2 = pg.nsga2(gen=min(chunk, generations - done), seed=(seed + done) % (MAX_SEED + 1))  # pygmo takes 32-bit seeds
         nsga2.set_bfe(bfe)
         population = pg.algorithm(nsga2).evolve(population)
         done = min(generations, done + chunk)

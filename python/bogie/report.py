@@ -9,12 +9,12 @@ over the paper's 30 speeds (20-600 km/h).
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 from typing import Any, Callable
 
 import numpy as np
 
+from bogie._json import dumps
 from bogie._atomic import save_figure, write_atomically
 from bogie.model import PAPER_GAINS
 from bogie.parameters import BogieParameters
@@ -119,7 +119,7 @@ def linear_report(
 
     summary = {"parameters": params.to_dict(), "operating_speed_kmh": OPERATING_SPEED_KMH, "cases": rows,
                "figures": ["root_loci.png", "zeta_max_vs_speed.png"]}
-    write_atomically(out / "summary.json", json.dumps(summary, indent=2))
+    write_atomically(out / "summary.json", dumps(summary, indent=2))
     write_atomically(out / "summary.md", summary_table(summary) + "\n")
     write_atomically(out / "parameters.toml", params.to_toml())
     return summary

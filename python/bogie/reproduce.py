@@ -23,6 +23,7 @@ import time
 from pathlib import Path
 from typing import Any, Callable, Sequence
 
+from bogie._json import dumps
 from bogie._atomic import own_folder, write_atomically
 from bogie._lock import folder_lock
 from bogie.parameters import BogieParameters
@@ -134,7 +135,7 @@ def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:
                              f"{'; '.join(differences)} (the folder's vs this run's); give another --out, "
                              "or delete the folder")
     else:
-        write_atomically(path, json.dumps(wanted, indent=1))
+        write_atomically(path, dumps(wanted))
     write_atomically(out / PARAMETERS_FILE, params.to_toml())
 
 
@@ -202,7 +203,7 @@ def run_step(step: Step, out: Path, run_command: Callable[[Sequence[str]], int])
         raise SweepInterrupted(f"interrupted in step {step.name}; rerun the same command to resume")
     if code != 0:  # not marked done: a rerun tries again
         return {**_record(step, seconds), "error": f"the command ended with status {code} (see its message above)"}
-    write_atomically(folder / "done.json", json.dumps({"command": step.shown(), "seconds": seconds}, indent=1))
+    write_atomically(folder / "done.json", dumps({"command": step.shown(), "seconds": seconds}))
     return _with_numbers(_record(step, seconds), folder)
 
 
@@ -259,6 +260,6 @@ def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[S
     summary = {"level": level, "parameters": params.to_dict(), "steps": ordered,
                "headline": [row for r in ordered for row in r.get("numbers", [])],
                "seconds": sum(r["seconds"] for r in ordered)}
-    write_atomically(out / "summary.json", json.dumps(summary, indent=1))
+    write_atomically(out / "summary.json", dumps(summary))
     write_report(summary, out)
     return summary

@@ -213,26 +213,39 @@ def _critical_15ms(folder: Path) -> list[dict[str, Any]]:
 
 def _fig10(folder: Path) -> list[dict[str, Any]]:
     cases = {c["case"]: c for c in _json(folder, "fig10.json")["cases"]}
-    # A run stopped at a limit (None) grew beyond the flange or diverged: its amplitude is the limit's.
-    amplitude = lambda name: (abs(cases[name]["limit"]["limit"]) if cases[name]["final_amplitude_m"] is None  # noqa: E731
-                              else cases[name]["final_amplitude_m"]) * 1e3
-    def rate(name: str) -> float:  # a run stopped at a limit grew without bound; None otherwise: it died out
+
+    def stopped(name: str) -> bool:  # diverged or beyond the flange: it grew, with no amplitude or rate measured
+        return cases[name].get("limit") is not None
+
+    def amplitude(name: str) -> float | None:
+        return None if stopped(name) else cases[name]["final_amplitude_m"] * 1e3
+
+    def rate(name: str) -> float | None:  # None: stopped at a limit; -inf: died out
         row = cases[name]
-        if row["growth_rate_per_s"] is not None:
-            return row["growth_rate_per_s"]
-        return np.inf if row.get("limit") else -np.inf
+        if stopped(name):
+            return None
+        return -np.inf if row["growth_rate_per_s"] is None else row["growth_rate_per_s"]
+
+    def grows(name: str) -> bool:
+        return stopped(name) or rate(name) > 0
+
+    def slower(a: str, b: str) -> float | None:
+        return None if stopped(a) or stopped(b) else rate(a) - rate(b)
+
+    fault = amplitude("passive-fault")
     return [
         _row("fig10-fault-hunts", "Fig. 10 a, section 6", "350 km/h, no control, with fault: hunts (last 2 s "
-             "amplitude)", "mm", amplitude("passive-fault"), paper_text="hunts", agrees=amplitude("passive-fault") > 1,
-             reason=REPRESENTATIVE),
+             "amplitude; none when the run left the flange limit)", "mm", fault, paper_text="hunts",
+             agrees=stopped("passive-fault") or fault > 1, reason=REPRESENTATIVE),
         _row("fig10-5hz-converges", "Fig. 10 b, section 6", "5 Hz / 0.5 without delay converges (envelope growth "
-             "rate)", "1/s", rate("5hz-0.5-0ms"), paper_text="< 0", agrees=rate("5hz-0.5-0ms") < 0,
+             "rate)", "1/s", rate("5hz-0.5-0ms"), paper_text="< 0", agrees=not grows("5hz-0.5-0ms"),
              reason=REPRESENTATIVE),
         _row("fig10-15ms-worse", "Fig. 10 b, section 6", "15 ms converges more slowly: growth rate at 15 ms minus "
-             "at 0 ms", "1/s", rate("5hz-0.5-15ms") - rate("5hz-0.5-0ms"), paper_text="> 0",
-             agrees=rate("5hz-0.5-15ms") > rate("5hz-0.5-0ms"), reason=REPRESENTATIVE),
+             "at 0 ms", "1/s", slower("5hz-0.5-15ms", "5hz-0.5-0ms"), paper_text="> 0",
+             agrees=(stopped("5hz-0.5-15ms") and not stopped("5hz-0.5-0ms"))
+             or (not stopped("5hz-0.5-0ms") and rate("5hz-0.5-15ms") > rate("5hz-0.5-0ms")), reason=REPRESENTATIVE),
         _row("fig10-9hz-unstable", "Fig. 10 c, section 6", "9 Hz / 0.9 with 15 ms is unstable (envelope growth "
-             "rate)", "1/s", rate("9hz-0.9-15ms"), paper_text="> 0", agrees=rate("9hz-0.9-15ms") > 0,
+             "rate)", "1/s", rate("9hz-0.9-15ms"), paper_text="> 0", agrees=grows("9hz-0.9-15ms"),
              reason=UNKNOWN_GAINS + "; with them the loop is stable (Fig. 9 e, f row)"),
     ]
 

@@ -240,6 +240,8 @@ def critical_speed(
     tolerance = real(tolerance_kmh, "tolerance_kmh")
     if not tolerance > 0:
         raise ValueError(f"tolerance_kmh = {tolerance_kmh} is outside the allowed range (0, inf) km/h")
+    if gains is not None and gains_array(gains).shape[0] != 1:
+        raise ValueError(f"critical_speed takes one gain vector [k1, k2, k3, k4] or None, got shape {np.shape(gains)}")
     core_params = (params or BogieParameters())._core
     search = (float(kmh_to_ms(lo)), float(kmh_to_ms(hi)), integer(grid_points, "grid_points", 2, 100000),
               float(kmh_to_ms(tolerance)))

@@ -28,6 +28,7 @@ from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 
+from bogie._json import dumps
 from bogie._atomic import NO_LINK, refuse_link, write_atomically
 from bogie._lock import folder_lock
 
@@ -141,7 +142,7 @@ class _Store:
             write_atomically(self.path, b"\n".join(kept) + b"\n")
 
     def add(self, point: Mapping[str, Any], result: Mapping[str, Any]) -> None:
-        self._handle.write(json.dumps({"point": dict(point), "result": dict(result)}) + "\n")
+        self._handle.write(dumps({"point": dict(point), "result": dict(result)}, indent=None) + "\n")
         self._handle.flush()
         os.fsync(self._handle.fileno())
         self.done[_key(point)] = result
@@ -212,7 +213,8 @@ def _evaluate(task: Task, points: list[dict[str, Any]], saved: _Store, executor:
     if progress is not None:
         progress(total - len(pending), total)
     owned = executor is None and pending
-    pool = (cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count(), initializer=_init_worker)
+    pool = (cf.ProcessPoolExecutor(max_workers=max_workers or os.cpu_count(), initializer=_init_worker,
+                                  initargs=(os.getpid(),))
             if owned else executor)
     futures: dict[cf.Future, Mapping[str, Any]] = {}
     try:
@@ -235,19 +237,20 @@ def _evaluate(task: Task, points: list[dict[str, Any]], saved: _Store, executor:
     return computed
 
 
-def _init_worker() -> None:
-    """Initializer of the sweep's worker processes."""
+def _init_worker(parent: int) -> None:
+    """Initializer of the sweep's worker processes; ``parent`` is the sweep's process id."""
     # Ctrl-C reaches every process of the terminal: workers finish their point, the parent stops.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
-    _end_with_parent()
+    _end_with_parent(parent)
 
 
-def _end_with_parent() -> None:
+def _end_with_parent(parent: int) -> None:
     """End this process when its parent dies, even by SIGKILL (which runs no clean-up in the parent)."""
-    parent = os.getppid()
     if sys.platform.startswith("linux"):  # the kernel sends SIGKILL when the parent dies
         with contextlib.suppress(OSError, AttributeError):
             ctypes.CDLL(None, use_errno=True).prctl(_PR_SET_PDEATHSIG, signal.SIGKILL)
+    if os.getppid() != parent:  # it died before the guard above was set: nobody will collect our work
+        os.kill(os.getpid(), signal.SIGKILL)
     threading.Thread(target=_watch_parent, args=(parent,), name="bogie-parent-watch", daemon=True).start()
 
 

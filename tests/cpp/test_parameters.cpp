@@ -71,6 +71,7 @@ TEST_CASE("speed must be finite and within 1 to 1500 km/h") {
     CHECK_NOTHROW(validate_speed(97.2));
     try {
         validate_speed(1e-9 / 3.6);
+        FAIL("no exception");
     } catch (const std::invalid_argument& error) {
         CHECK(std::string(error.what()).find("[1, 1500] km/h") != std::string::npos);
     }

@@ -146,7 +146,7 @@ def test_sigint_of_optimize_names_what_to_do(tmp_path):
     process = subprocess.Popen([sys.executable, "-m", "bogie.cli", "optimize", "--quick", "--out", str(tmp_path)],
                                stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     deadline = time.time() + 60
-    while not list(tmp_path.glob("checkpoint_*")) and time.time() < deadline and process.poll() is None:
+    while not list(tmp_path.glob("checkpoint_*.npz")) and time.time() < deadline and process.poll() is None:
         time.sleep(0.05)
     process.send_signal(signal.SIGINT)
     _, err = process.communicate(timeout=60)

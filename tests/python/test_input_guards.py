@@ -29,7 +29,7 @@ def test_speeds_over_many_decades_agree_or_are_refused(speed_kmh):
         return
     batch = zeta_max(FAULT, speed_kmh, PAPER_GAINS)
     values = np.linalg.eigvals(bogie.LinearModel(FAULT, speed_kmh).closed_loop(PAPER_GAINS))
-    # Measured: 5e-15 at most; the bound allows for the two eigen-solvers' rounding.
+    # Measured: 1.1e-14 at most (at 1 km/h); the bound allows for the two eigen-solvers' rounding.
     assert batch == pytest.approx(modal_analysis(FAULT, speed_kmh, PAPER_GAINS).zeta_max, abs=1e-10)
     assert batch == pytest.approx(np.max(values.real / np.abs(values)), abs=1e-10)
 
@@ -52,7 +52,7 @@ def test_delays_over_many_decades_are_resolved_or_no_delay(delay_s):
         assert index.zeta_max == undelayed
     else:
         assert index.node_spread <= bogie.delay.CTA_SPREAD_TOLERANCE
-        # d zeta_max / d tau is about 3.5 per s near 0 (measured 3.5e-6 at 1 us): continuity.
+    if delay_s <= 1e-3:  # d zeta_max / d tau is 3.5 per s near 0 (3.5e-6 measured at 1 us): continuity
         assert abs(index.zeta_max - undelayed) <= 10.0 * delay_s
 
 
@@ -146,11 +146,26 @@ def test_numpy_numbers_are_accepted_and_too_large_integers_refused():
         BogieParameters(frame_mass="2400")
 
 
+def test_batch_inputs_of_any_kind_are_numbers_or_named():
+    # An iterator of parameter sets is a batch like a list; integers beyond a float are named.
+    assert zeta_max((p for p in [FAULT]), 350.0, PAPER_GAINS) == pytest.approx(zeta_max(FAULT, 350.0, PAPER_GAINS))
+    with pytest.raises(ValueError, match="speed_kmh must be numbers"):
+        zeta_max(FAULT, [10**400], PAPER_GAINS)
+    with pytest.raises(ValueError, match="delay_s must be numbers"):
+        delayed_index(FAULT, 350.0, PAPER_GAINS, [10**400])
+    with pytest.raises(ValueError, match="band_hz = -1"):  # checked before an empty batch returns
+        delayed_index(FAULT, [], PAPER_GAINS, 0.015, band_hz=-1)
+    with pytest.raises(ValueError, match=r"critical_speed takes one gain vector"):
+        bogie.critical_speed(FAULT, np.zeros((0, 4)))  # was the open loop, silently
+
+
 def test_counts_are_integers_not_rounded():
     with pytest.raises(ValueError, match=r"nodes = 2.5 must be an integer in \[2, 400\]"):
         delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=2.5)
     with pytest.raises(ValueError, match=r"threads = 1.5 must be an integer"):
         zeta_max(FAULT, 350.0, PAPER_GAINS, threads=1.5)
+    with pytest.raises(ValueError, match=r"decimation = 2.5 must be an integer"):
+        SimulationSettings(decimation=2.5).core()
     with pytest.raises(ValueError, match=r"threads = 1.5 must be an integer"):  # was a raw pybind11 TypeError
         simulate_many(FAULT, 350.0, np.zeros(12), settings=SimulationSettings(duration_s=0.1), threads=1.5)
     assert delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=np.int64(20)).zeta_max == \

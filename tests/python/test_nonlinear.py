@@ -55,8 +55,9 @@ def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, 
     # root: its envelope's rate and its frequency must be those of the eigen-analysis (the CTA's
     # rightmost root with delay). Measured: both agree to 1e-10 .. 2e-9 (RK4 at 2.5e-4 s, peak
     # fitting, the other modes' transient); the bound 1e-6 leaves a factor of 500. The start is
-    # 1e-10 m so that the fastest-growing motion (x 1e5 in 6 s) stays where friction at the top of
-    # its range (1e3) saturates nothing: the creep force is 1e-8 of mu N at the end.
+    # 1e-10 m so that the fastest-growing motion (rate 1.96 1/s at 560 km/h: e^11.8 = 1.3e5 in 6 s)
+    # stays where friction at the top of its range (1e3) saturates nothing: at 1e-6 m and the
+    # faster rate the test failed (rate off by 7e-4), at 1e-10 m it passes by the margin above.
     if delay_s:
         values = delayed_eigenvalues(LINEAR_LIMIT, speed_kmh, gains, delay_s)
         values = values[np.abs(values.imag) < 2 * np.pi * 60]

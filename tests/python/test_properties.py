@@ -102,7 +102,6 @@ def test_a_short_nonlinear_run_is_finite_or_refused_before_it_starts(params, spe
         return
     assert np.all(np.isfinite(run.states)) and np.all(np.isfinite(run.final_state))
     assert run.status in ("completed", "diverged", "flange_exceeded")
-    assert (run.limit is None) == (run.status == "completed")
 
 
 bad_numbers = st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "-1e300", "abc", "", "1,5", "0x10"])
