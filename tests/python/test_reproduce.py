@@ -94,9 +94,11 @@ def test_the_report_renders_in_a_headless_browser(smoke, tmp_path):
 
 
 def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
+    # Two steps, interrupted in the second's sweep: what a kill can cost is the same for every step,
+    # and the rerun of the whole reproduction was most of this file's time.
     _, reference = smoke
-    out = tmp_path / "b"
-    process = subprocess.Popen([*COMMAND, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+    out, only = tmp_path / "b", ["--only", "linear", "fig5"]
+    process = subprocess.Popen([*COMMAND, *only, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     store = out / "steps" / "fig5" / "fig5_store.jsonl"
     deadline = time.monotonic() + 600
@@ -110,10 +112,12 @@ def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
     assert process.returncode == 130 and "resume" in stderr
     assert (out / "steps" / "linear" / "done.json").exists() and not (out / "steps" / "fig5" / "done.json").exists()
     finished = json.loads((out / "steps" / "linear" / "done.json").read_text(encoding="utf-8"))
-    again = _run("--out", str(out))
+    again = _run(*only, "--out", str(out))
     assert again.returncode == 0, again.stderr[-3000:]
     summary = json.loads((out / "summary.json").read_text(encoding="utf-8"))
-    assert summary["headline"] == reference["headline"]
+    expected = {r["key"]: r for r in reference["headline"]}
+    assert {"zeta-paper-gains", "fig5-mass-500", "fig5-350-flat"} <= {r["key"] for r in summary["headline"]}
+    assert all(r == expected[r["key"]] for r in summary["headline"])  # the rows of the two steps, unchanged
     assert summary["steps"][0]["seconds"] == finished["seconds"]  # a finished step is not run again
     assert json.loads((out / "steps" / "linear" / "done.json").read_text(encoding="utf-8")) == finished
 
