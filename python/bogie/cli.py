@@ -3,9 +3,7 @@
 from __future__ import annotations
 
 import argparse
-import csv
 import functools
-import io
 import re
 import sys
 import traceback
@@ -17,127 +15,10 @@ import numpy as np
 
 from bogie._atomic import save_figure, write_atomically
 from bogie._json import dumps
+from bogie import cli_options as shared
 from bogie.model import PAPER_GAINS
 from bogie.nonlinear_cases import DESIGN_SPEED_KMH
-from bogie.parameters import BogieParameters, markdown_table
-
-
-def _parse_assignment(text: str) -> tuple[str, object]:
-    name, sep, value = text.partition("=")
-    if not sep:
-        raise argparse.ArgumentTypeError(f"--set takes NAME=VALUE, got {text!r}")
-    name = name.strip()
-    if name == "yaw_damper_fault":
-        if value.strip().lower() not in ("true", "false"):
-            raise argparse.ArgumentTypeError("yaw_damper_fault takes true or false")
-        return name, value.strip().lower() == "true"
-    try:
-        return name, float(value)
-    except ValueError:
-        raise argparse.ArgumentTypeError(f"--set {name}: {value!r} is not a number") from None
-
-
-def _common(parser: argparse.ArgumentParser, fault_by_default: bool = False, fault_option: bool = True) -> None:
-    group = parser.add_argument_group("bogie parameters")
-    group.add_argument("--params", type=Path, help="TOML parameter file (names not given keep the defaults)")
-    group.add_argument("--set", dest="overrides", action="append", default=[], type=_parse_assignment,
-                       metavar="NAME=VALUE", help="override one parameter (SI units); repeatable")
-    if not fault_option:  # the command sets the fault per study, as the paper does
-        parser.set_defaults(fault=False)
-    elif fault_by_default:  # the paper's design studies run at the faulty state
-        group.add_argument("--no-fault", dest="fault", action="store_false",
-                           help="design yaw damping instead of the paper's faulty state (the default here)")
-        parser.set_defaults(fault=True)
-    else:
-        group.add_argument("--fault", action="store_true", help="the paper's yaw-damper fault (c_sx at 1/4)")
-
-
-def _gains_options(parser: argparse.ArgumentParser) -> None:
-    group = parser.add_mutually_exclusive_group()
-    group.add_argument("--gains", type=float, nargs=4, metavar=("K1", "K2", "K3", "K4"),
-                       help="feedback gains: k1, k3 on the relative displacement [N/m], k2, k4 on the velocity [N s/m]")
-    group.add_argument("--paper-gains", action="store_true", help=f"the paper's gains {PAPER_GAINS}")
-
-
-def _params(args) -> BogieParameters:
-    params = BogieParameters.from_toml(args.params) if args.params else BogieParameters()
-    params = params.replace(**dict(args.overrides))
-    return params.with_yaw_damper_fault(True) if args.fault else params
-
-
-def _gains(args):
-    if getattr(args, "paper_gains", False):
-        return PAPER_GAINS
-    return tuple(args.gains) if getattr(args, "gains", None) else None
-
-
-def _sweep_options(parser: argparse.ArgumentParser, default_out: str) -> None:
-    """The options of every command that runs on the sweep engine."""
-    parser.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
-    parser.add_argument("--out", type=_output_folder, default=Path(default_out),
-                        help="output folder; its stores make an interrupted run resume")
-
-
-def _delays_s(args):
-    delays = getattr(args, "delay_ms", None)
-    return [d / 1000.0 for d in delays] if delays else None
-
-
-def _configuration(args, gains) -> str:
-    if getattr(args, "passive", False):
-        if gains is not None:
-            raise ValueError("--passive has no oscillators to feed back: drop --gains/--paper-gains")
-        return "passive"
-    return "with_oscillators"
-
-
-def _speed_grid(triple: Sequence[float], option: str) -> np.ndarray:
-    """``LOW HIGH N`` of a speed-grid option as N speeds [km/h]; ``ValueError`` naming a bad one."""
-    from bogie._inputs import check_speed_kmh, integer
-
-    low, high = check_speed_kmh(triple[0], f"{option} LOW"), check_speed_kmh(triple[1], f"{option} HIGH")
-    return np.linspace(low, high, integer(triple[2], f"{option} N", 2, 100000))
-
-
-def _write_json(path: Path | None, data) -> None:
-    """``data`` as JSON at ``path`` (its folder made; written atomically; never NaN), if given."""
-    if path is not None:
-        text = dumps(data, indent=2)  # refused before any folder is made
-        path.parent.mkdir(parents=True, exist_ok=True)
-        write_atomically(path, text)
-        print(f"wrote {path}")
-
-
-def _write_csv(path: Path, rows: Sequence[dict], fieldnames: Sequence[str]) -> None:
-    """Rows as CSV at ``path`` (its folder made; written atomically)."""
-    text = io.StringIO()
-    writer = csv.DictWriter(text, fieldnames=list(fieldnames), extrasaction="ignore", lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    write_atomically(path, text.getvalue())
-
-
-def _output_folder(text: str) -> Path:
-    """An ``--out`` folder: a path that is a folder or does not exist yet."""
-    path = Path(text)
-    try:
-        if path.exists() and not path.is_dir():
-            raise argparse.ArgumentTypeError(f"{text} exists and is not a folder")
-    except OSError as error:  # a name too long, a parent that cannot be searched
-        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
-    return path
-
-
-def _output_file(text: str) -> Path:
-    """A ``--json``/``--csv``/``--write`` file: not a folder (its missing folders are made)."""
-    path = Path(text)
-    try:
-        if path.is_dir():
-            raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
-    except OSError as error:
-        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
-    return path
+from bogie.parameters import markdown_table
 
 
 def cmd_params(args) -> None:
@@ -145,7 +26,7 @@ def cmd_params(args) -> None:
     if args.markdown:
         print(markdown_table())
         return
-    params = _params(args)
+    params = shared.params(args)
     print(params.table())
     if args.write:
         args.write.parent.mkdir(parents=True, exist_ok=True)
@@ -157,19 +38,19 @@ def cmd_stability(args) -> None:
     """`bogie stability`: the modes, damping ratios and zeta_max at one speed."""
     from bogie.stability import modal_analysis
 
-    gains = _gains(args)
-    result = modal_analysis(_params(args), args.speed_kmh, gains, _configuration(args, gains))
+    gains = shared.gains(args)
+    result = modal_analysis(shared.params(args), args.speed_kmh, gains, shared.configuration(args, gains))
     print(f"speed {args.speed_kmh:g} km/h, {result.configuration}, gains {gains}")
     print(result.table())
-    _write_json(args.json, result.to_dict())
+    shared.write_json(args.json, result.to_dict())
 
 
 def cmd_critical_speed(args) -> None:
     """`bogie critical-speed`: linear critical speeds with and without the fault."""
     from bogie.stability import critical_speed
 
-    base = _params(args)
-    gains = _gains(args)
+    base = shared.params(args)
+    gains = shared.gains(args)
     rows = []
     configurations = [("passive bogie (no oscillators)", "passive", None),
                       ("oscillators, no control", "with_oscillators", None)]
@@ -190,9 +71,9 @@ def cmd_critical_speed(args) -> None:
     print(f"{'yaw damper':<12}{'case':<{width + 2}}linear critical speed")
     for r in rows:
         print(f"{r['yaw_damper']:<12}{r['case']:<{width + 2}}{r['text']}")
-    _write_json(args.json, rows)
+    shared.write_json(args.json, rows)
     if args.csv:
-        _write_csv(args.csv, rows, ["yaw_damper", "case", "status", "critical_speed_kmh"])
+        shared.write_csv(args.csv, rows, ["yaw_damper", "case", "status", "critical_speed_kmh"])
         print(f"wrote {args.csv}")
 
 
@@ -205,24 +86,24 @@ def cmd_root_locus(args) -> None:
 
     from bogie.stability import root_locus
 
-    gains = _gains(args)
+    gains = shared.gains(args)
     if args.design_gains:
         from bogie.design import select_gains
 
         if gains is not None:
             raise ValueError("--design-gains chooses the gains: drop --gains/--paper-gains")
-        gains = tuple(float(g) for g in select_gains(_params(args), DESIGN_SPEED_KMH)["gains"])
+        gains = tuple(float(g) for g in select_gains(shared.params(args), DESIGN_SPEED_KMH)["gains"])
     label = f"{'fault' if args.fault else 'design'}, {'gains ' + str([round(g) for g in gains]) if gains else 'no control'}"
-    speeds = _speed_grid(args.speeds_kmh, "--speeds-kmh")
+    speeds = shared.speed_grid(args.speeds_kmh, "--speeds-kmh")
     if args.delay_ms is not None:
         from bogie.delay import delayed_root_locus
 
         if gains is None:
             raise ValueError("--delay-ms acts in the feedback: give --gains or --paper-gains")
-        locus = delayed_root_locus(_params(args), speeds, gains, args.delay_ms / 1000.0,
+        locus = delayed_root_locus(shared.params(args), speeds, gains, args.delay_ms / 1000.0,
                                    label=f"{label}, delay {args.delay_ms:g} ms")
     else:
-        locus = root_locus(_params(args), speeds, gains, _configuration(args, gains), label=label)
+        locus = root_locus(shared.params(args), speeds, gains, shared.configuration(args, gains), label=label)
     args.out.mkdir(parents=True, exist_ok=True)
     locus.to_csv(args.out / "root_locus.csv")
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.5))
@@ -243,32 +124,6 @@ def cmd_root_locus(args) -> None:
     print(f"wrote {args.out / 'root_locus.csv'}, root_locus.json and root_locus.png")
 
 
-class _ProgressBar:
-    """A tqdm bar fed by (done, total) or (generation, generations, best) callbacks."""
-
-    def __init__(self, description: str) -> None:
-        self.description, self.bar = description, None
-
-    def __call__(self, done: int, total: int, best: float | None = None) -> None:
-        from tqdm import tqdm
-
-        if self.bar is None:
-            self.bar = tqdm(total=total, initial=done, desc=self.description, unit="step", dynamic_ncols=True)
-        self.bar.update(done - self.bar.n)
-        if best is not None:
-            self.bar.set_postfix(zeta_max=f"{best:.4f}")
-
-    def close(self) -> None:
-        if self.bar is not None:
-            self.bar.close()
-
-    def __enter__(self) -> "_ProgressBar":
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.close()
-
-
 def cmd_optimize(args) -> None:
     """`bogie optimize`: NSGA-II Pareto fronts (Fig. 3) and the Eq. 13 gains; resumable."""
     import matplotlib
@@ -279,16 +134,16 @@ def cmd_optimize(args) -> None:
     from bogie.optimize import optimize_gains
 
     population, generations = (100, 100) if args.quick else (args.population, args.generations)
-    base = _params(args)
+    base = shared.params(args)
     masses = args.masses or [base.oscillator_mass]
     args.out.mkdir(parents=True, exist_ok=True)
     fig, axes = plt.subplots(1, len(masses), figsize=(6.5 * len(masses), 4.5), squeeze=False)
     for ax, mass in zip(axes[0], masses):
         tag = f"m{mass:g}kg"
-        with _ProgressBar(f"NSGA-II, m_o = {mass:g} kg") as bar:
+        with shared.ProgressBar(f"NSGA-II, m_o = {mass:g} kg") as bar:
             front = optimize_gains(base.replace(oscillator_mass=mass), args.speed_kmh, tuple(args.bounds), population,
                                    generations, args.seed, progress=bar, checkpoint=args.out / f"checkpoint_{tag}.npz",
-                                   driver=args.driver, delays_s=_delays_s(args))
+                                   driver=args.driver, delays_s=shared.delays_s(args))
         stem = front.save(args.out / f"pareto_front_{tag}")
         chosen = front.select(args.zeta_limit)
         front.plot(ax=ax, zeta_limit=args.zeta_limit)
@@ -320,12 +175,12 @@ def cmd_design_map(args) -> None:
         frequencies, ratios = design.PAPER_FREQUENCIES_HZ, design.PAPER_DAMPING_RATIOS
         masses_fig4, budget = design.MASS_EFFECT_MASSES_KG, {"population": 60, "generations": 300}
     args.out.mkdir(parents=True, exist_ok=True)
-    with _executor(args) as executor:
-        options = dict(params=_params(args), speed_kmh=args.speed_kmh, method=args.method, executor=executor, **budget)
-        with _ProgressBar("Fig. 2 points") as bar:
+    with shared.executor(args) as executor:
+        options = dict(params=shared.params(args), speed_kmh=args.speed_kmh, method=args.method, executor=executor, **budget)
+        with shared.ProgressBar("Fig. 2 points") as bar:
             fig2 = design.design_map(args.out / "fig2_store.jsonl", masses_kg=tuple(args.masses),
                                      frequencies_hz=frequencies, damping_ratios=ratios, progress=bar, **options)
-        with _ProgressBar("Fig. 4 points") as bar:
+        with shared.ProgressBar("Fig. 4 points") as bar:
             fig4 = design.mass_effect(args.out / "fig4_store.jsonl", masses_kg=masses_fig4, progress=bar, **options)
     fig2.save(args.out / "fig2_design_map.json")
     fig4.save(args.out / "fig4_mass_effect.json")
@@ -383,9 +238,9 @@ def cmd_delay_study(args) -> None:
         options["damping_ratios"] = tuple(args.damping_ratios)
     tag = f"fig{args.figure}" + (f"_{args.vary}" if args.figure == "8" else "")
     args.out.mkdir(parents=True, exist_ok=True)
-    with _executor(args) as executor:
-        with _ProgressBar(f"Fig. {args.figure} rows") as bar:
-            study = run(args.out / f"{tag}_store.jsonl", params=_params(args), executor=executor, progress=bar,
+    with shared.executor(args) as executor:
+        with shared.ProgressBar(f"Fig. {args.figure} rows") as bar:
+            study = run(args.out / f"{tag}_store.jsonl", params=shared.params(args), executor=executor, progress=bar,
                         **options)
     study.save(args.out / f"{tag}.json")
     save_figure(study.plot(), args.out / f"{tag}.png", dpi=110)
@@ -402,7 +257,7 @@ def cmd_delay_accuracy(args) -> None:
 
     from bogie.delay import cta_accuracy
 
-    result = cta_accuracy(_params(args), args.speed_kmh, _gains(args) or PAPER_GAINS, args.delay_ms / 1000.0)
+    result = cta_accuracy(shared.params(args), args.speed_kmh, shared.gains(args) or PAPER_GAINS, args.delay_ms / 1000.0)
     args.out.mkdir(parents=True, exist_ok=True)
     result.to_csv(args.out / "cta_accuracy.csv")
     ax = result.plot()
@@ -415,19 +270,11 @@ def cmd_delay_accuracy(args) -> None:
     print(f"wrote {args.out / 'cta_accuracy.csv'} and {args.out / 'cta_accuracy.png'}")
 
 
-def _executor(args):
-    import contextlib
-
-    from bogie.sweep import dask_executor
-
-    return dask_executor(args.dask) if args.dask else contextlib.nullcontext(None)
-
-
 def cmd_report(args) -> None:
     """`bogie report`: the linear analyses of the bogie with figures and a summary."""
     from bogie.report import linear_report, summary_table
 
-    summary = linear_report(_params(args), args.out, progress=lambda line: print(line, flush=True))
+    summary = linear_report(shared.params(args), args.out, progress=lambda line: print(line, flush=True))
     print(summary_table(summary))
     print(f"wrote {args.out}/summary.json, summary.md, root_loci.png, zeta_max_vs_speed.png")
 
@@ -437,7 +284,7 @@ def cmd_reproduce(args) -> None:
     from bogie.reproduce import reproduce
 
     level = "smoke" if args.smoke else "quick" if args.quick else "paper"
-    summary = reproduce(args.out, _params(args), level=level, only=args.only,
+    summary = reproduce(args.out, shared.params(args), level=level, only=args.only,
                         progress=lambda line: print(line, flush=True))
     rows = summary["headline"]
     width = max((len(r["claim"]) for r in rows), default=10)
@@ -476,32 +323,32 @@ def build_parser() -> argparse.ArgumentParser:
     sub = parser.add_subparsers(dest="command", required=True)
 
     p = sub.add_parser("params", help="show the parameters (name, value, unit, meaning); write a TOML file")
-    _common(p)
-    p.add_argument("--write", type=_output_file, help="write the parameters to this TOML file")
+    shared.common(p)
+    p.add_argument("--write", type=shared.output_file, help="write the parameters to this TOML file")
     p.add_argument("--markdown", action="store_true", help="print the documentation's table of every parameter")
     p.set_defaults(run=cmd_params)
 
     p = sub.add_parser("stability", help="modes, damping ratios and zeta_max at one speed")
-    _common(p)
-    _gains_options(p)
+    shared.common(p)
+    shared.gains_options(p)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="running speed [km/h] (default 350)")
     p.add_argument("--passive", action="store_true", help="the bogie without the oscillators")
-    p.add_argument("--json", type=_output_file, help="write the modes to this JSON file")
+    p.add_argument("--json", type=shared.output_file, help="write the modes to this JSON file")
     p.set_defaults(run=cmd_stability)
 
     p = sub.add_parser("critical-speed", help="linear critical speeds with and without the fault")
-    _common(p)
-    _gains_options(p)
+    shared.common(p)
+    shared.gains_options(p)
     p.add_argument("--range-kmh", type=float, nargs=2, default=(20.0, 800.0), metavar=("LOW", "HIGH"),
                    help="speed range searched [km/h] (default 20 800)")
     p.add_argument("--delay-ms", type=float, help="control delay [ms] for the controlled case (CTA, band-limited index)")
-    p.add_argument("--json", type=_output_file, help="write the results to this JSON file")
-    p.add_argument("--csv", type=_output_file, help="write the results to this CSV file")
+    p.add_argument("--json", type=shared.output_file, help="write the results to this JSON file")
+    p.add_argument("--csv", type=shared.output_file, help="write the results to this CSV file")
     p.set_defaults(run=cmd_critical_speed)
 
     p = sub.add_parser("root-locus", help="root locus over speed: CSV data and a figure like the paper's Fig. 9")
-    _common(p)
-    _gains_options(p)
+    shared.common(p)
+    shared.gains_options(p)
     p.add_argument("--speeds-kmh", type=float, nargs=3, default=(20.0, 600.0, 30), metavar=("LOW", "HIGH", "N"),
                    help="N speeds from LOW to HIGH [km/h] (default: the paper's 20 600 30)")
     p.add_argument("--design-gains", action="store_true",
@@ -511,11 +358,11 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--delay-ms", type=float, help="control delay [ms] (Fig. 9 c-f): roots of the CTA in the band")
     p.add_argument("--max-frequency-hz", type=float, default=40.0, help="frequency axis limit of the full view")
     p.add_argument("--zoom-frequency-hz", type=float, default=10.0, help="frequency limit of the enlarged view")
-    p.add_argument("--out", type=_output_folder, default=Path("root-locus"), help="output folder")
+    p.add_argument("--out", type=shared.output_folder, default=Path("root-locus"), help="output folder")
     p.set_defaults(run=cmd_root_locus)
 
     p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
-    _common(p, fault_by_default=True)
+    shared.common(p, fault_by_default=True)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
     p.add_argument("--masses", type=float, nargs="+", metavar="KG",
                    help="one front per oscillator mass [kg] (Fig. 3: --masses 10 850); default: the parameters' mass")
@@ -530,22 +377,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="design for a control delay [ms]; several values: the worst case over them")
     p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
                    help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
-    p.add_argument("--out", type=_output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "
+    p.add_argument("--out", type=shared.output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "
                    "while running: rerun the same command to resume)")
     p.set_defaults(run=cmd_optimize)
 
     p = sub.add_parser("design-map", help="Figs. 2 and 4: minimum zeta_max over oscillator frequency, damping, mass")
-    _common(p, fault_by_default=True)
+    shared.common(p, fault_by_default=True)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
     p.add_argument("--masses", type=float, nargs="+", default=[10.0, 850.0], help="Fig. 2 masses [kg]")
     p.add_argument("--method", choices=("de", "nsga2"), default="de",
                    help="de: differential evolution on zeta_max (fast, validated); nsga2: the front's minimum")
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
-    _sweep_options(p, "design-map")
+    shared.sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map)
 
     p = sub.add_parser("delay-study", help="Figs. 5-8: zeta_max against the control delay, delay maps, robustness; gains by Eq. 13")
-    _common(p, fault_by_default=True)
+    shared.common(p, fault_by_default=True)
     p.add_argument("--figure", choices=("5", "6", "7", "8"), default="5",
                    help="5: delays x masses; 6: delays x suspension; 7: f_o x xi_o maps at 0 and 15 ms; "
                         "8: robustness of a 350 km/h design (see --vary)")
@@ -558,15 +405,15 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--delays-ms", type=float, nargs="+", help="delays [ms] (default 0 to 100 in steps of 5)")
     p.add_argument("--frequencies-hz", type=float, nargs="+", help="Figs. 6-8: oscillator frequencies f_o [Hz]")
     p.add_argument("--damping-ratios", type=float, nargs="+", help="Figs. 6, 7: oscillator damping ratios xi_o [-]")
-    _sweep_options(p, "delay-study")
+    shared.sweep_options(p, "delay-study")
     p.set_defaults(run=cmd_delay_study)
 
     p = sub.add_parser("delay-accuracy", help="CTA root error against Newton-refined roots, by number of nodes")
-    _common(p, fault_by_default=True)
-    _gains_options(p)
+    shared.common(p, fault_by_default=True)
+    shared.gains_options(p)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
     p.add_argument("--delay-ms", type=float, default=15.0, help="delay [ms] (default 15)")
-    p.add_argument("--out", type=_output_folder, default=Path("delay-accuracy"), help="output folder")
+    p.add_argument("--out", type=shared.output_folder, default=Path("delay-accuracy"), help="output folder")
     p.set_defaults(run=cmd_delay_accuracy)
 
     from bogie.cli_nonlinear import add_parsers as add_nonlinear_parsers
@@ -575,19 +422,19 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("reproduce", help="every study of the paper (Figs. 2-11 and its numbers) and an HTML "
                                           "report of ours against the paper's; resumes after an interruption")
-    _common(p, fault_option=False)
+    shared.common(p, fault_option=False)
     level = p.add_mutually_exclusive_group()
     level.add_argument("--quick", action="store_true", help="reduced grids and budgets: 4 minutes instead of 30 on 2 cores")
     level.add_argument("--smoke", action="store_true",
                        help="the smallest grids that give every number: checks the pipeline (what CI runs)")
     p.add_argument("--only", nargs="+", metavar="STEP", help="run only these steps (names as in the report)")
-    p.add_argument("--out", type=_output_folder, default=Path("bogie-reproduce"),
+    p.add_argument("--out", type=shared.output_folder, default=Path("bogie-reproduce"),
                    help="output folder (default bogie-reproduce); rerun the same command to resume")
     p.set_defaults(run=cmd_reproduce)
 
     p = sub.add_parser("report", help="the linear analyses of the bogie, figures and summary")
-    _common(p)
-    p.add_argument("--out", type=_output_folder, default=Path("bogie-report"), help="output folder (default bogie-report)")
+    shared.common(p)
+    p.add_argument("--out", type=shared.output_folder, default=Path("bogie-report"), help="output folder (default bogie-report)")
     p.set_defaults(run=cmd_report)
     return parser
 

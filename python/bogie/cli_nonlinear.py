@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from bogie import cli
+from bogie import cli_options as shared
 from bogie._atomic import save_figure, write_atomically
 from bogie._json import dumps
 from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings
@@ -33,10 +33,10 @@ def _geometry(args) -> ContactGeometry | None:
 
 def _custom_case(args) -> NonlinearCase | None:
     """A case from --gains/--paper-gains/--passive and --delay-ms, when any is given."""
-    gains = cli._gains(args)
+    gains = shared.gains(args)
     if gains is None and not args.passive:
         return None
-    params = cli._params(args)
+    params = shared.params(args)
     oscillator = None if gains is None else (params.oscillator_frequency, params.oscillator_damping_ratio)
     return NonlinearCase("custom", "(custom) " + ("passive" if gains is None else f"gains {gains}"),
                          params.yaw_damper_fault, oscillator, (args.delay_ms or 0.0) / 1000.0, gains)
@@ -49,7 +49,7 @@ def cmd_simulate(args) -> None:
     matplotlib.use("Agg")
     from bogie.time_histories import time_histories
 
-    base = cli._params(args)
+    base = shared.params(args)
     custom = _custom_case(args)
     cases = [custom] if custom else select_cases(figure_10_cases(), args.cases)
     cases = with_gains(cases, base)
@@ -74,7 +74,7 @@ def cmd_simulate(args) -> None:
 
 def _figure_11(args, names):
     """The parameters and the Fig. 11 cases named (all when none), with their gains."""
-    base = cli._params(args)
+    base = shared.params(args)
     return base, with_gains(select_cases(figure_11_cases(args.harder_hz), names), base)
 
 
@@ -83,7 +83,7 @@ def _diagrams(args, cases, base, executor):
     from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, DEFAULT_SPEEDS_KMH, bifurcation_diagrams
 
     if args.speeds_kmh:
-        speeds = cli._speed_grid(args.speeds_kmh, "--speeds-kmh")
+        speeds = shared.speed_grid(args.speeds_kmh, "--speeds-kmh")
     else:
         speeds = np.linspace(200.0, 700.0, 11) if args.quick else DEFAULT_SPEEDS_KMH
     amplitudes = (np.asarray(args.amplitudes_mm) / 1000.0 if args.amplitudes_mm
@@ -92,7 +92,7 @@ def _diagrams(args, cases, base, executor):
     settings = SimulationSettings(step_s=args.step_ms / 1000.0, duration_s=duration, decimation=0,
                                   window_s=min(2.0, duration / 4))
     args.out.mkdir(parents=True, exist_ok=True)
-    with cli._ProgressBar("bifurcation points") as bar:
+    with shared.ProgressBar("bifurcation points") as bar:
         return bifurcation_diagrams(cases, args.out / "fig11_store.jsonl", base, speeds, amplitudes, settings,
                                     refine_tolerance_kmh=2.0 if args.quick else 1.0, geometry=_geometry(args),
                                     initial=args.initial, executor=executor, progress=bar)
@@ -135,14 +135,14 @@ def cmd_bifurcation(args) -> None:
     matplotlib.use("Agg")
 
     base, cases = _figure_11(args, args.cases)
-    with cli._executor(args) as executor:
+    with shared.executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
     save_figure(_panels(diagrams), args.out / "fig11.png", dpi=100)
     for diagram in diagrams:
         diagram.save(args.out / f"fig11_{diagram.case}.json")
     summary = [d.summary() for d in diagrams]
     write_atomically(args.out / "fig11_summary.json", dumps(summary))
-    cli._write_csv(args.out / "critical_speeds.csv", summary, list(summary[0]))
+    shared.write_csv(args.out / "critical_speeds.csv", summary, list(summary[0]))
     print("critical speeds [km/h]: linear (eigen-analysis), nonlinear (fold of the followed branch, or the Hopf "
           "point), lowest grid speed where a brute-force run hunts, the paper's nonlinear")
     _table(summary, [("case", "case", 16), ("linear", "linear_critical_kmh", 10),
@@ -159,9 +159,9 @@ def cmd_continuation(args) -> None:
     from bogie.continuation_study import continuation_study
 
     base, cases = _figure_11(args, args.cases)
-    with cli._executor(args) as executor:
+    with shared.executor(args) as executor:
         diagrams = _diagrams(args, cases, base, executor)
-        with cli._ProgressBar("branches") as bar:
+        with shared.ProgressBar("branches") as bar:
             branches = continuation_study(cases, args.out / "continuation_store.jsonl", base, executor=executor,
                                           progress=bar)
     save_figure(_panels(diagrams, branches), args.out / "continuation.png", dpi=100)
@@ -222,7 +222,7 @@ def _harder_option(parser) -> None:
 
 def _diagram_options(parser, cases_help: str) -> None:
     """The options of the commands that draw the brute-force Fig. 11 diagrams."""
-    cli._common(parser)
+    shared.common(parser)
     parser.add_argument("--cases", nargs="+", metavar="NAME", help=cases_help)
     _harder_option(parser)
     parser.add_argument("--speeds-kmh", type=float, nargs=3, metavar=("LOW", "HIGH", "COUNT"),
@@ -241,8 +241,8 @@ def add_parsers(sub) -> None:
     """The nonlinear subcommands on the ``bogie`` parser."""
     names10 = ", ".join(c.name for c in figure_10_cases())
     p = sub.add_parser("simulate", help="Fig. 10: time histories of the nonlinear bogie (or one custom case)")
-    cli._common(p)
-    cli._gains_options(p)
+    shared.common(p)
+    shared.gains_options(p)
     p.add_argument("--passive", action="store_true", help="custom case: the bogie without oscillators")
     p.add_argument("--delay-ms", type=float, help="custom case: control delay [ms]")
     p.add_argument("--cases", nargs="+", metavar="NAME", help=f"Fig. 10 cases to run (default all: {names10})")
@@ -252,22 +252,22 @@ def add_parsers(sub) -> None:
     p.add_argument("--impulse-ms", type=float, default=20.0, help="... lasting this long [ms] (default 20) ...")
     p.add_argument("--impulse-at-s", type=float, default=0.0, help="... starting at this time [s] (default 0)")
     _integration_options(p, 10.0)
-    p.add_argument("--out", type=cli._output_folder, default=Path("simulate"), help="output folder")
+    p.add_argument("--out", type=shared.output_folder, default=Path("simulate"), help="output folder")
     p.set_defaults(run=cmd_simulate)
 
     p = sub.add_parser("bifurcation", help="Fig. 11: hunting bifurcation diagrams, linear and nonlinear critical speeds")
     _diagram_options(p, "Fig. 11 cases (default all)")
-    cli._sweep_options(p, "bifurcation")
+    shared.sweep_options(p, "bifurcation")
     p.set_defaults(run=cmd_bifurcation)
 
     p = sub.add_parser("continuation", help="hunting branches by shooting and continuation: folds, Hopf points, "
                                              "stability, over the brute-force diagrams")
     _diagram_options(p, "Fig. 11 cases (default all)")
-    cli._sweep_options(p, "continuation")
+    shared.sweep_options(p, "continuation")
     p.set_defaults(run=cmd_continuation)
 
     p = sub.add_parser("ramp-test", help="speed falls slowly from a hunting state: where does hunting stop?")
-    cli._common(p)
+    shared.common(p)
     p.add_argument("--case", default="passive-fault", help="a Fig. 11 case (default passive-fault)")
     _harder_option(p)
     p.add_argument("--from-kmh", type=float, help="start speed [km/h] (default 1.1 x the linear critical speed)")
@@ -277,5 +277,5 @@ def add_parsers(sub) -> None:
     p.add_argument("--threshold-mm", type=float, default=1.0, help="hunting has stopped below this |y_w1| [mm]")
     p.add_argument("--step-ms", type=float, default=0.5, help="RK4 step [ms] (default 0.5)")
     _geometry_option(p)
-    p.add_argument("--out", type=cli._output_folder, default=Path("ramp-test"), help="output folder")
+    p.add_argument("--out", type=shared.output_folder, default=Path("ramp-test"), help="output folder")
     p.set_defaults(run=cmd_ramp_test)

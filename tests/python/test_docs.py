@@ -143,3 +143,18 @@ def test_every_public_function_and_class_has_a_docstring():
                 missing.append(f"{name}.{member.name}")
     assert checked > 100
     assert not missing, f"public objects without a docstring ({len(missing)}): {', '.join(missing)}"
+
+
+def test_the_compiled_modules_stub_names_every_public_name():
+    # python/bogie/_core.pyi (pybind11-stubgen) is what editors and type checkers see: it must not
+    # fall behind the bindings.
+    import ast
+
+    from bogie import _core
+
+    stub = ast.parse((Path(__file__).parents[2] / "python" / "bogie" / "_core.pyi").read_text(encoding="utf-8"))
+    declared = {node.name for node in stub.body if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
+    declared |= {t.id for node in stub.body if isinstance(node, (ast.Assign, ast.AnnAssign))
+                 for t in (node.targets if isinstance(node, ast.Assign) else [node.target]) if isinstance(t, ast.Name)}
+    public = {name for name in dir(_core) if not name.startswith("_")}
+    assert public <= declared, f"missing from _core.pyi (rerun pybind11-stubgen bogie._core): {sorted(public - declared)}"
