@@ -285,7 +285,7 @@ def cmd_reproduce(args) -> None:
 
     level = "smoke" if args.smoke else "quick" if args.quick else "paper"
     summary = reproduce(args.out, shared.params(args), level=level, only=args.only,
-                        progress=lambda line: print(line, flush=True))
+                        progress=lambda line: print(line, flush=True), run_command=main)
     rows = summary["headline"]
     width = max((len(r["claim"]) for r in rows), default=10)
     print(f"\n{'claim':<{min(width, 90)}}  {'paper':>22}  {'ours':>12}  verdict")

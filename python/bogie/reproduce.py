@@ -213,19 +213,20 @@ def reproduce(
     level: str = "paper",
     only: Sequence[str] | None = None,
     progress: Callable[[str], None] | None = None,
-    run_command: Callable[[Sequence[str]], int] | None = None,
+    *,
+    run_command: Callable[[Sequence[str]], int],
 ) -> dict[str, Any]:
     """Run every step (or those named in ``only``) at settings ``level`` (:data:`LEVELS`) into
     ``out``, then write ``summary.json`` and ``report.html``, which cover every finished step of
     the folder (``only`` chooses what runs, not what is reported). Finished steps are not run
     again; an interrupted run raises :class:`bogie.sweep.SweepInterrupted` and resumes when called
-    again. ``progress`` receives a line per step. Returns the summary.
+    again. ``progress`` receives a line per step. ``run_command(argv)`` runs one step's ``bogie``
+    command and returns its exit code (the command line passes its own ``main``; the library does
+    not import the CLI). Returns the summary.
 
     The folder is locked while the run lasts (a second run on it raises
     :class:`bogie._lock.FolderInUseError`); ``ValueError`` if it, ``steps/`` or a step's folder is a
     symbolic link."""
-    from bogie.cli import main
-
     params = params if params is not None else BogieParameters()
     out = Path(out)
     every = steps(level)
@@ -237,7 +238,7 @@ def reproduce(
     chosen = [s for s in every if not only or s.name in only]
     with folder_lock(own_folder(out), "bogie reproduce"):  # after the checks: a refused call leaves no folder
         _claim_folder(out, level, params)
-        return _run_steps(out, level, params, every, chosen, progress or (lambda line: None), run_command or main)
+        return _run_steps(out, level, params, every, chosen, progress or (lambda line: None), run_command)
 
 
 def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[Step], chosen: Sequence[Step],

@@ -61,7 +61,9 @@ def test_a_figure_that_is_a_link_is_not_embedded(tmp_path):
 
 
 def test_only_chooses_what_runs_and_the_summary_covers_every_finished_step(tmp_path):
-    first = reproduce(tmp_path, level="smoke", only=["linear"])
+    from bogie.cli import main
+
+    first = reproduce(tmp_path, level="smoke", only=["linear"], run_command=main)
     assert [s["name"] for s in first["steps"]] == ["linear"] and first["headline"]
     calls = []
     summary = reproduce(tmp_path, level="smoke", only=["critical-15ms"],
