@@ -23,7 +23,8 @@ from bogie.nonlinear import SimulationSettings, simulate
 from bogie.stability import eigenvalues, modal_analysis, zeta_max
 
 SPECS = {spec["name"]: spec for spec in bogie.PARAMETER_SPECS}
-FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+# derandomize: CI sees the same examples on every run (a failure is reproducible, never a flake).
+FAST = settings(max_examples=60, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.too_slow])
 
 
 def in_range(spec) -> st.SearchStrategy[float]:
@@ -49,6 +50,13 @@ gain_vectors = st.tuples(*[st.floats(-1e5, 1e5)] * 4)
 def test_the_index_is_finite_and_the_same_by_every_path(params, speed, gains):
     batch = zeta_max(params, speed, gains)
     assert math.isfinite(batch)
+    # Where a mode's |lambda| is within the solvers' error (about eps |A|) of 0, the sign of its real
+    # part, and so zeta = +-1, is rounding: found by this test (|A| = 2e11, |lambda| = 2e-3). Such a
+    # bogie has no well-defined index; the two solvers are compared where it has one.
+    matrix = bogie.LinearModel(params, speed).closed_loop(gains)
+    values = np.linalg.eigvals(matrix)
+    resolved = np.abs(values) > bogie.stability.DEFAULT_NEUTRAL_TOLERANCE
+    assume(np.min(np.abs(values[resolved])) > 1e4 * np.finfo(float).eps * np.linalg.norm(matrix, 1))
     # The batch (Hessenberg QR) and the modal analysis (Eigen's solver on the balanced matrix) are
     # two solvers: they agree to 1e-7 in zeta over these ranges (the eigenvalues' error is about
     # eps |A| against the slowest mode's |lambda|; the worst measured by this test was 4e-10).
@@ -80,7 +88,7 @@ def test_the_delayed_index_at_zero_delay_is_the_undelayed_one(params, speed, gai
                                                                                                  abs=1e-15)
 
 
-@settings(max_examples=25, deadline=None)
+@settings(max_examples=25, deadline=None, derandomize=True)
 @given(params=parameter_sets, speed=speeds, gains=gain_vectors, delay=st.floats(2e-6, 0.05))
 def test_the_delayed_index_is_finite(params, speed, gains, delay):
     try:
@@ -91,7 +99,7 @@ def test_the_delayed_index_is_finite(params, speed, gains, delay):
     assert math.isfinite(index.zeta_max) and math.isfinite(index.spectral_abscissa)
 
 
-@settings(max_examples=20, deadline=None)
+@settings(max_examples=20, deadline=None, derandomize=True)
 @given(params=parameter_sets, speed=speeds, controlled=st.booleans())
 def test_a_short_nonlinear_run_is_finite_or_refused_before_it_starts(params, speed, controlled):
     gains = bogie.PAPER_GAINS if controlled else None
@@ -107,7 +115,7 @@ def test_a_short_nonlinear_run_is_finite_or_refused_before_it_starts(params, spe
 bad_numbers = st.sampled_from(["nan", "inf", "-inf", "-1", "0", "1e400", "-1e300", "abc", "", "1,5", "0x10"])
 
 
-@settings(max_examples=80, deadline=None)
+@settings(max_examples=80, deadline=None, derandomize=True)
 @given(data=st.data())
 def test_bad_command_lines_exit_2_with_one_line_and_no_traceback(data, tmp_path_factory):
     value = data.draw(bad_numbers)
