@@ -14,9 +14,9 @@ from pathlib import Path
 
 
 from bogie import BogieParameters
-from bogie.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, DEFAULT_SPEEDS_KMH, bifurcation_diagrams, mode_states
+from bogie.nonlinear.bifurcation import DEFAULT_AMPLITUDES_M, DEFAULT_SETTINGS, DEFAULT_SPEEDS_KMH, bifurcation_diagrams, mode_states
 from bogie.nonlinear import simulate
-from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
+from bogie.nonlinear.cases import figure_11_cases, select_cases, with_gains
 
 
 def main() -> None:

@@ -18,9 +18,9 @@ from pathlib import Path
 import numpy as np
 
 from bogie import BogieParameters
-from bogie.bifurcation import bifurcation_diagrams, linear_critical_kmh
-from bogie.continuation import continue_branch
-from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
+from bogie.nonlinear.bifurcation import bifurcation_diagrams, linear_critical_kmh
+from bogie.nonlinear.continuation import continue_branch
+from bogie.nonlinear.cases import figure_11_cases, select_cases, with_gains
 
 
 def main() -> None:

@@ -13,7 +13,7 @@ from _timing import best_time
 
 from bogie import PAPER_GAINS, BogieParameters
 from bogie import delay
-from bogie.numpy_reference import zeta_max_of_matrices
+from bogie.linear.numpy_reference import zeta_max_of_matrices
 
 
 def main() -> None:

@@ -24,7 +24,7 @@ from scipy.integrate import solve_ivp
 
 from bogie import BogieParameters
 from bogie.nonlinear import SimulationSettings, simulate, simulate_many
-from bogie.numpy_reference import NonlinearNumpyModel
+from bogie.linear.numpy_reference import NonlinearNumpyModel
 
 try:
     from numba import njit

@@ -16,8 +16,8 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.optimize import minimize
 
 from bogie import BogieParameters, LinearModel, numpy_reference
-from bogie.optimize import ParetoFront, optimize_gains
-from bogie.numpy_reference import NumpyGainProblem, NumpyModel
+from bogie.design.optimize import ParetoFront, optimize_gains
+from bogie.linear.numpy_reference import NumpyGainProblem, NumpyModel
 
 
 class NumpyPygmoProblem:

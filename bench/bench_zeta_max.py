@@ -15,8 +15,8 @@ from _timing import best_time
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
-from bogie.numpy_reference import closed_loops as numpy_closed_loops
-from bogie.numpy_reference import zeta_max_of_matrices as numpy_zeta_max
+from bogie.linear.numpy_reference import closed_loops as numpy_closed_loops
+from bogie.linear.numpy_reference import zeta_max_of_matrices as numpy_zeta_max
 
 
 def main() -> None:

@@ -16,13 +16,14 @@ if ! "$python" -c "import pdoc" 2>/dev/null; then
   exit 1
 fi
 
-# bogie's __init__ has an __all__ that names functions and classes, and pdoc documents only the
-# submodules named there: list every public submodule (no leading underscore) explicitly.
+# bogie's packages have an __all__ that names functions and classes, and pdoc documents only the
+# submodules named there: list every public module (no part with a leading underscore) explicitly.
 read -r -a modules < <("$python" -c '
 import pkgutil
 import bogie
-names = sorted(m.name for m in pkgutil.iter_modules(bogie.__path__) if not m.name.startswith("_"))
-print(" ".join(["bogie"] + ["bogie." + name for name in names]))
+names = sorted(m.name for m in pkgutil.walk_packages(bogie.__path__, "bogie.")
+               if not any(part.startswith("_") for part in m.name.split(".")))
+print(" ".join(["bogie"] + names))
 ')
 version=$("$python" -c 'import bogie; print(bogie.__version__)')
 

@@ -4,9 +4,9 @@ The linear model and stability analysis of Yao, Li, Sardahi & Sun (Vehicle Syste
 2019). SI units inside; speeds at the interface are in km/h and named ``speed_kmh``.
 """
 
-from bogie.parameters import PARAMETER_SPECS, SCENARIOS, BogieParameters, scenario
-from bogie.model import DOF_NAMES, PAPER_GAINS, LinearModel
-from bogie.stability import (
+from bogie.linear.parameters import PARAMETER_SPECS, SCENARIOS, BogieParameters, scenario
+from bogie.linear.model import DOF_NAMES, PAPER_GAINS, LinearModel
+from bogie.linear.stability import (
     CriticalSpeed,
     ModalAnalysis,
     RootLocus,

@@ -28,9 +28,9 @@ from typing import Any, Callable, Iterator, Mapping, Sequence
 
 import numpy as np
 
-from bogie._json import dumps
-from bogie._atomic import NO_LINK, refuse_link, write_atomically
-from bogie._lock import folder_lock
+from bogie._internal.jsonio import dumps
+from bogie._internal.atomic import NO_LINK, refuse_link, write_atomically
+from bogie._internal.lock import folder_lock
 
 Task = Callable[[Mapping[str, Any]], Mapping[str, Any]]
 Progress = Callable[[int, int], None]  # (points done, points in the grid)
@@ -188,7 +188,7 @@ def run_sweep(
     resumed by a different sweep. ``executor``: any ``concurrent.futures`` executor (default: a
     process pool of ``max_workers`` processes, all cores, which end if this process dies).
     The store is locked (``<store>.lock``) while the sweep runs: a second sweep on it raises
-    :class:`bogie._lock.FolderInUseError`.
+    :class:`bogie._internal.lock.FolderInUseError`.
     """
     if header is None:
         function = getattr(task, "func", task)  # functools.partial: name the function it wraps

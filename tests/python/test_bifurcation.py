@@ -6,11 +6,11 @@ import numpy as np
 import pytest
 
 from bogie import BogieParameters
-from bogie.bifurcation import (CYCLE, DECAYS, DIVERGED, FLANGE_EXCEEDED, GROWING, bifurcation_diagrams, classify,
+from bogie.nonlinear.bifurcation import (CYCLE, DECAYS, DIVERGED, FLANGE_EXCEEDED, GROWING, bifurcation_diagrams, classify,
                                ramp_test)
 from bogie.cli import main
 from bogie.nonlinear import SimulationSettings
-from bogie.nonlinear_cases import figure_10_cases, figure_11_cases, select_cases, with_gains
+from bogie.nonlinear.cases import figure_10_cases, figure_11_cases, select_cases, with_gains
 
 BASE = BogieParameters()
 SPEEDS = np.linspace(220.0, 380.0, 9)
@@ -106,7 +106,7 @@ def test_bifurcation_command_tabulates_critical_speeds(tmp_path, capsys):
                  "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "passive-fault" in out and "333.2" in out
-    summary = json.loads((tmp_path / "fig11_summary.json").read_text())
+    summary = json.loads((tmp_path / "fig11_summary.json").read_text())["cases"]
     assert summary[0]["nonlinear_critical_kind"] == "fold"
     assert (tmp_path / "fig11.png").stat().st_size > 10_000
     assert (tmp_path / "critical_speeds.csv").read_text().startswith("case,title,linear_critical_kmh")

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from bogie import BogieParameters
-from bogie.optimize import CHECKPOINT_FORMAT, optimize_gains
+from bogie.design.optimize import CHECKPOINT_FORMAT, optimize_gains
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 RUN = {"population": 12, "generations": 12, "seed": 4, "checkpoint_every": 3}

@@ -27,7 +27,7 @@ def test_critical_speed_table_with_and_without_fault(tmp_path, capsys):
     out = tmp_path / "crit.json"
     assert main(["critical-speed", "--params", str(params), "--gains", "1858", "40630", "1858", "40630",
                  "--json", str(out), "--csv", str(tmp_path / "crit.csv")]) == 0
-    rows = json.loads(out.read_text())
+    rows = json.loads(out.read_text())["cases"]
     assert [r["yaw_damper"] for r in rows] == ["design"] * 3 + ["fault"] * 3
     expected = critical_speed(BogieParameters(yaw_damping=400e3, yaw_damper_fault=True), configuration="passive")
     assert rows[3]["critical_speed_kmh"] == pytest.approx(expected.speed_kmh)
@@ -63,7 +63,7 @@ def test_bad_input_exits_with_a_message(capsys):
 def test_delay_options_of_critical_speed_and_root_locus(tmp_path, capsys):
     out = tmp_path / "crit.json"
     assert main(["critical-speed", "--fault", "--paper-gains", "--delay-ms", "15", "--json", str(out)]) == 0
-    rows = json.loads(out.read_text())
+    rows = json.loads(out.read_text())["cases"]
     expected = critical_speed(BogieParameters(yaw_damper_fault=True), (1858.0, 40630.0, 1858.0, 40630.0),
                               delay_s=0.015)
     assert rows[-1]["critical_speed_kmh"] == pytest.approx(expected.speed_kmh) and "15 ms" in rows[-1]["case"]

@@ -9,7 +9,7 @@ import time
 
 import pytest
 
-import bogie.cli
+import bogie.cli.linear
 from bogie.cli import build_parser, main
 from bogie.sweep import SweepInterrupted
 
@@ -123,10 +123,10 @@ def test_interruptions_say_what_to_do_once(capsys, monkeypatch):
     def sweep_interrupted(args):
         raise SweepInterrupted("interrupted: 3 of 9 points are saved in s.jsonl; run again to resume")
 
-    monkeypatch.setattr(bogie.cli, "cmd_params", interrupted)
+    monkeypatch.setattr(bogie.cli.linear, "cmd_params", interrupted)
     code, _, err = run(capsys, "params")
     assert code == 130 and err == "bogie params: interrupted; rerun the same command to resume\n"
-    monkeypatch.setattr(bogie.cli, "cmd_params", sweep_interrupted)
+    monkeypatch.setattr(bogie.cli.linear, "cmd_params", sweep_interrupted)
     code, _, err = run(capsys, "params")
     assert code == 130 and err.count("resume") == 1 and "3 of 9 points are saved" in err
 
@@ -135,7 +135,7 @@ def test_a_bug_shows_its_traceback_and_says_so(capsys, monkeypatch):
     def broken(args):
         raise ZeroDivisionError("a bug")
 
-    monkeypatch.setattr(bogie.cli, "cmd_params", broken)
+    monkeypatch.setattr(bogie.cli.linear, "cmd_params", broken)
     code, _, err = run(capsys, "params")
     assert code == 1 and "Traceback" in err and "ZeroDivisionError: a bug" in err
     assert "internal error (a bug in bogie, not in your input)" in err

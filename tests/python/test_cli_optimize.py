@@ -3,7 +3,7 @@ import json
 import numpy as np
 
 from bogie.cli import main
-from bogie.optimize import ParetoFront
+from bogie.design.optimize import ParetoFront
 
 
 def test_optimize_writes_fronts_selected_gains_and_figure(tmp_path, capsys):

@@ -5,12 +5,12 @@ import numpy as np
 import pytest
 
 from bogie import BogieParameters
-from bogie.bifurcation import bifurcation_diagrams, linear_critical_kmh
+from bogie.nonlinear.bifurcation import bifurcation_diagrams, linear_critical_kmh
 from bogie.cli import main
-from bogie.continuation import Branch, ShootingProblem, continue_branch, periodic_orbit
+from bogie.nonlinear.continuation import Branch, ShootingProblem, continue_branch, periodic_orbit
 from bogie.nonlinear import SimulationSettings, simulate, simulate_many
-from bogie.nonlinear_cases import figure_11_cases, select_cases, with_gains
-from bogie.stability import critical_speed
+from bogie.nonlinear.cases import figure_11_cases, select_cases, with_gains
+from bogie.linear.stability import critical_speed
 
 BASE = BogieParameters()
 CASE = select_cases(figure_11_cases(), ["passive-fault"])[0]

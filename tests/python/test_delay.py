@@ -119,7 +119,7 @@ def test_delayed_root_locus_roots_and_hunting(tmp_path):
     assert np.all(locus.hunting.imag > 0)
     locus.to_csv(tmp_path / "locus.csv")
     assert sum(len(r) for r in locus.roots) + 1 == len((tmp_path / "locus.csv").read_text().splitlines())
-    assert locus.plot(max_frequency_hz=40).get_title() == "15 ms"
+    assert locus.plot(max_frequency_hz=40).axes[0].get_title() == "15 ms"
 
 
 def test_cta_accuracy_figure_data_converges_spectrally(tmp_path):
@@ -139,8 +139,8 @@ def test_the_docs_node_convergence_table():
     # docs/delay.md: the band-limited index stays at -0.060666 from N = 10 to 160, the unrestricted
     # one drifts onto spurious kHz roots from N = 80 on.
     result = delay.node_convergence(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=(10, 20, 40, 80, 120, 160))
-    np.testing.assert_allclose(result["band_limited"], -0.060666, atol=5e-7)
-    np.testing.assert_allclose(result["unrestricted"], [-0.060666, -0.060666, -0.060666, -0.038997, -0.028279,
+    np.testing.assert_allclose(result.band_limited, -0.060666, atol=5e-7)
+    np.testing.assert_allclose(result.unrestricted, [-0.060666, -0.060666, -0.060666, -0.038997, -0.028279,
                                                         -0.021859], atol=5e-7)
 
 

@@ -6,7 +6,7 @@ import pytest
 from bogie import BogieParameters
 from bogie.cli import main
 from bogie.delay import delayed_zeta_max
-from bogie.delay_study import delay_map, delay_study, robustness
+from bogie.studies.delay_sweeps import delay_map, delay_study, robustness
 from bogie.design import select_gains
 
 FAULT = BogieParameters().with_yaw_damper_fault()
@@ -16,7 +16,7 @@ def test_warm_started_delay_row_matches_cold_selection(tmp_path):
     delays = (0.0, 0.01, 0.02)
     study = delay_study(tmp_path / "s.jsonl", "5", speeds_kmh=(350.0,), delays_s=delays, masses_kg=(10.0,))
     assert study.zeta_max.shape == (1, 1, 3)
-    cold = [select_gains(FAULT, 350.0, delays_s=d or None)["zeta_max"] for d in delays]
+    cold = [select_gains(FAULT, 350.0, delays_s=d or None).zeta_max for d in delays]
     assert np.allclose(study.zeta_max[0, 0], cold, atol=1e-3)
     # The paper: with gains chosen for the delay, delays up to 20 ms hardly change zeta_max at 350 km/h.
     assert np.ptp(study.zeta_max[0, 0]) < 0.01
@@ -26,7 +26,7 @@ def test_undelayed_gains_lose_their_margin_with_delay(tmp_path):
     study = delay_study(tmp_path / "u.jsonl", "5", speeds_kmh=(350.0,), delays_s=(0.0, 0.015), masses_kg=(10.0,),
                         gains="undelayed")
     design = select_gains(FAULT, 350.0)
-    assert study.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design["gains"], 0.015), abs=1e-9)
+    assert study.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design.gains, 0.015), abs=1e-9)
     assert study.zeta_max[0, 0, 1] > study.zeta_max[0, 0, 0] + 0.03
 
 
@@ -61,7 +61,7 @@ def test_delay_study_command_writes_figure_and_resumes(tmp_path, capsys):
 
 
 def test_fig_7_map_rows_and_trend(tmp_path):
-    from bogie.delay_study import delay_map
+    from bogie.studies.delay_sweeps import delay_map
 
     result = delay_map(tmp_path / "m.jsonl", speeds_kmh=(350.0,), delays_s=(0.0, 0.015),
                        frequencies_hz=(2.0, 9.0), damping_ratios=(0.9,))
@@ -73,13 +73,13 @@ def test_fig_7_map_rows_and_trend(tmp_path):
 
 def test_fig_8_robustness_evaluates_one_design(tmp_path):
     from bogie.delay import delayed_zeta_max
-    from bogie.delay_study import robustness
+    from bogie.studies.delay_sweeps import robustness
 
     result = robustness(tmp_path / "r.jsonl", "equivalent_conicity", values=(0.1, 0.15, 0.3), frequencies_hz=(5.0,),
                         delays_s=(0.0,))
     assert result.zeta_max.shape == (1, 1, 3)
     design = select_gains(FAULT, 350.0)
-    assert result.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design["gains"], 0.0), abs=1e-9)
+    assert result.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design.gains, 0.0), abs=1e-9)
     with pytest.raises(ValueError, match="parameter must be one of"):
         robustness(tmp_path / "x.jsonl", "frame_mass")
     with pytest.raises(ValueError, match="equivalent_conicity"):
@@ -94,12 +94,12 @@ def test_delay_study_command_figure_8(tmp_path):
 
 
 def test_warm_started_fig_7_row_matches_cold_selection(tmp_path):
-    from bogie.delay_study import delay_map
+    from bogie.studies.delay_sweeps import delay_map
 
     frequencies = (3.0, 5.0, 7.0, 9.0)
     result = delay_map(tmp_path / "row.jsonl", speeds_kmh=(350.0,), delays_s=(0.015,), frequencies_hz=frequencies,
                        damping_ratios=(0.5,))
-    cold = [select_gains(FAULT.replace(oscillator_frequency=f), 350.0, delays_s=0.015)["zeta_max"] for f in frequencies]
+    cold = [select_gains(FAULT.replace(oscillator_frequency=f), 350.0, delays_s=0.015).zeta_max for f in frequencies]
     # The warm start keeps the fast path's quality along the row, to 2e-3 (the two budgets' agreement
     # at 99.2 % of the full Fig. 7 map, docs/delay.md).
     assert np.allclose(result.zeta_max[0, 0, 0], cold, atol=2e-3)

@@ -15,8 +15,8 @@ def test_fast_path_reaches_the_nsga2_front_minimum(mass, frequency, ratio):
     fast = minimum_zeta_max(params, method="de")
     full = minimum_zeta_max(params, method="nsga2", population=100, generations=100)
     # The fast path must be as good as NSGA-II's front extreme, to 5e-4.
-    assert fast["zeta_max"] <= full["zeta_max"] + 5e-4
-    assert fast["method"] == "de" and full["method"] == "nsga2"
+    assert fast.zeta_max <= full.zeta_max + 5e-4
+    assert fast.method == "de" and full.method == "nsga2"
 
 
 def test_design_map_trend_of_fig_2(tmp_path):
@@ -50,8 +50,8 @@ def test_bad_grids_fail_before_any_work(tmp_path):
 def test_fast_selection_matches_the_eq_13_choice_from_the_nsga2_front(speed, delays):
     from bogie.delay import delayed_index
     from bogie.design import select_gains
-    from bogie.numpy_reference import zeta_max as numpy_zeta_max
-    from bogie.optimize import optimize_gains
+    from bogie.linear.numpy_reference import zeta_max as numpy_zeta_max
+    from bogie.design.optimize import optimize_gains
 
     budget = {"population": 40, "generations": 150} if delays else {}
     fast = select_gains(FAULT, speed, delays_s=delays, **budget)
@@ -59,12 +59,12 @@ def test_fast_selection_matches_the_eq_13_choice_from_the_nsga2_front(speed, del
     # The fast design's index, recomputed by another path (NumPy's eigvals; the full-form CTA with
     # delay), meets its zeta_set; the fast zeta_set may be lower (it finds a lower minimum).
     if delays:
-        check = delayed_index(FAULT, speed, fast["gains"], delays, form="full").zeta_max
+        check = delayed_index(FAULT, speed, fast.gains, delays, form="full").zeta_max
     else:
-        check = numpy_zeta_max(bogie.LinearModel(FAULT, speed), np.array([fast["gains"]]))[0]
-    assert check == pytest.approx(fast["zeta_max"], abs=1e-8)
-    assert check <= fast["zeta_set"] + 1e-6
-    assert fast["zeta_set"] <= front.zeta_set + 5e-4
-    if fast["zeta_set"] == pytest.approx(front.zeta_set, abs=1e-9):
+        check = numpy_zeta_max(bogie.LinearModel(FAULT, speed), np.array([fast.gains]))[0]
+    assert check == pytest.approx(fast.zeta_max, abs=1e-8)
+    assert check <= fast.zeta_set + 1e-6
+    assert fast.zeta_set <= front.zeta_set + 5e-4
+    if fast.zeta_set == pytest.approx(front.zeta_set, abs=1e-9):
         # Same constraint: the least effort agrees within 3 %.
-        assert fast["effort"] <= front.effort * 1.03
+        assert fast.effort <= front.effort * 1.03

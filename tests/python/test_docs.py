@@ -2,7 +2,7 @@ from pathlib import Path
 
 import pytest
 
-from bogie.parameters import markdown_table
+from bogie.linear.parameters import markdown_table
 
 DOCS = Path(__file__).resolve().parents[2] / "docs"
 
@@ -77,7 +77,7 @@ def test_the_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
     # the numbers quoted in the guide's comments
     for expected in ["125000.0", "333.2 km/h", "found 517.0", "zeta_max = -0.1577", "6.46 True",
                      "[-0.2057 -0.1577 -0.0113]", "(30, 16)", "-0.1504 1.41e+09", "-0.0607 -2.6",
-                     "[-0.158 -0.096 -0.061 -0.027]", "401.5 km/h", "30 0.129", "completed 0.0129",
+                     "[-0.158 -0.096 -0.061 -0.027]", "401.5 km/h", "delay 15 ms: 401.5 km/h", "30 0.129", "completed 0.0129",
                      "completed 4.9e-07", "amplitude vanished (Hopf point) 45", "245.97 333.2"]:
         assert expected in out, f"the user guide's example no longer prints {expected!r}"
     assert (tmp_path / "root_locus.png").exists() and (tmp_path / "my_bogie.toml").exists()
@@ -86,13 +86,16 @@ def test_the_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
 # --- the API reference (pdoc) --------------------------------------------------------------------
 
 def _public_modules() -> list[str]:
-    """``bogie`` and every submodule without a leading underscore (what the API reference shows)."""
-    import pkgutil
+    """``bogie`` and every module of it without a part with a leading underscore (what the API
+    reference shows), found from the files (the package's own walk is what the script uses)."""
+    from pathlib import Path
 
     import bogie
 
-    names = sorted(m.name for m in pkgutil.iter_modules(bogie.__path__) if not m.name.startswith("_"))
-    return ["bogie"] + [f"bogie.{name}" for name in names]
+    root = Path(bogie.__file__).parent
+    names = {".".join(("bogie", *p.relative_to(root).with_suffix("").parts)).removesuffix(".__init__")
+             for p in root.rglob("*.py")}
+    return sorted(n for n in names if not any(part.startswith("_") for part in n.split(".")))
 
 
 def test_the_api_reference_builds_and_shows_the_main_entry_points(tmp_path):
@@ -112,9 +115,9 @@ def test_the_api_reference_builds_and_shows_the_main_entry_points(tmp_path):
         "bogie": ["BogieParameters", "LinearModel", "critical_speed", "modal_analysis", "zeta_max",
                   "root_locus"],
         "bogie.delay": ["delayed_index", "delayed_root_locus"],
-        "bogie.optimize": ["optimize_gains"],
+        "bogie.design.optimize": ["optimize_gains"],
         "bogie.nonlinear": ["simulate", "simulate_many", "ContactGeometry"],
-        "bogie.continuation": ["continue_branch", "periodic_orbit"],
+        "bogie.nonlinear.continuation": ["continue_branch", "periodic_orbit"],
     }
     for module, names in entry_points.items():
         page = (out / (module.replace(".", "/") + ".html")).read_text(encoding="utf-8")

@@ -9,10 +9,10 @@ import pytest
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters
-from bogie._json import dumps
+from bogie._internal.jsonio import dumps
 from bogie.delay import CtaConvergenceWarning, delayed_index
 from bogie.nonlinear import ContactGeometry, SimulationSettings, simulate, simulate_many
-from bogie.stability import eigenvalues, modal_analysis, zeta_max
+from bogie.linear.stability import eigenvalues, modal_analysis, zeta_max
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 
@@ -174,7 +174,7 @@ def test_counts_are_integers_not_rounded():
 
 def test_selecting_a_design_at_a_nan_limit_is_refused():
     # The probe: select(nan) was accepted (no design is <= NaN, and nothing said so).
-    from bogie.optimize import select_design
+    from bogie.design.optimize import select_design
 
     gains, zeta, effort = np.zeros((2, 4)), np.array([-0.2, -0.1]), np.array([2.0, 1.0])
     with pytest.raises(ValueError, match="zeta_limit = nan must be finite"):

@@ -11,7 +11,7 @@ from pathlib import Path
 
 import pytest
 
-from bogie._lock import FolderInUseError, StaleLockWarning, folder_lock
+from bogie._internal.lock import FolderInUseError, StaleLockWarning, folder_lock
 
 HERE = str(Path(__file__).resolve().parent)
 
@@ -100,7 +100,7 @@ def test_the_sweep_the_optimiser_and_the_reproduction_take_their_locks(tmp_path)
     import concurrent.futures as cf
 
     from bogie import BogieParameters
-    from bogie.optimize import optimize_gains
+    from bogie.design.optimize import optimize_gains
     from bogie.reproduce import reproduce
     from bogie.sweep import Grid, run_sweep
 
@@ -113,12 +113,12 @@ def test_the_sweep_the_optimiser_and_the_reproduction_take_their_locks(tmp_path)
             optimize_gains(BogieParameters(), population=8, generations=2, checkpoint=tmp_path / "run.npz")
     seen = []
 
-    def command(argv):  # each step's command runs while the reproduction holds its folder
+    def command(step, params, folder):  # each step's study runs while the reproduction holds its folder
         seen.append(json.loads((tmp_path / "r" / ".bogie.lock").read_text())["purpose"])
-        return 2
+        raise ValueError("refused")
 
-    reproduce(tmp_path / "r", level="smoke", only=["linear"], run_command=command)
+    reproduce(tmp_path / "r", level="smoke", only=["linear"], runner=command)
     assert seen == ["bogie reproduce"] and not (tmp_path / "r" / ".bogie.lock").exists()
     with folder_lock(tmp_path / "r", "held"):
         with pytest.raises(FolderInUseError):
-            reproduce(tmp_path / "r", level="smoke", only=["linear"], run_command=command)
+            reproduce(tmp_path / "r", level="smoke", only=["linear"], runner=command)

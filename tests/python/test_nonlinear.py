@@ -7,12 +7,12 @@ import numpy as np
 import pytest
 
 from bogie import PAPER_GAINS, BogieParameters
-from bogie.bifurcation import mode_states
-from bogie.model import configuration_for
+from bogie.nonlinear.bifurcation import mode_states
+from bogie.linear.model import configuration_for
 from bogie.delay import delayed_eigenvalues
 from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings, simulate, simulate_many, wheel_rail_rhs
-from bogie.numpy_reference import NonlinearNumpyModel
-from bogie.stability import eigenvalues
+from bogie.linear.numpy_reference import NonlinearNumpyModel
+from bogie.linear.stability import eigenvalues
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 # The linear limit: no saturation, constant conicity, no flange.
@@ -203,8 +203,8 @@ def test_bad_input_is_refused_naming_it(call, message):
 
 def test_settings_are_checked_before_any_run(tmp_path):
     # The bifurcation sweep refuses bad settings before it starts workers or writes its store.
-    from bogie.bifurcation import bifurcation_diagrams
-    from bogie.nonlinear_cases import figure_11_cases, select_cases
+    from bogie.nonlinear.bifurcation import bifurcation_diagrams
+    from bogie.nonlinear.cases import figure_11_cases, select_cases
 
     with pytest.raises(ValueError, match="step"):
         SimulationSettings(step_s=0.0).core()

@@ -5,8 +5,8 @@ from pymoo.optimize import minimize
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
-from bogie.numpy_reference import NumpyGainProblem
-from bogie.optimize import ParetoFront, optimize_gains, select_design
+from bogie.linear.numpy_reference import NumpyGainProblem
+from bogie.design.optimize import ParetoFront, optimize_gains, select_design
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 
@@ -105,7 +105,7 @@ def test_front_saves_loads_and_plots(tmp_path):
     loaded = ParetoFront.load(stem)
     assert np.array_equal(loaded.gains, front.gains) and loaded.settings["seed"] == 2
     assert (tmp_path / "front.csv").read_text().startswith("k1_N_per_m,k2_Ns_per_m")
-    ax = front.plot()
+    ax = front.plot().axes[0]
     assert ax.get_yscale() == "log" and len(ax.lines) == 2
 
 
@@ -135,7 +135,7 @@ def test_pygmo_driver_reaches_the_same_front_quality_and_resumes(tmp_path):
 
 def test_delay_aware_design_tolerates_the_delay_it_was_designed_for():
     from bogie import delay
-    from bogie.optimize import stability_index
+    from bogie.design.optimize import stability_index
 
     tau = 0.015
     aware = optimize_gains(FAULT, population=60, generations=60, seed=1, delays_s=tau).select()

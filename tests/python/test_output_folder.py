@@ -11,12 +11,12 @@ from bogie.reproduce import reproduce
 WRITTEN = ("report.html", "summary.json", "parameters.toml", "steps/linear/done.json")
 
 
-def _failing(argv):
-    return 2  # what bogie's main returns after printing a ValueError
+def _failing(step, params, folder):
+    raise ValueError("bad input")  # a study that refuses its input
 
 
-def _nothing(argv):
-    return 0  # a command that finished (and wrote no results)
+def _nothing(step, params, folder):
+    pass  # a study that finished (and wrote no results)
 
 
 @pytest.mark.parametrize("name", WRITTEN)
@@ -25,7 +25,7 @@ def test_a_link_planted_in_the_folder_is_replaced_and_its_target_untouched(tmp_p
     (out / "steps" / "linear").mkdir(parents=True)
     victim.write_text("precious")
     (out / name).symlink_to(victim)
-    reproduce(out, level="smoke", only=["linear"], run_command=_nothing)
+    reproduce(out, level="smoke", only=["linear"], runner=_nothing)
     assert victim.read_text() == "precious"
     assert not (out / name).is_symlink() and (out / name).stat().st_size > 0
 
@@ -38,37 +38,35 @@ def test_a_linked_output_folder_is_refused_naming_the_path(tmp_path, link):
     path.parent.mkdir(parents=True, exist_ok=True)
     path.symlink_to(elsewhere)
     with pytest.raises(ValueError, match=rf"{path} is a symbolic link"):
-        reproduce(tmp_path / "out", level="smoke", only=["linear"], run_command=_failing)
+        reproduce(tmp_path / "out", level="smoke", only=["linear"], runner=_failing)
     assert list(elsewhere.iterdir()) == []  # nothing written through the link
 
 
 def test_a_linked_folder_of_a_step_not_run_is_refused_too(tmp_path):
-    reproduce(tmp_path, level="smoke", only=["linear"], run_command=_nothing)
+    reproduce(tmp_path, level="smoke", only=["linear"], runner=_nothing)
     (tmp_path / "elsewhere").mkdir()
     (tmp_path / "steps" / "fig10").symlink_to(tmp_path / "elsewhere")
     with pytest.raises(ValueError, match="fig10 is a symbolic link"):
-        reproduce(tmp_path, level="smoke", only=["linear"], run_command=_nothing)
+        reproduce(tmp_path, level="smoke", only=["linear"], runner=_nothing)
 
 
 def test_a_figure_that_is_a_link_is_not_embedded(tmp_path):
-    reproduce(tmp_path, level="smoke", only=["linear"], run_command=_nothing)
+    reproduce(tmp_path, level="smoke", only=["linear"], runner=_nothing)
     secret = tmp_path / "secret.png"
     secret.write_bytes(b"\x89PNG secret")
     (tmp_path / "steps" / "linear" / "root_loci.png").symlink_to(secret)
-    reproduce(tmp_path, level="smoke", only=["linear"], run_command=_nothing)
+    reproduce(tmp_path, level="smoke", only=["linear"], runner=_nothing)
     page = (tmp_path / "report.html").read_text(encoding="utf-8")
     assert "root_loci.png is a symbolic link: not shown" in page and "secret" not in page
 
 
 def test_only_chooses_what_runs_and_the_summary_covers_every_finished_step(tmp_path):
-    from bogie.cli import main
-
-    first = reproduce(tmp_path, level="smoke", only=["linear"], run_command=main)
+    first = reproduce(tmp_path, level="smoke", only=["linear"])
     assert [s["name"] for s in first["steps"]] == ["linear"] and first["headline"]
     calls = []
     summary = reproduce(tmp_path, level="smoke", only=["critical-15ms"],
-                        run_command=lambda argv: calls.append(argv) or 0)
-    assert len(calls) == 1 and calls[0][0] == "critical-speed"  # only the chosen step ran
+                        runner=lambda step, params, folder: calls.append(step.name))
+    assert calls == ["critical-15ms"]  # only the chosen step ran
     assert [s["name"] for s in summary["steps"]] == ["linear", "critical-15ms"]  # the paper's order
     linear = {r["key"] for r in first["headline"]}
     assert linear <= {r["key"] for r in summary["headline"]}
@@ -80,14 +78,14 @@ def test_only_chooses_what_runs_and_the_summary_covers_every_finished_step(tmp_p
 
 
 def test_a_refused_rerun_says_which_setting_differs(tmp_path):
-    reproduce(tmp_path, level="smoke", only=["linear"], run_command=_failing)
+    reproduce(tmp_path, level="smoke", only=["linear"], runner=_failing)
     with pytest.raises(ValueError, match=r"other settings: level smoke vs quick \(the folder's vs this run's\)"):
-        reproduce(tmp_path, level="quick", only=["linear"], run_command=_failing)
+        reproduce(tmp_path, level="quick", only=["linear"], runner=_failing)
     other = BogieParameters().replace(yaw_damping=1.2e6, equivalent_conicity=0.25)
     base = BogieParameters()
     with pytest.raises(ValueError, match=rf"other parameters: equivalent_conicity {base.equivalent_conicity:g} vs "
                                          rf"0.25; yaw_damping {base.yaw_damping:g} vs 1.2e\+06"):
-        reproduce(tmp_path, params=other, level="smoke", only=["linear"], run_command=_failing)
+        reproduce(tmp_path, params=other, level="smoke", only=["linear"], runner=_failing)
     (tmp_path / "reproduce.json").write_text("{", encoding="utf-8")
     with pytest.raises(ValueError, match="reproduce.json cannot be read"):
-        reproduce(tmp_path, level="smoke", only=["linear"], run_command=_failing)
+        reproduce(tmp_path, level="smoke", only=["linear"], runner=_failing)

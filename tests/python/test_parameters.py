@@ -4,7 +4,7 @@ import pickle
 import pytest
 
 from bogie import PARAMETER_SPECS, SCENARIOS, BogieParameters, _core, scenario
-from bogie.parameters import field_names
+from bogie.linear.parameters import field_names
 
 
 def test_fields_are_the_core_specs_plus_the_fault_flag():

@@ -20,7 +20,7 @@ from bogie import BogieParameters
 from bogie.cli import main
 from bogie.delay import delayed_index
 from bogie.nonlinear import SimulationSettings, simulate
-from bogie.stability import eigenvalues, modal_analysis, zeta_max
+from bogie.linear.stability import eigenvalues, modal_analysis, zeta_max
 
 SPECS = {spec["name"]: spec for spec in bogie.PARAMETER_SPECS}
 # derandomize: CI sees the same examples on every run (a failure is reproducible, never a flake).
@@ -41,7 +41,7 @@ def in_range(spec) -> st.SearchStrategy[float]:
 parameter_sets = st.builds(lambda values, fault: BogieParameters(**values, yaw_damper_fault=fault),
                            st.fixed_dictionaries({name: in_range(spec) for name, spec in SPECS.items()}),
                            st.booleans())
-speeds = st.floats(bogie._inputs.MIN_SPEED_KMH, bogie._inputs.MAX_SPEED_KMH)
+speeds = st.floats(bogie._internal.inputs.MIN_SPEED_KMH, bogie._internal.inputs.MAX_SPEED_KMH)
 gain_vectors = st.tuples(*[st.floats(-1e5, 1e5)] * 4)
 
 
@@ -55,7 +55,7 @@ def test_the_index_is_finite_and_the_same_by_every_path(params, speed, gains):
     # bogie has no well-defined index; the two solvers are compared where it has one.
     matrix = bogie.LinearModel(params, speed).closed_loop(gains)
     values = np.linalg.eigvals(matrix)
-    resolved = np.abs(values) > bogie.stability.DEFAULT_NEUTRAL_TOLERANCE
+    resolved = np.abs(values) > bogie.linear.stability.DEFAULT_NEUTRAL_TOLERANCE
     assume(np.min(np.abs(values[resolved])) > 1e4 * np.finfo(float).eps * np.linalg.norm(matrix, 1))
     # The batch (Hessenberg QR) and the modal analysis (Eigen's solver on the balanced matrix) are
     # two solvers: they agree to 1e-7 in zeta over these ranges (the eigenvalues' error is about

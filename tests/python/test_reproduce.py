@@ -9,6 +9,7 @@ import signal
 import subprocess
 import sys
 import time
+from pathlib import Path
 
 import pytest
 
@@ -57,6 +58,22 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
     by_key = {r["key"]: r for r in rows}
     assert by_key["critical-5hz-0ms"]["ours"] == pytest.approx(517.0, abs=0.1)
     assert by_key["critical-5hz-15ms"]["ours"] == pytest.approx(401.5, abs=0.1)
+
+
+#: Files the result protocol added to a step (a result's JSON file where the study wrote none before).
+ADDED_FILES = {"cta-accuracy": {"cta_accuracy.json"}}
+
+
+def test_the_redesign_kept_every_number_and_file(smoke):
+    # tests/python/data/smoke_reference.json: the smoke reproduction before the redesign of issue 13.
+    out, summary = smoke
+    reference = json.loads((Path(__file__).parent / "data" / "smoke_reference.json").read_text(encoding="utf-8"))
+    ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "agrees": r["agrees"]}
+            for r in summary["headline"]}
+    assert ours == reference["headline"]
+    for step, files in reference["files"].items():
+        found = {f.name for f in (out / "steps" / step).iterdir() if not f.name.startswith(".")}
+        assert found == set(files) | ADDED_FILES.get(step, set()), step
 
 
 def test_the_html_report_is_self_contained_and_complete(smoke):
@@ -146,14 +163,14 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
 
     calls = []
 
-    def failing(argv):
-        calls.append(list(argv))
-        return 2  # what bogie's main returns after printing a ValueError
+    def failing(step, params, folder):
+        calls.append(step.name)
+        raise ValueError("a value out of its range")  # what a study raises on bad input
 
-    summary = reproduce(tmp_path, level="smoke", only=["linear"], run_command=failing)
+    summary = reproduce(tmp_path, level="smoke", only=["linear"], runner=failing)
     step = summary["steps"][0]
-    assert "error" in step and "status 2" in step["error"] and summary["headline"] == []
+    assert "error" in step and "a value out of its range" in step["error"] and summary["headline"] == []
     assert not (tmp_path / "steps" / "linear" / "done.json").exists()
     assert "Failed" in (tmp_path / "report.html").read_text(encoding="utf-8")
-    reproduce(tmp_path, level="smoke", only=["linear"], run_command=failing)
-    assert len(calls) == 2 and calls[0][0] == "report" and "--params" in calls[0]
+    reproduce(tmp_path, level="smoke", only=["linear"], runner=failing)
+    assert calls == ["linear", "linear"]

@@ -3,9 +3,9 @@ import pytest
 
 import bogie
 from bogie import PAPER_GAINS, BogieParameters, LinearModel
-from bogie import numpy_reference
-from bogie.numpy_reference import zeta_max_of_matrices
-from bogie.tracking import klingel_frequency_hz
+from bogie.linear import numpy_reference
+from bogie.linear.numpy_reference import zeta_max_of_matrices
+from bogie.linear.tracking import klingel_frequency_hz
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 
@@ -128,7 +128,7 @@ def test_root_locus_plot_returns_its_axes():
     matplotlib = pytest.importorskip("matplotlib")
     matplotlib.use("Agg")
     locus = bogie.root_locus(FAULT, gains=PAPER_GAINS, label="controlled")
-    ax = locus.plot(max_frequency_hz=40.0)
+    ax = locus.plot(max_frequency_hz=40.0).axes[0]
     assert ax.get_title() == "controlled" and len(ax.collections) == 2
 
 

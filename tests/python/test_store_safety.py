@@ -12,8 +12,8 @@ from pathlib import Path
 
 import pytest
 
-from bogie import _atomic
-from bogie._atomic import write_atomically
+from bogie._internal import atomic as _atomic
+from bogie._internal.atomic import write_atomically
 from bogie.sweep import Grid, run_sweep
 
 HERE = str(Path(__file__).resolve().parent)

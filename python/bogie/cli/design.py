@@ -1,0 +1,88 @@
+"""The design commands of ``bogie``: ``optimize`` (Fig. 3, Eq. 13) and ``design-map`` (Figs. 2 and 4)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bogie.cli import options as shared
+
+
+def optimize_settings(args):
+    """The settings of ``bogie optimize``'s options: the preset's (``--quick`` or the paper's),
+    with the population and generations given."""
+    from bogie.studies.pareto_fronts import ParetoFrontsSettings
+
+    return ParetoFrontsSettings.preset(shared.level(args)).replace(
+        speed_kmh=args.speed_kmh, masses_kg=tuple(args.masses) if args.masses else None, seed=args.seed,
+        bounds=tuple(args.bounds), zeta_limit=args.zeta_limit, driver=args.driver,
+        delays_s=tuple(args.delays_s) if args.delays_s else None, population=args.population,
+        generations=args.generations)
+
+
+def cmd_optimize(args) -> None:
+    """`bogie optimize`: NSGA-II Pareto fronts (Fig. 3) and the Eq. 13 gains; resumable."""
+    from bogie.studies.pareto_fronts import pareto_fronts
+
+    settings = optimize_settings(args)
+    result = pareto_fronts(shared.params(args), settings, args.out, progress=shared.ProgressBar)
+    for mass, front, chosen in zip(result.masses_kg, result.fronts, result.designs()):
+        print(f"m_o = {mass:g} kg: {settings.driver} NSGA-II, population {settings.population}, "
+              f"{settings.generations} generations, seed {settings.seed}: {len(front.zeta_max)} Pareto designs in "
+              f"{front.settings['seconds']:.1f} s")
+        print(f"  minimum zeta_max on the front: {front.zeta_max.min():.4f}")
+        print(f"  Eq. 13 design (zeta_set = {chosen.zeta_set:.4f}): gains k1..k4 = "
+              + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
+        print(f"  wrote {args.out / f'pareto_front_m{mass:g}kg'}.npz, .csv, .json")
+    print(f"wrote {args.out / 'pareto_fronts.png'}")
+
+
+def design_map_settings(args):
+    """The settings of ``bogie design-map``'s options."""
+    from bogie.studies.design_maps import DesignMapsSettings
+
+    return DesignMapsSettings.preset(shared.level(args)).replace(speed_kmh=args.speed_kmh,
+                                                                 masses_kg=tuple(args.masses), method=args.method)
+
+
+def cmd_design_map(args) -> None:
+    """`bogie design-map`: the oscillator design maps of Figs. 2 and 4; resumable."""
+    from bogie.studies.design_maps import design_maps
+
+    with shared.executor(args) as executor:
+        result = design_maps(shared.params(args), design_map_settings(args), args.out, executor, shared.ProgressBar)
+    for mass, zeta, frequency, ratio in result.best():
+        print(f"m_o = {mass:g} kg: minimum zeta_max {zeta:.4f} at f_o = {frequency:g} Hz, xi_o = {ratio:g}")
+    print(f"method: {args.method}; wrote {args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
+
+
+def add_parsers(sub) -> None:
+    """The design subcommands on the ``bogie`` parser."""
+    p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
+    shared.common(p, fault_by_default=True)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
+    p.add_argument("--masses", type=float, nargs="+", metavar="KG",
+                   help="one front per oscillator mass [kg] (Fig. 3: --masses 10 850); default: the parameters' mass")
+    p.add_argument("--population", type=int, help="NSGA-II population (default: the paper's 500; --quick 100)")
+    p.add_argument("--generations", type=int, help="NSGA-II generations (default: the paper's 1000; --quick 100)")
+    p.add_argument("--quick", action="store_true", help="population 100, 100 generations (unless given)")
+    p.add_argument("--seed", type=int, default=1, help="random seed (reproducible runs)")
+    p.add_argument("--bounds", type=float, nargs=2, default=(-1e5, 1e5), metavar=("LOW", "HIGH"),
+                   help="search box of every gain (default -1e5 1e5)")
+    p.add_argument("--zeta-limit", type=float, default=-0.15, help="the -0.15 of Eq. 13")
+    p.add_argument("--delay-ms", dest="delays_s", type=shared.milliseconds, nargs="+", metavar="MS",
+                   help="design for a control delay [ms]; several values: the worst case over them")
+    p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
+                   help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
+    p.add_argument("--out", type=shared.output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "
+                   "while running: rerun the same command to resume)")
+    p.set_defaults(run=cmd_optimize, settings=optimize_settings)
+
+    p = sub.add_parser("design-map", help="Figs. 2 and 4: minimum zeta_max over oscillator frequency, damping, mass")
+    shared.common(p, fault_by_default=True)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
+    p.add_argument("--masses", type=float, nargs="+", default=[10.0, 850.0], help="Fig. 2 masses [kg]")
+    p.add_argument("--method", choices=("de", "nsga2"), default="de",
+                   help="de: differential evolution on zeta_max (fast, validated); nsga2: the front's minimum")
+    p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
+    shared.sweep_options(p, "design-map")
+    p.set_defaults(run=cmd_design_map, settings=design_map_settings)

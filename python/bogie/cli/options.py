@@ -1,0 +1,223 @@
+"""What the ``bogie`` commands share: parameter, gain and control options, argument types that
+convert units (ms, mm to SI), speed grids, output paths and atomic JSON/CSV writing, the progress
+bar, the sweep executor and the one choice of matplotlib's backend.
+
+The command modules (:mod:`bogie.cli.linear`, ``design``, ``delay``, ``nonlinear``, ``reproduce``)
+import this one, not each other.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+from typing import Sequence
+
+import numpy as np
+
+from bogie._internal import atomic
+from bogie._internal.atomic import write_atomically
+from bogie._internal.jsonio import dumps
+from bogie.linear.control import Control
+from bogie.linear.model import PAPER_GAINS
+from bogie.linear.parameters import BogieParameters
+
+
+def use_agg() -> None:
+    """Figures are written to files, never shown: matplotlib's non-interactive backend."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+
+
+def milliseconds(text: str) -> float:
+    """An argument in ms, as seconds (the option's ``dest`` ends in ``_s``)."""
+    return _number(text) / 1000.0
+
+
+def millimetres(text: str) -> float:
+    """An argument in mm, as metres (the option's ``dest`` ends in ``_m``)."""
+    return _number(text) / 1000.0
+
+
+def _number(text: str) -> float:
+    try:
+        return float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"invalid float value: {text!r}") from None
+
+
+def parse_assignment(text: str) -> tuple[str, object]:
+    """``--set NAME=VALUE`` as (name, float), or (name, bool) for ``yaw_damper_fault``."""
+    name, sep, value = text.partition("=")
+    if not sep:
+        raise argparse.ArgumentTypeError(f"--set takes NAME=VALUE, got {text!r}")
+    name = name.strip()
+    if name == "yaw_damper_fault":
+        if value.strip().lower() not in ("true", "false"):
+            raise argparse.ArgumentTypeError("yaw_damper_fault takes true or false")
+        return name, value.strip().lower() == "true"
+    try:
+        return name, float(value)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"--set {name}: {value!r} is not a number") from None
+
+
+def common(parser: argparse.ArgumentParser, fault_by_default: bool = False, fault_option: bool = True) -> None:
+    """The options every command takes: ``--params``, ``--set`` and the fault switch."""
+    group = parser.add_argument_group("bogie parameters")
+    group.add_argument("--params", type=Path, help="TOML parameter file (names not given keep the defaults)")
+    group.add_argument("--set", dest="overrides", action="append", default=[], type=parse_assignment,
+                       metavar="NAME=VALUE", help="override one parameter (SI units); repeatable")
+    if not fault_option:  # the command sets the fault per study, as the paper does
+        parser.set_defaults(fault=False)
+    elif fault_by_default:  # the paper's design studies run at the faulty state
+        group.add_argument("--no-fault", dest="fault", action="store_false",
+                           help="design yaw damping instead of the paper's faulty state (the default here)")
+        parser.set_defaults(fault=True)
+    else:
+        group.add_argument("--fault", action="store_true", help="the paper's yaw-damper fault (c_sx at 1/4)")
+
+
+def gains_options(parser: argparse.ArgumentParser) -> None:
+    """``--gains K1 K2 K3 K4`` or ``--paper-gains``."""
+    group = parser.add_mutually_exclusive_group()
+    group.add_argument("--gains", type=float, nargs=4, metavar=("K1", "K2", "K3", "K4"),
+                       help="feedback gains: k1, k3 on the relative displacement [N/m], k2, k4 on the velocity [N s/m]")
+    group.add_argument("--paper-gains", action="store_true", help=f"the paper's gains {PAPER_GAINS}")
+
+
+def params(args) -> BogieParameters:
+    """The parameters of ``--params``, ``--set`` and the fault switch."""
+    params = BogieParameters.from_toml(args.params) if args.params else BogieParameters()
+    params = params.replace(**dict(args.overrides))
+    return params.with_yaw_damper_fault(True) if args.fault else params
+
+
+def gains_of(args):
+    """The gains of ``--gains``/``--paper-gains`` as a tuple, or None."""
+    if getattr(args, "paper_gains", False):
+        return PAPER_GAINS
+    return tuple(args.gains) if getattr(args, "gains", None) else None
+
+
+def sweep_options(parser: argparse.ArgumentParser, default_out: str) -> None:
+    """The options of every command that runs on the sweep engine."""
+    parser.add_argument("--dask", metavar="ADDRESS", help="run on the Dask scheduler at ADDRESS (bogie[dask])")
+    parser.add_argument("--out", type=output_folder, default=Path(default_out),
+                        help="output folder; its stores make an interrupted run resume")
+
+
+def control(args) -> Control:
+    """The control of ``--passive``, ``--gains``/``--paper-gains`` and ``--delay-ms`` (one delay)."""
+    gains, delay_s = gains_of(args), getattr(args, "delay_s", None)
+    if getattr(args, "passive", False):
+        if gains is not None:
+            raise ValueError("--passive has no oscillators to feed back: drop --gains/--paper-gains")
+        return Control.passive()
+    if delay_s is not None and gains is None:
+        raise ValueError("--delay-ms acts in the feedback: give --gains or --paper-gains")
+    return Control(gains, delay_s or 0.0)
+
+
+def speed_grid(triple: Sequence[float], option: str) -> np.ndarray:
+    """``LOW HIGH N`` of a speed-grid option as N speeds [km/h]; ``ValueError`` naming a bad one."""
+    from bogie._internal.inputs import check_speed_kmh, integer
+
+    low, high = check_speed_kmh(triple[0], f"{option} LOW"), check_speed_kmh(triple[1], f"{option} HIGH")
+    return np.linspace(low, high, integer(triple[2], f"{option} N", 2, 100000))
+
+
+def write_json(path: Path | None, data) -> None:
+    """``data`` as JSON at ``path`` (its folder made; written atomically; never NaN), if given."""
+    if path is not None:
+        write_json_text(path, dumps(data, indent=2))  # refused before any folder is made
+
+
+def write_json_text(path: Path, text: str) -> None:
+    """JSON ``text`` at ``path`` (its folder made; written atomically)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    write_atomically(path, text)
+    print(f"wrote {path}")
+
+
+def write_csv(path: Path, rows: Sequence[dict], fieldnames: Sequence[str]) -> None:
+    """Rows as CSV at ``path`` (its folder made; written atomically)."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    atomic.write_csv(path, rows, fieldnames)
+
+
+def output_folder(text: str) -> Path:
+    """An ``--out`` folder: a path that is a folder or does not exist yet."""
+    path = Path(text)
+    try:
+        if path.exists() and not path.is_dir():
+            raise argparse.ArgumentTypeError(f"{text} exists and is not a folder")
+    except OSError as error:  # a name too long, a parent that cannot be searched
+        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
+    return path
+
+
+def output_file(text: str) -> Path:
+    """A ``--json``/``--csv``/``--write`` file: not a folder (its missing folders are made)."""
+    path = Path(text)
+    try:
+        if path.is_dir():
+            raise argparse.ArgumentTypeError(f"{text} is a folder, not a file")
+    except OSError as error:
+        raise argparse.ArgumentTypeError(f"{text}: {error.strerror}") from None
+    return path
+
+
+class ProgressBar:
+    """A tqdm bar fed by (done, total) or (generation, generations, best) callbacks."""
+
+    def __init__(self, description: str) -> None:
+        self.description, self.bar = description, None
+
+    def __call__(self, done: int, total: int, best: float | None = None) -> None:
+        from tqdm import tqdm
+
+        if self.bar is None:
+            self.bar = tqdm(total=total, initial=done, desc=self.description, unit="step", dynamic_ncols=True)
+        self.bar.update(done - self.bar.n)
+        if best is not None:
+            self.bar.set_postfix(zeta_max=f"{best:.4f}")
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+    def __enter__(self) -> "ProgressBar":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+
+def print_table(rows, columns) -> None:
+    """Print rows (objects) as a table; columns: (header, attribute name or function of the row,
+    width), the first left-aligned; None as "-", floats with 2 decimals."""
+    def cell(value, width, first):
+        text = "-" if value is None else f"{value:.2f}" if isinstance(value, float) else str(value)
+        return f"{text:<{width}}" if first else f"{text:>{width}}"
+
+    def value(row, key):
+        return key(row) if callable(key) else getattr(row, key)
+
+    print("".join(cell(header, width, i == 0) for i, (header, _, width) in enumerate(columns)))
+    for row in rows:
+        print("".join(cell(value(row, key), width, i == 0) for i, (_, key, width) in enumerate(columns)))
+
+
+def level(args) -> str:
+    """The settings preset of ``--quick`` (and ``--smoke`` where a command has it)."""
+    return "smoke" if getattr(args, "smoke", False) else "quick" if getattr(args, "quick", False) else "paper"
+
+
+def executor(args):
+    """The sweep executor of ``--dask ADDRESS``, or a null context (local processes)."""
+    import contextlib
+
+    from bogie.sweep import dask_executor
+
+    return dask_executor(args.dask) if args.dask else contextlib.nullcontext(None)

@@ -1,0 +1,190 @@
+"""Time delay in the control (paper section 4): u(t) = -K_c z(t - tau).
+
+The delay system ``x'(t) = A x(t) - B G x(t - tau)`` (``G = K_c D T_1``) has infinitely many
+roots. The continuous time approximation (CTA) replaces it by a finite matrix whose rightmost
+eigenvalues converge to them: the paper's form meshes the whole state on N + 1 Chebyshev nodes
+(size ``16 (N + 1)``); the reduced form meshes only the delayed signal ``G x`` (size ``16 + 2 N``),
+with the same rightmost roots at a small fraction of the cost (the default).
+
+The stability index with delay is ``zeta_max`` over the roots with ``|Im| <= band`` (default
+``2 pi * 60 Hz``): the exact spectrum has chains of roots whose ``Re/|lambda|`` tends to 0 from
+below at high frequency, and the discretisation adds roots whose ratio drifts towards 0 as N grows,
+so the unrestricted ``zeta_max`` is not a property of the bogie (see docs/delay.md). The spectral
+abscissa over the same band is reported beside it. ``refine_roots`` gives an independent reference:
+Newton's method on ``det(lambda I - A0 - A1 exp(-lambda tau)) = 0``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+import numpy as np
+
+from bogie import _core
+from bogie._internal.atomic import write_atomically
+from bogie._internal.convergence import MAX_NODES, check_nodes_for, warn_unconverged
+from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
+from bogie._internal.inputs import band_rad_per_s, delays_s, integer, real, speeds_ms, threads as thread_count
+from bogie.linear.model import gains_array
+from bogie.linear.parameters import BogieParameters
+from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE, hunting_index, plot_locus
+
+DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
+DEFAULT_BAND_HZ: float = round(_core.DEFAULT_DELAY_BAND / (2 * np.pi), 9)  # 60 Hz, not 59.99999999999999
+FORMS = ("reduced", "full")
+#: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
+MIN_RESOLVED_DELAY_S: float = _core.MIN_RESOLVED_DELAY
+@dataclasses.dataclass(frozen=True)
+class DelayIndex:
+    """Band-limited stability index of the delayed closed loop (scalars or arrays of cases)."""
+
+    zeta_max: float | np.ndarray  #: [-]
+    spectral_abscissa: float | np.ndarray  #: largest real part in the band [1/s]
+    roots_in_band: int | np.ndarray
+    #: |zeta_max(N) - zeta_max(N + 10)|, the CTA's convergence (None when not checked)
+    node_spread: float | np.ndarray | None = None
+
+
+def delayed_index(
+    params: BogieParameters | Sequence[BogieParameters] | None = None,
+    speed_kmh: float | np.ndarray = 350.0,
+    gains: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float | np.ndarray = 0.015,
+    nodes: int = DEFAULT_NODES,
+    band_hz: float = DEFAULT_BAND_HZ,
+    form: str = "reduced",
+    neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
+    threads: int = 0,
+    check: bool = True,
+) -> DelayIndex:
+    """The band-limited index of one case or of a batch (params, speeds, gains, delays broadcast).
+
+    ``delay_s`` below ``MIN_RESOLVED_DELAY_S`` (1 us) is no delay: the undelayed closed loop with
+    the same index definition. With ``check`` (the default) every case is also solved with
+    :func:`check_nodes_for` nodes; ``node_spread`` holds the difference, and a
+    :class:`CtaConvergenceWarning` names the cases above ``CTA_SPREAD_TOLERANCE``. Optimisers that
+    evaluate thousands of candidates pass ``check=False`` and check the design they report.
+    One C++ call, all cores; an empty batch gives empty arrays.
+    """
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    nodes, band, threads = integer(nodes, "nodes", 2, MAX_NODES), band_rad_per_s(band_hz), thread_count(threads)
+    neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
+    if is_empty_batch(params, speed_kmh, gains, delay_s):
+        return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
+    table = _core.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains), delays_s(delay_s),
+                                      nodes, band, form, neutral_tolerance, threads, check_nodes_for(nodes) if check else 0)
+    spread = table[:, 3] if check else None
+    if check:
+        warn_unconverged(spread, nodes, "delayed_index")
+    if is_scalar_call(params, speed_kmh, gains) and gains is not None and np.ndim(delay_s) == 0:
+        return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]),
+                          float(spread[0]) if check else None)
+    return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int), spread)
+
+
+def delayed_zeta_max(*args, **kwargs) -> float | np.ndarray:
+    """``delayed_index(...).zeta_max``."""
+    return delayed_index(*args, **kwargs).zeta_max
+
+
+def delayed_eigenvalues(
+    params: BogieParameters | None = None,
+    speed_kmh: float = 350.0,
+    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float = 0.015,
+    nodes: int = DEFAULT_NODES,
+    form: str = "reduced",
+) -> np.ndarray:
+    """Every eigenvalue [rad/s] of the CTA matrix of one case (only the rightmost approximate roots)."""
+    matrix = delay_matrix(params, speed_kmh, gains, delay_s, nodes, form)
+    return _core.eigenvalues(matrix)
+
+
+def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015, nodes=DEFAULT_NODES,
+                 form="reduced") -> np.ndarray:
+    """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
+    if form not in FORMS:
+        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    return _core.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+                                       delays_s(delay_s), 0, integer(nodes, "nodes", 2, MAX_NODES),
+                                       _core.DEFAULT_DELAY_BAND, form)
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayedRootLocus:
+    """The CTA roots inside the band at each speed, and the hunting root (see :func:`delayed_root_locus`)."""
+
+    speeds_kmh: np.ndarray  #: (m,)
+    roots: list[np.ndarray]  #: per speed, the roots with |Im| <= band [rad/s]
+    hunting: np.ndarray  #: (m,) the hunting root at each speed (upper conjugate)
+    delay_s: float
+    label: str = ""
+
+    @property
+    def zeta_max(self) -> np.ndarray:
+        """The band-limited index at each speed."""
+        return np.array([np.max(r.real / np.abs(r)) for r in self.roots])
+
+    def plot(self, ax=None, max_frequency_hz: float | None = None, title: str | None = None):
+        """The paper's Fig. 9 (c)-(f) view; returns the figure."""
+        return plot_locus(self.speeds_kmh, self.roots, self.hunting, ax, max_frequency_hz,
+                          title if title is not None else self.label)
+
+    def to_csv(self, path) -> None:
+        """One row per root: speed, real, imaginary, damping ratio, frequency, hunting flag."""
+
+        rows = ["speed_kmh,real_per_s,imag_rad_per_s,damping_ratio,frequency_hz,hunting"]
+        for speed, roots, h in zip(self.speeds_kmh, self.roots, self.hunting):
+            for lam in roots:
+                rows.append(f"{speed:.6g},{lam.real:.10g},{lam.imag:.10g},{lam.real / abs(lam):.10g},"
+                            f"{lam.imag / (2 * np.pi):.10g},{int(lam == h)}")
+        write_atomically(path, "\n".join(rows) + "\n")
+
+
+def delayed_root_locus(
+    params: BogieParameters | None = None,
+    speeds_kmh: Sequence[float] = np.linspace(20.0, 600.0, 30),
+    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    delay_s: float = 0.015,
+    nodes: int = DEFAULT_NODES,
+    band_hz: float = DEFAULT_BAND_HZ,
+    label: str = "",
+) -> DelayedRootLocus:
+    """Roots of the delayed closed loop inside the band over a speed sweep (one C++ batch). The
+    hunting root at each speed follows the rule of the undelayed analysis, applied to the state part
+    of the CTA eigenvectors. Branches are not tracked (the number of roots in the band changes)."""
+    params = params or BogieParameters()
+    speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
+    roots, hunting = [], []
+    for values, vectors, index in _modes_in_band(params, speeds, gains, delay_s, nodes, band_hz):
+        roots.append(values)
+        hunting.append(values[index].conjugate() if values[index].imag < 0 else values[index])
+    return DelayedRootLocus(speeds, roots, np.array(hunting), float(delay_s), label)
+
+
+def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: float, nodes: int, band_hz: float):
+    """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
+    root's index (the rule of the undelayed analysis), from one C++ batch."""
+    band = band_rad_per_s(band_hz)
+    cases = _core.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains), delays_s(delay_s),
+                                      integer(nodes, "nodes", 2, MAX_NODES), band, "reduced", 0)
+    for speed, (values, vectors) in zip(speeds, cases):
+        inside = (np.abs(values.imag) <= band) & (np.abs(values) > DEFAULT_NEUTRAL_TOLERANCE)
+        values, vectors = values[inside], vectors[:, inside]
+        yield values, vectors, hunting_index(params, speed, values, vectors, "with_oscillators")
+
+
+def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float = 350.0,
+                         gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0), delay_s: float = 0.015,
+                         nodes: int = DEFAULT_NODES, band_hz: float = DEFAULT_BAND_HZ) -> tuple[complex, np.ndarray]:
+    """The hunting root of the delayed loop (upper conjugate) [rad/s] and the state part of its
+    eigenvector, scaled so that its ``y_w1`` entry is 1: ``Re(A v e^(lambda t))`` is the linear
+    hunting motion with ``y_w1`` amplitude ``A`` (the state at ``t``; before 0, the history)."""
+    params = params or BogieParameters()
+    values, vectors, index = next(_modes_in_band(params, np.array([float(speed_kmh)]), gains, delay_s, nodes, band_hz))
+    lam, vector = values[index], vectors[:, index]
+    if lam.imag < 0:
+        lam, vector = lam.conjugate(), vector.conjugate()
+    return complex(lam), vector / vector[0]

@@ -1,0 +1,174 @@
+"""The design of the paper's Eq. 13 and the least reachable zeta_max, by differential evolution.
+
+The least zeta_max any gains in the box can reach (the extreme of the Pareto front of Eq. 12, the
+quantity of Figs. 2 and 4) comes from one of two methods:
+
+- ``"de"`` (default, the fast path): differential evolution on zeta_max alone over the gain box
+  (scipy, one batch call per generation). Validated against NSGA-II in the tests: it reaches the
+  NSGA-II front's minimum to 5e-4, or a lower one.
+- ``"nsga2"``: the paper's NSGA-II (population and generations settable), the front's minimum.
+
+:func:`select_gains` is the Eq. 13 design without a whole front: two DE solves.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+import numpy as np
+
+from bogie._internal.inputs import integer
+from bogie._internal.result import Result
+from bogie.delay.cta import delayed_index
+from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort,
+                                   optimize_gains, stability_index)
+from bogie.linear.parameters import BogieParameters
+
+METHODS = ("de", "nsga2")
+
+
+@dataclasses.dataclass(frozen=True)
+class MinimumZeta(Result):
+    """The least zeta_max found at one condition, its gains and the optimiser's effort."""
+
+    zeta_max: float  #: [-]
+    gains: tuple[float, float, float, float]  #: k1, k3 [N/m]; k2, k4 [N s/m]
+    method: str  #: "de" or "nsga2"
+    evaluations: int  #: eigen-analyses spent
+
+
+@dataclasses.dataclass(frozen=True)
+class GainDesign(Result):
+    """The Eq. 13 design at one condition: the least effort with ``zeta_max <= zeta_set``."""
+
+    gains: tuple[float, float, float, float]  #: k1, k3 [N/m]; k2, k4 [N s/m]
+    zeta_max: float  #: of the design [-]
+    effort: float  #: k1^2 + ... + k4^2
+    zeta_set: float  #: max(least reachable zeta_max, zeta_limit) [-]
+    zeta_min: float  #: the least reachable zeta_max [-]
+    gains_min: tuple[float, float, float, float]  #: the gains that reach it
+    evaluations: int  #: eigen-analyses spent
+
+def minimum_zeta_max(
+    params: BogieParameters,
+    speed_kmh: float = 350.0,
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    method: str = "de",
+    seed: int = 1,
+    population: int = 60,
+    generations: int = 300,
+    threads: int = 0,
+    delays_s: float | Sequence[float] | None = None,
+    warm_start: Sequence[float] | None = None,
+) -> MinimumZeta:
+    """The least zeta_max reachable with gains in ``bounds`` at one condition.
+
+    ``population`` and ``generations`` are the optimiser's budget (DE: population is rounded to a
+    multiple of the 4 gains). ``delays_s`` as in :func:`bogie.design.optimize.optimize_gains`.
+    ``warm_start`` (DE only): gains of a neighbouring condition; the initial population is then
+    spread around them (see :func:`warm_population`) instead of over the whole box.
+    Returns a :class:`MinimumZeta`.
+    """
+    if method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    low, high = gain_bounds(bounds)
+    delays = delays_tuple(delays_s)
+    if method == "nsga2":
+        front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads,
+                               delays_s=delays or None)
+        best = int(np.argmin(front.zeta_max))
+        return MinimumZeta(float(front.zeta_max[best]), _gains(front.gains[best]), method,
+                           int(front.settings["evaluations"]))
+    x, fun, evaluations = _differential_evolution(
+        lambda gains: stability_index(params, speed_kmh, gains, delays, threads), low, high, population,
+        generations, seed, warm_start)
+    return MinimumZeta(fun, _gains(x), method, evaluations)
+
+
+def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, population: int, generations: int,
+                            seed: int, warm_start: Sequence[float] | None) -> tuple[np.ndarray, float, int]:
+    """scipy's DE over the gain box, vectorised: ``objective`` takes gains ``(n, 4)`` and returns
+    ``(n,)``. Starts from ``warm_population`` around ``warm_start`` when given. Returns the best
+    gains, their value and the number of evaluations."""
+    from scipy.optimize import differential_evolution
+
+    seed, count = integer(seed, "seed", 0, MAX_SEED), 0
+
+    def batch(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
+        nonlocal count
+        count += X.shape[1]
+        return objective(X.T)
+
+    init = "latinhypercube" if warm_start is None else warm_population(warm_start, low, high, population, seed)
+    result = differential_evolution(
+        batch, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
+        seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
+    )
+    return np.asarray(result.x, dtype=float), float(result.fun), count
+
+
+def warm_population(center: Sequence[float], low: np.ndarray, high: np.ndarray, population: int,
+                    seed: int, spread: float = 0.1) -> np.ndarray:
+    """An initial DE population: half around ``center`` (the centre itself, then Gaussian steps of
+    ``spread`` times the box width, clipped to the box), half uniform over the box, so that a
+    minimum that moved away from the neighbour's is still found (at least 5 members, as DE needs)."""
+    rng = np.random.default_rng(seed)
+    size = max(5, population)
+    near = size // 2
+    points = rng.uniform(low, high, (size, 4))
+    points[:near] = np.clip(np.asarray(center, dtype=float) + rng.normal(0.0, spread, (near, 4)) * (high - low),
+                            low, high)
+    points[0] = center
+    return points
+
+
+def select_gains(
+    params: BogieParameters,
+    speed_kmh: float = 350.0,
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
+    zeta_limit: float = PAPER_ZETA_LIMIT,
+    seed: int = 1,
+    population: int = 60,
+    generations: int = 300,
+    threads: int = 0,
+    delays_s: float | Sequence[float] | None = None,
+    warm_start: GainDesign | None = None,
+) -> GainDesign:
+    """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
+
+    Two differential-evolution solves over the gain box: the least reachable zeta_max gives
+    ``zeta_set = max(min zeta_max, zeta_limit)``; then the least effort with ``zeta_max <= zeta_set``
+    (a penalty of 1000 per unit of zeta above it, on effort normalised by the box's largest; a
+    design may exceed zeta_set by at most 1e-6). Validated
+    against the Eq. 13 choice from the NSGA-II front in the tests. ``warm_start``: the result at a
+    neighbouring condition; both solves then start around its designs (a smaller budget suffices).
+    Returns a :class:`GainDesign`.
+    """
+    low, high = gain_bounds(bounds)
+    delays = delays_tuple(delays_s)
+    best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None,
+                            warm_start=warm_start.gains_min if warm_start else None)
+    zeta_set = max(best.zeta_max, float(zeta_limit))
+    gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
+    if zeta_set > best.zeta_max:
+        scale = max_effort(low, high)
+
+        def penalised_effort(G: np.ndarray) -> np.ndarray:
+            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
+            return np.sum(G**2, axis=1) / scale + 1e3 * excess
+
+        candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
+                                                      warm_start.gains if warm_start else None)
+        candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
+        if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
+            gains, zeta = candidate, candidate_zeta
+        evaluations += count
+    if delays:  # the search ran unchecked; the design it reports is checked for the CTA's convergence (warns)
+        delayed_index(params, speed_kmh, gains, np.asarray(delays), threads=threads)
+    return GainDesign(_gains(gains), zeta, float(np.sum(gains**2)), zeta_set, best.zeta_max, best.gains,
+                      int(evaluations))
+
+
+def _gains(values) -> tuple[float, float, float, float]:
+    return tuple(float(g) for g in values)

@@ -1,0 +1,76 @@
+"""What acts on the bogie besides its suspension: the oscillators and their feedback.
+
+One value object says it, so that "no control" has one meaning everywhere:
+
+- :meth:`Control.passive`: the bogie without the oscillators (the model of 6 DOF);
+- :meth:`Control.open_loop`: the oscillators attached, no feedback (8 DOF, ``K_c = 0``);
+- :meth:`Control.feedback`: the oscillators with the gains ``[k1, k2, k3, k4]`` and a delay.
+
+The model's configuration is derived here and nowhere else (:attr:`Control.configuration`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from typing import Sequence
+
+from bogie.linear.model import Configuration
+
+
+@dataclasses.dataclass(frozen=True)
+class Control:
+    """The oscillators (attached or not), the feedback gains (``None``: none) and the control delay [s]."""
+
+    gains: tuple[float, float, float, float] | None = None  #: k1, k3 [N/m]; k2, k4 [N s/m]
+    delay_s: float = 0.0  #: the feedback's delay [s]; 0 without feedback
+    oscillators: bool = True  #: the two oscillators attached
+
+    def __post_init__(self) -> None:
+        if self.gains is not None:
+            gains = tuple(float(g) for g in self.gains)
+            if len(gains) != 4 or not all(math.isfinite(g) for g in gains):
+                raise ValueError(f"gains must be 4 finite numbers [k1, k2, k3, k4], got {self.gains}")
+            if not self.oscillators:
+                raise ValueError("the passive bogie has no oscillators to feed back: gains need the oscillators")
+            object.__setattr__(self, "gains", gains)
+        delay = float(self.delay_s)
+        if not (math.isfinite(delay) and delay >= 0.0):
+            raise ValueError(f"delay_s = {self.delay_s} is outside the allowed range [0, inf) s")
+        if delay > 0.0 and self.gains is None:
+            raise ValueError(f"a delay of {delay:g} s acts in the feedback: give gains")
+        object.__setattr__(self, "delay_s", delay)
+
+    @classmethod
+    def passive(cls) -> "Control":
+        """The bogie without the oscillators and without control."""
+        return cls(None, 0.0, False)
+
+    @classmethod
+    def open_loop(cls) -> "Control":
+        """The oscillators attached, no feedback."""
+        return cls(None, 0.0, True)
+
+    @classmethod
+    def feedback(cls, gains: Sequence[float], delay_s: float = 0.0) -> "Control":
+        """The oscillators fed back with ``gains`` after ``delay_s`` [s]."""
+        return cls(tuple(gains), delay_s, True)
+
+    @property
+    def configuration(self) -> Configuration:
+        """The model: ``"with_oscillators"`` or ``"passive"``."""
+        return "with_oscillators" if self.oscillators else "passive"
+
+    @property
+    def controlled(self) -> bool:
+        """True with feedback gains."""
+        return self.gains is not None
+
+    def describe(self) -> str:
+        """``"passive"``, ``"no control"`` or ``"gains [...]"`` with the delay."""
+        if not self.oscillators:
+            return "passive"
+        if self.gains is None:
+            return "no control"
+        delay = f", delay {self.delay_s * 1e3:g} ms" if self.delay_s else ""
+        return f"gains {[round(g) for g in self.gains]}{delay}"

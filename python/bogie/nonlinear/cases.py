@@ -1,0 +1,152 @@
+"""The controlled and passive cases of the paper's nonlinear study (Figs. 10 and 11).
+
+Every case runs at the faulty state unless its name says ``nofault``. Gains: the paper's published
+gains (1858 N/m, 40,630 N s/m) for 5 Hz / 0.5; for the harder oscillators, whose gains the paper does
+not give, the Eq. 13 design at 350 km/h without delay (:func:`bogie.design.select_gains`). The
+delayed cases use the same gains as the undelayed ones: the delay is a flaw of the implementation,
+not a design condition (as in the paper's Figs. 9-11).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Sequence
+
+from bogie.linear.model import PAPER_GAINS, configuration_for
+from bogie.linear.parameters import BogieParameters
+
+#: The paper's nonlinear critical speeds [km/h] (section 6, Fig. 11), by case family.
+PAPER_NONLINEAR_CRITICAL_KMH = {
+    "passive-nofault": 420.0,
+    "passive-fault": 310.0,
+    "5hz-0ms": 400.0,
+    "5hz-15ms": 360.0,
+    "harder-0ms": 663.0,
+    "harder-15ms": 450.0,
+}
+DESIGN_SPEED_KMH = 350.0
+
+
+@dataclasses.dataclass(frozen=True)
+class NonlinearCase:
+    """One condition: the bogie (fault state, oscillator), the gains (``None``: passive) and delay."""
+
+    name: str
+    title: str
+    fault: bool
+    oscillator: tuple[float, float] | None  # (f_o [Hz], xi_o [-]); None: no oscillators, no control
+    delay_s: float = 0.0
+    gains: tuple[float, float, float, float] | None = None
+
+    @property
+    def configuration(self) -> str:
+        """The model: ``"passive"`` without gains, else ``"with_oscillators"``."""
+        return configuration_for(self.gains)
+
+    def params(self, base: BogieParameters) -> BogieParameters:
+        """The case's parameters: ``base`` with its fault state and oscillator suspension."""
+        params = base.with_yaw_damper_fault(self.fault)
+        if self.oscillator is not None:
+            params = params.replace(oscillator_frequency=self.oscillator[0], oscillator_damping_ratio=self.oscillator[1])
+        return params
+
+    @property
+    def control_delay_s(self) -> float:
+        """The delay in the control [s]: the case's delay when it has gains, else 0."""
+        return self.delay_s if self.gains is not None else 0.0
+
+    def linear_critical_speed(self, base: BogieParameters, speed_range_kmh: tuple[float, float] = (20.0, 1000.0)):
+        """The case's linear critical speed (:class:`bogie.linear.stability.CriticalSpeed`; by the CTA
+        with its delay)."""
+        from bogie.linear.stability import critical_speed
+
+        return critical_speed(self.params(base), self.gains, self.configuration, speed_range_kmh=speed_range_kmh,
+                              delay_s=self.control_delay_s or None)
+
+    @property
+    def paper_nonlinear_critical_kmh(self) -> float | None:
+        """The paper's nonlinear critical speed for this case's family, if it reports one [km/h]
+        (its controlled cases are of the faulty bogie)."""
+        milliseconds = round(self.delay_s * 1e3)
+        if self.oscillator is None:
+            family = self.name
+        elif not self.fault:
+            family = ""
+        elif self.oscillator == (5.0, 0.5):
+            family = f"5hz-{milliseconds}ms"
+        elif self.oscillator[1] == 0.5 and self.oscillator[0] > 5.0:
+            family = f"harder-{milliseconds}ms"
+        else:
+            family = ""
+        return PAPER_NONLINEAR_CRITICAL_KMH.get(family)
+
+
+def _controlled(frequency_hz: float, damping_ratio: float, delay_s: float, title: str) -> NonlinearCase:
+    name = f"{frequency_hz:g}hz-{damping_ratio:g}-{round(delay_s * 1e3)}ms"
+    return NonlinearCase(name, title, True, (float(frequency_hz), float(damping_ratio)), float(delay_s))
+
+
+def figure_10_cases() -> list[NonlinearCase]:
+    """Fig. 10 at 350 km/h: (a) passive without and with fault; (b) 5 Hz / 0.5 at 0 and 15 ms;
+    (c) 9 Hz / 0.9 at 15 ms."""
+    return [
+        NonlinearCase("passive-nofault", "(a) uncontrolled, without fault", False, None),
+        NonlinearCase("passive-fault", "(a) uncontrolled, with fault", True, None),
+        _controlled(5.0, 0.5, 0.0, "(b) 5 Hz / 0.5, 0 ms"),
+        _controlled(5.0, 0.5, 0.015, "(b) 5 Hz / 0.5, 15 ms"),
+        _controlled(9.0, 0.9, 0.015, "(c) 9 Hz / 0.9, 15 ms"),
+    ]
+
+
+def figure_11_cases(harder_hz: Sequence[float] = (7.0, 9.0)) -> list[NonlinearCase]:
+    """Fig. 11: (a, b) passive without and with fault; (c, d) 5 Hz / 0.5 at 0 and 15 ms; (e, f) a
+    harder oscillator / 0.5 at 0 and 15 ms, for each frequency of ``harder_hz`` (the paper's
+    caption says 7 Hz, its text 9 Hz)."""
+    cases = [
+        NonlinearCase("passive-nofault", "(a) uncontrolled, without fault", False, None),
+        NonlinearCase("passive-fault", "(b) uncontrolled, with fault", True, None),
+        _controlled(5.0, 0.5, 0.0, "(c) 5 Hz / 0.5, 0 ms"),
+        _controlled(5.0, 0.5, 0.015, "(d) 5 Hz / 0.5, 15 ms"),
+    ]
+    for f in harder_hz:
+        cases.append(_controlled(f, 0.5, 0.0, f"(e) {f:g} Hz / 0.5, 0 ms"))
+        cases.append(_controlled(f, 0.5, 0.015, f"(f) {f:g} Hz / 0.5, 15 ms"))
+    return cases
+
+
+def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: int = 0) -> list[NonlinearCase]:
+    """The cases with their gains: the paper's at 5 Hz / 0.5 (faulty bogie), else the Eq. 13 design
+    at 350 km/h without delay (one design per fault state and oscillator, shared by its delayed case)."""
+    from bogie.design.eq13 import select_gains
+
+    # By (fault, oscillator): the design depends on both; the paper's gains are for the faulty bogie.
+    designs: dict[tuple[bool, tuple[float, float]], tuple[float, ...]] = {(True, (5.0, 0.5)): tuple(PAPER_GAINS)}
+    out = []
+    for case in cases:
+        if case.oscillator is None or case.gains is not None:
+            out.append(case)
+            continue
+        key = (case.fault, case.oscillator)
+        if key not in designs:
+            design = select_gains(case.params(base), DESIGN_SPEED_KMH, threads=threads)
+            designs[key] = design.gains
+        out.append(dataclasses.replace(case, gains=designs[key]))
+    return out
+
+
+def require_gains(cases: Sequence[NonlinearCase]) -> None:
+    """``ValueError`` for a case with an oscillator but no gains (see :func:`with_gains`)."""
+    for case in cases:
+        if case.oscillator is not None and case.gains is None:
+            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
+
+
+def select_cases(cases: Sequence[NonlinearCase], names: Sequence[str] | None) -> list[NonlinearCase]:
+    """The cases named (all when ``names`` is empty); ``ValueError`` for an unknown name."""
+    if not names:
+        return list(cases)
+    known = {c.name: c for c in cases}
+    unknown = [n for n in names if n not in known]
+    if unknown:
+        raise ValueError(f"unknown case(s) {unknown}; cases: {', '.join(known)}")
+    return [known[n] for n in names]

@@ -1,0 +1,496 @@
+"""Hunting limit cycles by shooting, and their branch by pseudo-arclength continuation in speed.
+
+A cycle is a zero of ``G(p, T) = Phi(p, T; v) - p`` with the phase condition ``y_w1(0) = 0`` (a
+Poincare section; the orbit crosses it upwards). The point ``p`` is the state ``x0``; with a delay
+``tau`` in the control the loop's state also holds the past actuator forces, so ``p`` is ``x0``
+followed by the forces ``u(theta_j)`` at the Chebyshev nodes on ``[-tau, 0]`` (their interpolant is
+the history the C++ run starts from, and the run returns the forces at the same nodes before its
+end). ``Phi`` is the C++ RK4 flow over one period with the step ``T / steps_per_period``. Each
+Newton step makes one batch call of ``2 m + 3`` runs (``m`` unknowns in ``p``): the orbit, one run
+per perturbed component (the monodromy matrix ``M = dPhi/dp`` by central differences) and two at
+perturbed speeds (``dPhi/dv``); two more runs at ``T +- dT`` give ``dPhi/dT``. The Floquet
+multipliers are the eigenvalues of ``M`` (with a delay, those of the discretised monodromy
+operator: the dominant ones converge with the nodes, see ``docs/continuation.md``); one of them is
+1 (the trivial one, the orbit's own direction), reported as a check.
+
+The branch is followed in speed by pseudo-arclength continuation (unknowns ``p, T, v``, scaled),
+through folds, which are located where the tangent's speed component changes sign (bisection on
+the step). Started from a stable cycle of a direct integration, it runs down to the fold and back
+up along the unstable branch until the amplitude vanishes at the Hopf point, whose speed is then
+extrapolated to zero amplitude and compared with the linear critical speed.
+
+Nonsmooth parts: the flange force is continuous with a kink at ``|y| = delta`` (no jump, so the
+saltation matrix is the identity and the flow is C1); the integrator splits every step where the
+motion meets the kink, so the flow map and its finite-difference derivative keep RK4's fourth
+order. The saturation law is C1 at ``beta = 3`` (a jump in the fourth derivative of the motion
+only).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Sequence
+
+import numpy as np
+
+from bogie._internal.result import Result, new_axes
+from bogie.linear.model import LinearModel, state_names
+from bogie.nonlinear.simulation import Simulation, SimulationSettings, history_nodes, simulate_many
+from bogie.nonlinear.cases import NonlinearCase
+from bogie.linear.parameters import BogieParameters
+
+#: Scales of the unknowns in the arclength norm: states [m or rad, and per second], period, speed.
+SPEED_SCALE_KMH = 100.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Cycle:
+    """A converged (or failed) periodic orbit at one speed."""
+
+    speed_kmh: float
+    period_s: float
+    state: np.ndarray         # on the section y_w1 = 0, rising
+    amplitude_m: float        # max |y_w1| over the orbit
+    multipliers: np.ndarray   # Floquet multipliers, by decreasing modulus
+    residual_m: float         # max |Phi(p, T) - p| over the state at convergence
+    iterations: int
+    converged: bool
+    #: With a delay: the actuator forces u1, u2 [N] at the history nodes before the section (rows).
+    history: np.ndarray = dataclasses.field(default_factory=lambda: np.zeros((0, 2)))
+
+    @property
+    def point(self) -> np.ndarray:
+        """The shooting unknowns: the state, then the history's forces (flattened)."""
+        return np.concatenate([self.state, self.history.ravel()])
+
+    @property
+    def trivial_multiplier_error(self) -> float:
+        """|mu - 1| of the multiplier nearest 1 (the orbit's direction)."""
+        return float(np.min(np.abs(self.multipliers - 1.0)))
+
+    @property
+    def stable(self) -> bool:
+        """All multipliers but the trivial one inside the unit circle."""
+        others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
+        return bool(np.all(np.abs(others) < 1.0))
+
+
+class ShootingProblem:
+    """The flow of one case's nonlinear model over one period, and its derivatives.
+
+    The shooting point is the state, then, for a delayed case, the actuator forces at
+    ``history_intervals + 1`` Chebyshev nodes on ``[-tau, 0]`` (``[u1, u2]`` per node, flattened).
+    """
+
+    def __init__(self, case: NonlinearCase, base: BogieParameters, steps_per_period: int = 400,
+                 history_intervals: int = 8):
+        if steps_per_period < 50:
+            raise ValueError(f"steps_per_period = {steps_per_period} is outside the allowed range [50, inf)")
+        if history_intervals < 2:
+            raise ValueError(f"history_intervals = {history_intervals} is outside the allowed range [2, inf)")
+        self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
+        self.gains = case.gains
+        self.delay_s = case.control_delay_s
+        self.delayed = self.delay_s > 0
+        self.state_count = len(state_names(case.configuration))
+        self.history_count = history_intervals + 1 if self.delayed else 0
+        self.size = self.state_count + 2 * self.history_count
+        self.rate_index = self.state_count // 2  # dy_w1/dt
+
+    def split(self, point: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The state and the history (rows: nodes; columns u1, u2 [N]) of a shooting point."""
+        return point[:self.state_count], point[self.state_count:].reshape(-1, 2)
+
+    def point(self, run: Simulation) -> np.ndarray:
+        """The shooting point at the end of a run (made with an initial history when delayed)."""
+        return np.concatenate([run.final_state, run.final_history.ravel()]) if self.delayed else run.final_state
+
+    def magnitudes(self, point: np.ndarray) -> np.ndarray:
+        """Each unknown's typical size: the largest entry of its block (state, or history forces)."""
+        sizes = np.empty(point.size)
+        for block in (slice(0, self.state_count), slice(self.state_count, point.size)):
+            sizes[block] = np.max(np.abs(point[block]), initial=0.0)
+        return sizes
+
+    def runs(self, points: np.ndarray, speeds_kmh, duration_s: float, step_s: float,
+             settings: SimulationSettings | None = None) -> list[Simulation]:
+        """One batch of runs from shooting points (state, and history when delayed)."""
+        states, histories = points[:, :self.state_count], None
+        if self.delayed:
+            histories = points[:, self.state_count:].reshape(len(points), self.history_count, 2)
+        # No samples kept: the one window over the whole run gives the amplitude max |y_w1|.
+        settings = settings or SimulationSettings(decimation=0, flange_margin_m=np.inf, divergence_limit=np.inf,
+                                                  window_s=duration_s)
+        settings = dataclasses.replace(settings, step_s=step_s, duration_s=duration_s)
+        return simulate_many(self.params, speeds_kmh, states, self.gains, self.delay_s, settings=settings,
+                             initial_histories=histories)
+
+    def flow(self, point: np.ndarray, period_s: float, speed_kmh: float):
+        """``Phi``, ``M = dPhi/dp``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its amplitude)."""
+        if not (np.isfinite(period_s) and period_s > 0):
+            raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+        m = point.size
+        # Central differences (error O(step^2)), in one batch: the orbit, +-step on each component,
+        # +-dv on the speed; then the period's +-dT (another step length, so another call).
+        sizes = self.magnitudes(point)
+        steps = np.maximum(1e-5 * np.maximum(np.abs(point), 1e-3 * sizes), 1e-12)
+        dv = 1e-4 * speed_kmh
+        perturbations = np.diag(steps)
+        points = np.vstack([point, point + perturbations, point - perturbations, point, point])
+        speeds = np.r_[np.full(2 * m + 1, speed_kmh), speed_kmh + dv, speed_kmh - dv]
+        runs = self.runs(points, speeds, period_s, period_s / self.steps)
+        ends = np.array([self.point(r) for r in runs])
+        monodromy = ((ends[1:m + 1] - ends[m + 1:2 * m + 1]) / (2 * steps[:, None])).T
+        d_speed = (ends[2 * m + 1] - ends[2 * m + 2]) / (2 * dv)
+        dT = 1e-6 * period_s
+        longer, shorter = (self.point(self.runs(point[None], speed_kmh, T, T / self.steps)[0])
+                           for T in (period_s + dT, period_s - dT))
+        return ends[0], monodromy, (longer - shorter) / (2 * dT), d_speed, runs[0]
+
+    def jacobian(self, point: np.ndarray, period_s: float, speed_kmh: float):
+        """``Phi - p``, the Jacobian ``[[M - I, dPhi/dT, dPhi/dv], [e_y^T, 0, 0]]`` of the shooting
+        equations with the phase condition (unknowns ``p, T, v``), ``M`` and the orbit's run."""
+        phi, M, d_period, d_speed, orbit = self.flow(point, period_s, speed_kmh)
+        m = point.size
+        J = np.zeros((m + 1, m + 2))
+        J[:m, :m], J[:m, m], J[:m, m + 1], J[m, 0] = M - np.eye(m), d_period, d_speed, 1.0
+        return phi - point, J, M, orbit
+
+
+def _cycle(problem: ShootingProblem, point, period, speed, monodromy, orbit, residual, iterations, ok) -> Cycle:
+    multipliers = np.linalg.eigvals(monodromy)
+    multipliers = multipliers[np.argsort(-np.abs(multipliers))]
+    state, history = problem.split(np.array(point, dtype=float))
+    return Cycle(float(speed), float(period), state, orbit.amplitude_m, multipliers, float(residual), iterations, ok,
+                 history)
+
+
+def periodic_orbit(problem: ShootingProblem, speed_kmh: float, point: np.ndarray, period_s: float,
+                   tolerance_m: float = 1e-10, max_iterations: int = 30,
+                   section_rate_m_per_s: float | None = None) -> Cycle:
+    """Newton on ``(p, T)`` at a fixed speed from a guess ``point`` (the state near the section
+    ``y_w1 = 0``, then the history when delayed: see :class:`ShootingProblem`); with
+    ``section_rate_m_per_s``, on ``(p, T, v)`` with ``dy_w1/dt`` on the section fixed instead (a
+    cycle of given size, the speed free: the start next to a Hopf point). The tolerance applies to
+    the state's residual (m, rad, m/s, rad/s), and to the history's in newtons scaled as the state.
+    A cycle that does not converge comes back with ``converged = False``, its residual and
+    iterations."""
+    x, T, v = np.array(point, dtype=float), float(period_s), float(speed_kmh)
+    if x.size != problem.size:
+        raise ValueError(f"point has {x.size} entries; case {problem.case.name} has {problem.size} unknowns "
+                         f"({problem.state_count} states, {problem.history_count} history nodes x 2)")
+    x[0] = 0.0
+    m, free_speed, rate = x.size, section_rate_m_per_s is not None, problem.rate_index
+    unknowns = m + 2 if free_speed else m + 1
+    for iteration in range(1, max_iterations + 1):
+        difference, J, M, orbit = problem.jacobian(x, T, v)
+        residual = _residual(problem, difference, x)
+        if residual <= tolerance_m and (not free_speed or abs(x[rate] - section_rate_m_per_s) <= 1e-12):
+            return _cycle(problem, x, T, v, M, orbit, residual, iteration, True)
+        if iteration == max_iterations:
+            break
+        equations = [difference, [x[0]]]
+        if free_speed:  # dy_w1/dt, the first rate, is fixed on the section
+            J = np.vstack([J, np.eye(1, m + 2, rate)])
+            equations.append([x[rate] - section_rate_m_per_s])
+        else:  # the speed is given
+            J = J[:, :m + 1]
+        scale = _scales(problem, x, T)
+        rows = np.r_[scale[:m], scale[0], scale[rate]][:unknowns]
+        step = _scaled_solve(J, -np.concatenate(equations), rows, scale[:unknowns])
+        trial = (x + step[:m], T + step[m], v + step[m + 1] if free_speed else v)
+        if not (np.all(np.isfinite(trial[0])) and trial[1] > 0 and trial[2] > 0):
+            break  # the step leaves the physical range: report the last iterate
+        x, T, v = trial
+    return _cycle(problem, x, T, v, M, orbit, residual, iteration, False)
+
+
+def _scaled_solve(J: np.ndarray, rhs: np.ndarray, rows: np.ndarray, columns: np.ndarray) -> np.ndarray:
+    """``J d = rhs`` with equations and unknowns scaled to order one first: the history's forces
+    (N) and the states (m) differ by 1e6, and an unscaled least-squares solve drops the small
+    singular values that this alone creates."""
+    return np.linalg.lstsq(rows[:, None] * J / columns[None, :], rows * rhs, rcond=None)[0] / columns
+
+
+def _residual(problem: ShootingProblem, difference: np.ndarray, point: np.ndarray) -> float:
+    """max |Phi - p| in the state's units: the history's forces scaled by (state size / force size)."""
+    sizes = problem.magnitudes(point)
+    ratio = sizes[0] / sizes[-1] if problem.delayed and sizes[-1] > 0 else 1.0
+    state, history = difference[:problem.state_count], difference[problem.state_count:]
+    return float(max(np.max(np.abs(state)), np.max(np.abs(history), initial=0.0) * ratio))
+
+
+def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np.ndarray,
+                           settle_s: float = 10.0) -> tuple[np.ndarray, float]:
+    """A guess for Newton: integrate from ``state`` (with a delay, from a zero force history), then
+    integrate again up to the last upward crossing of ``y_w1 = 0``, whose end is the guess (the
+    shooting point), and take the time between the last two crossings as the period."""
+    point = np.concatenate([state, np.zeros(2 * problem.history_count)])
+    settings = SimulationSettings(decimation=1, window_s=min(2.0, settle_s / 2))
+    run = problem.runs(point[None], speed_kmh, settle_s, 5e-4, settings)[0]
+    if run.status != "completed":
+        raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: the run {run.status.replace('_', ' ')} "
+                         f"at {run.end_time_s:.2f} s; no cycle to start from")
+    y = run.state("y_w1")
+    up = np.flatnonzero((y[:-1] < 0) & (y[1:] >= 0))
+    if up.size < 3 or run.amplitude_m < 1e-4:
+        raise ValueError(f"case {problem.case.name} at {speed_kmh} km/h: no hunting cycle after {settle_s} s "
+                         f"(amplitude {run.amplitude_m:.2e} m); start above the nonlinear critical speed")
+    crossing = lambda i: run.times_s[i] - y[i] / (y[i + 1] - y[i]) * (run.times_s[i + 1] - run.times_s[i])  # noqa: E731
+    end = crossing(up[-1])
+    again = problem.runs(point[None], speed_kmh, end, end / round(end / 5e-4), settings)[0]
+    return problem.point(again), float(end - crossing(up[-2]))
+
+
+@dataclasses.dataclass(frozen=True)
+class Branch(Result):
+    """A branch of hunting cycles: points in continuation order, folds, and the Hopf end
+    (``branch_<case>.json``: the summary, and every cycle with its state and multipliers)."""
+
+    case: str
+    title: str
+    cycles: tuple[Cycle, ...]
+    folds_kmh: tuple[float, ...]
+    hopf_kmh: float | None          # extrapolated speed where the amplitude vanishes
+    linear_critical_kmh: float | None
+    status: str                     # why the continuation stopped
+    paper_nonlinear_critical_kmh: float | None = None
+
+    @property
+    def speeds_kmh(self) -> np.ndarray:
+        return np.array([c.speed_kmh for c in self.cycles])
+
+    @property
+    def amplitudes_m(self) -> np.ndarray:
+        return np.array([c.amplitude_m for c in self.cycles])
+
+    @property
+    def stable(self) -> np.ndarray:
+        return np.array([c.stable for c in self.cycles])
+
+    @property
+    def nonlinear_critical_kmh(self) -> float | None:
+        """The lowest fold, or the Hopf point when no fold lies below it."""
+        candidates = list(self.folds_kmh) + ([self.hopf_kmh] if self.hopf_kmh is not None else [])
+        return min(candidates) if candidates else None
+
+    def summary(self) -> dict[str, Any]:
+        """Folds, Hopf point, critical speeds, status and the accuracy checks of the branch, JSON-ready."""
+        return {"case": self.case, "title": self.title, "folds_kmh": list(self.folds_kmh), "hopf_kmh": self.hopf_kmh,
+                "linear_critical_kmh": self.linear_critical_kmh, "nonlinear_critical_kmh": self.nonlinear_critical_kmh,
+                "paper_nonlinear_critical_kmh": self.paper_nonlinear_critical_kmh, "status": self.status,
+                "points": len(self.cycles),
+                "max_trivial_multiplier_error": max((c.trivial_multiplier_error for c in self.cycles), default=None),
+                "max_residual_m": max((c.residual_m for c in self.cycles), default=None)}
+
+    def to_dict(self) -> dict[str, Any]:
+        """The summary and every field, JSON-ready (complex multipliers as [re, im] pairs)."""
+        data = {"summary": self.summary(), **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)
+                                               if f.name != "cycles"}}
+        data["folds_kmh"] = list(self.folds_kmh)
+        data["cycles"] = [{**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
+                           "state": c.state.tolist(), "history": c.history.tolist(),
+                           "multipliers": [[m.real, m.imag] for m in c.multipliers]} for c in self.cycles]
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Branch":
+        """The branch written by :meth:`to_dict`."""
+        cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
+                                "history": np.asarray(c.get("history", []), dtype=float).reshape(-1, 2),
+                                "multipliers": np.array([complex(*m) for m in c["multipliers"]])})
+                       for c in data["cycles"])
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{**{k: v for k, v in data.items() if k in names}, "cycles": cycles,
+                      "folds_kmh": tuple(data["folds_kmh"])})
+
+    def file_name(self) -> str:
+        return f"branch_{self.case}.json"
+
+    def plot(self, ax=None):
+        """Stable (solid) and unstable (dashed) cycles' amplitude against speed, folds marked; returns the figure."""
+        figure, axes = new_axes(ax, size=(5.5, 4))
+        ax = axes[0, 0]
+        v, a, stable = self.speeds_kmh, self.amplitudes_m * 1e3, self.stable
+        for mask, style, label in ((stable, "-", "stable cycles (continuation)"),
+                                   (~stable, "--", "unstable cycles (continuation)")):
+            ax.plot(np.where(mask, v, np.nan), np.where(mask, a, np.nan), style, color="black", lw=1.5, label=label)
+        for fold in self.folds_kmh:
+            ax.axvline(fold, color="tab:orange", lw=1, label=f"fold {fold:.1f} km/h")
+        ax.set_xlabel("speed [km/h]")
+        ax.set_ylabel("wheelset lateral amplitude [mm]")
+        return figure
+
+
+def _scales(problem: ShootingProblem, point: np.ndarray, period: float) -> np.ndarray:
+    """Scales of the unknowns ``p, T, v`` in the arclength norm: each block of ``p`` by its largest entry."""
+    return np.append(1.0 / np.maximum(problem.magnitudes(point), 1e-6), [1.0 / period, 1.0 / SPEED_SCALE_KMH])
+
+
+def continue_branch(
+    case: NonlinearCase,
+    base: BogieParameters | None = None,
+    start_speed_kmh: float | str | None = None,
+    start_amplitude_m: float = 0.012,
+    speed_range_kmh: tuple[float, float] = (100.0, 900.0),
+    step: float = 0.05,
+    max_step: float = 0.2,
+    max_points: int = 400,
+    min_amplitude_m: float = 5e-5,
+    steps_per_period: int = 400,
+    linear_critical_kmh: float | None = None,
+) -> Branch:
+    """Follow the hunting branch of ``case`` from a stable cycle at ``start_speed_kmh`` (found by
+    direct integration from ``start_amplitude_m``), first towards lower speeds, through its folds,
+    until the amplitude falls below ``min_amplitude_m`` (the Hopf point) or the speed leaves
+    ``speed_range_kmh``. ``start_speed_kmh="hopf"``: start instead at the Hopf point of the linear
+    analysis with a small cycle along the hunting mode (``min_amplitude_m`` x 4) and follow the
+    branch away from it until it leaves the speed range. ``step``: initial arclength step (scaled).
+    """
+    from bogie.nonlinear.bifurcation import mode_states
+
+    base = base if base is not None else BogieParameters()
+    problem = ShootingProblem(case, base, steps_per_period)
+    if start_speed_kmh is None:
+        raise ValueError("start_speed_kmh is required: a speed with a stable hunting cycle, or 'hopf'")
+    from_hopf = start_speed_kmh == "hopf"
+    if from_hopf:
+        first, linear_critical_kmh = _cycle_near_hopf(problem, 4 * min_amplitude_m)
+    else:
+        state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m])[0]
+        guess, period = cycle_from_integration(problem, start_speed_kmh, state0)
+        first = periodic_orbit(problem, start_speed_kmh, guess, period)
+    if not first.converged:
+        return Branch(case.name, case.title, (first,), (), None, linear_critical_kmh,
+                      f"no convergence at the start: residual {first.residual_m:.2e} m after {first.iterations} "
+                      "iterations", case.paper_nonlinear_critical_kmh)
+    n = problem.size  # the shooting point's unknowns; then the period z[n] and the speed z[n + 1]
+    z = np.append(first.point, [first.period_s, first.speed_kmh])
+    # Scaled as a cycle of 10 mm (the size of the flange-bound ones), whatever the start's size.
+    scale = _scales(problem, first.point * max(1.0, 0.01 / first.amplitude_m), first.period_s)
+    cycles, folds = [first], []
+    ds = step
+    status = "max_points reached"
+
+    def tangent_at(J, previous):
+        # Null vector of the scaled Jacobian: the branch's direction in scaled unknowns.
+        t = np.linalg.svd(J / scale[None, :])[2][-1]
+        if previous is None:  # from the Hopf point: growing amplitude (dy_w1/dt at the section); else slower
+            return t if (t[problem.rate_index] > 0 if from_hopf else t[-1] < 0) else -t
+        return t if t @ previous >= 0 else -t
+
+    def correct(z_pred, t, max_iterations=8):
+        z_new = z_pred.copy()
+        for iteration in range(1, max_iterations + 1):
+            if not (z_new[n] > 0 and z_new[n + 1] > 0):  # a period or speed gone non-physical: step too long
+                return None
+            residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
+            arclength = (scale * (z_new - z_pred)) @ t
+            size = _residual(problem, residual, z_new[:n])
+            if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
+                return z_new, J, M, orbit, iteration, size
+            system = np.vstack([J, (t * scale)[None, :]])
+            delta = _scaled_solve(system, -np.concatenate([residual, [z_new[0], arclength]]),
+                                  np.r_[scale[:n], scale[0], 1.0], scale)
+            z_new = z_new + delta
+            if not np.all(np.isfinite(z_new)):
+                return None
+        return None
+
+    tangent = tangent_at(problem.jacobian(z[:n], z[n], z[n + 1])[1], None)
+    while len(cycles) < max_points:
+        z_pred = z + ds * tangent / scale
+        result = correct(z_pred, tangent)
+        if result is None:
+            ds /= 2
+            if ds < 1e-4:
+                status = f"the corrector failed at {z[n + 1]:.1f} km/h with the smallest step"
+                break
+            continue
+        z_new, J, M, orbit, iterations, residual = result
+        new_tangent = tangent_at(J, tangent)
+        if new_tangent @ tangent < 0.95 and ds > 1e-3:  # turned by more than 18 degrees: a shorter step
+            ds /= 2
+            continue
+        if np.sign(new_tangent[-1]) != np.sign(tangent[-1]):
+            folds.append(_locate_fold(z, tangent, ds, scale, correct, tangent_at, n))
+        cycle = _cycle(problem, z_new[:n], z_new[n], z_new[n + 1], M, orbit, residual, iterations, True)
+        shrink = cycles[-1].amplitude_m - cycle.amplitude_m
+        cycles.append(cycle)
+        z, tangent = z_new, new_tangent
+        ds = min(ds * 1.5, max_step) if iterations <= 3 else ds
+        if shrink > 0:  # approaching the Hopf point: at most halve the amplitude per step
+            ds = min(ds, 0.5 * cycle.amplitude_m * ds / shrink)
+        if cycle.amplitude_m < min_amplitude_m and not from_hopf:
+            status = "amplitude vanished (Hopf point)"
+            break
+        if not speed_range_kmh[0] <= z[n + 1] <= speed_range_kmh[1]:
+            status = "left the speed range"
+            break
+    hopf = _hopf_speed(cycles[:3][::-1]) if from_hopf else (
+        _hopf_speed(cycles) if status.startswith("amplitude vanished") else None)
+    return Branch(case.name, case.title, tuple(cycles), tuple(folds), hopf, linear_critical_kmh, status,
+                  case.paper_nonlinear_critical_kmh)
+
+
+def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: float = 1e-3) -> float:
+    """The extreme speed between z and the next point: bisection on the arclength step for the sign
+    change of the tangent's speed component."""
+    sign = np.sign(tangent[-1])
+    low, high, best = 0.0, ds, z[n + 1]
+    for _ in range(40):
+        middle = 0.5 * (low + high)
+        result = correct(z + middle * tangent / scale, tangent)
+        if result is None:
+            break
+        z_mid, J = result[0], result[1]
+        best = z_mid[n + 1]
+        if np.sign(tangent_at(J, tangent)[-1]) == sign:
+            low = middle
+        else:
+            high = middle
+        if (high - low) * SPEED_SCALE_KMH < tolerance_kmh:
+            break
+    return float(best)
+
+
+def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycle, float]:
+    """A small cycle next to the Hopf point, and the linear critical speed (by the CTA when
+    delayed): the linear hunting motion ``x(t) = A Re(-i v e^(i omega t))`` at that speed is on the
+    section at ``t = 0`` (``y_w1 = 0``, rising) and, before 0, gives the control history
+    ``u(theta) = -K_c D T_1 x(theta)``; it is the guess for Newton with the amplitude
+    fixed through the section's ``dy_w1/dt = A omega``."""
+    from bogie.delay.cta import delayed_hunting_mode
+    from bogie.linear.stability import critical_speed, hunting_mode_shape, modal_analysis
+
+    params, gains, configuration = problem.params, problem.gains, problem.case.configuration
+    linear = critical_speed(params, gains, configuration, delay_s=problem.delay_s or None)
+    if linear.speed_kmh is None:
+        raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")
+    speed = linear.speed_kmh
+    if problem.delayed:
+        lam, shape = delayed_hunting_mode(params, speed, gains, problem.delay_s)
+        omega = lam.imag
+    else:
+        omega = modal_analysis(params, speed, gains, configuration).hunting.eigenvalue.imag
+        shape = hunting_mode_shape(params, speed, gains, configuration)
+    guess = amplitude_m * (-1j * shape).real
+    if problem.delayed:
+        force = LinearModel(params, speed).control_force_matrix(gains)
+        theta = history_nodes(problem.delay_s, problem.history_count)
+        past = amplitude_m * (-1j * shape[None, :] * np.exp(1j * omega * theta)[:, None]).real
+        guess = np.concatenate([guess, (past @ force.T).ravel()])
+    cycle = periodic_orbit(problem, speed, guess, 2 * np.pi / omega, section_rate_m_per_s=amplitude_m * omega)
+    return cycle, speed
+
+
+def _hopf_speed(cycles: Sequence[Cycle]) -> float | None:
+    """The speed at zero amplitude, by the parabola in A through the last three points. In A, not
+    A^2: the saturation law's -beta/3 term depends on |F|, so the force's first nonlinear term is
+    quadratic, F |F|, and near the Hopf point the speed changes linearly with the amplitude."""
+    tail = cycles[-3:]
+    if len(tail) < 3:
+        return None
+    a = np.array([c.amplitude_m for c in tail])
+    v = np.array([c.speed_kmh for c in tail])
+    return float(np.polyfit(a, v, 2)[2])

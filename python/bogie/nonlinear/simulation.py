@@ -1,0 +1,446 @@
+"""The nonlinear bogie (paper section 6): saturated creep forces, contact geometry, flange contact.
+
+The suspension, oscillators and control are those of the linear model; the wheel-rail forces are
+computed per wheel from the creepages (linear Kalker coefficients, then the Shen-Hedrick-Elkins
+saturation with the normal load ``axle_load / 2`` and ``friction_coefficient``), the rolling-radius
+difference comes from a conicity polynomial or a table (:class:`ContactGeometry`), and the flange
+is a dead-band spring. The control ``u(t) = -K_c z(t - tau)`` reads a buffer of past forces. The
+fixed-step RK4 integration runs in C++ with the GIL released; :func:`simulate_many` spreads many
+runs over all cores. See ``docs/nonlinear.md``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import io
+import math
+from pathlib import Path
+from typing import Literal, Sequence
+
+import numpy as np
+
+from bogie import _core
+from bogie._internal.atomic import write_atomically
+from bogie.linear.batch import is_empty_batch
+from bogie._internal.inputs import (MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, integer,
+                           threads as thread_count)
+from bogie._internal.units import kmh_to_ms
+from bogie.linear.model import configuration_for, core_configuration, gains_array, state_names
+from bogie.linear.parameters import BogieParameters
+
+Status = Literal["completed", "diverged", "flange_exceeded"]
+
+
+@dataclasses.dataclass(frozen=True)
+class ContactGeometry:
+    """The half rolling-radius difference ``rho(y) = (r_left - r_right) / 2`` of a wheelset [m].
+
+    Build it with :meth:`polynomial` (equivalent conicity ``lambda(y) = c0 + c1 y + c2 y^2 + ...``,
+    ``rho = lambda(y) y``) or :meth:`table` (rolling-radius difference against lateral
+    displacement, interpolated by a not-a-knot cubic spline). Without one, a simulation uses the
+    parameters' ``equivalent_conicity + conicity_quadratic y^2``. Picklable (for the sweep engine).
+    """
+
+    conicity_coefficients: tuple[float, ...] = ()
+    y_m: tuple[float, ...] = ()
+    radius_difference_m: tuple[float, ...] = ()
+
+    @classmethod
+    def polynomial(cls, conicity_coefficients: Sequence[float]) -> "ContactGeometry":
+        """``lambda(y) = sum_k c_k y^k`` (y in m; c_k in 1/m^k)."""
+        geometry = cls(conicity_coefficients=tuple(float(c) for c in conicity_coefficients))
+        geometry.core()  # validates
+        return geometry
+
+    @classmethod
+    def table(cls, y_m: Sequence[float], radius_difference_m: Sequence[float]) -> "ContactGeometry":
+        """A table of ``r_left - r_right`` [m] at strictly increasing lateral displacements [m]."""
+        geometry = cls(y_m=tuple(float(v) for v in y_m), radius_difference_m=tuple(float(v) for v in radius_difference_m))
+        geometry.core()
+        return geometry
+
+    @classmethod
+    def from_csv(cls, path: str | Path) -> "ContactGeometry":
+        """A two-column CSV file (header allowed): y [m], rolling-radius difference [m]."""
+        try:
+            data = np.loadtxt(path, delimiter=",", ndmin=2, comments="#", skiprows=_header_rows(path))
+        except ValueError as error:
+            raise ValueError(f"contact geometry file {path}: {error}") from error
+        if data.shape[1] != 2:
+            raise ValueError(f"contact geometry file {path} must have 2 columns (y [m], dr [m]), got {data.shape[1]}")
+        return cls.table(data[:, 0], data[:, 1])
+
+    def core(self) -> "_core.ContactGeometry":
+        """The C++ geometry (validated)."""
+        if self.y_m:
+            return _core.ContactGeometry.table(np.asarray(self.y_m), np.asarray(self.radius_difference_m))
+        return _core.ContactGeometry.polynomial(list(self.conicity_coefficients))
+
+    def half_radius_difference(self, y_m: float | np.ndarray) -> np.ndarray:
+        """``rho(y)`` [m] at lateral displacements ``y_m`` [m]."""
+        return np.asarray(self.core().half_radius_difference(np.asarray(y_m, dtype=float)))
+
+    @property
+    def conicity_at_centre(self) -> float:
+        """The equivalent conicity of the linear model, ``d rho / dy`` at ``y = 0`` [-]."""
+        return float(self.core().conicity_at_centre())
+
+
+def _header_rows(path: str | Path) -> int:
+    first = Path(path).read_text(encoding="utf-8").lstrip().split("\n", 1)[0]
+    try:
+        [float(v) for v in first.split(",")]
+        return 0
+    except ValueError:
+        return 1
+
+
+@dataclasses.dataclass(frozen=True)
+class Disturbance:
+    """``d(t)`` of Eq. 1, a lateral track displacement [m] acting through ``w = [k_py, 0, k_py, ...]``.
+
+    ``impulse``: ``amplitude_m`` for ``start_s <= t < start_s + duration_s``; ``sine``:
+    ``amplitude_m sin(2 pi frequency_hz (t - start_s))`` for ``duration_s``; ``sampled``:
+    ``samples_m`` at ``start_s + k sample_interval_s``, linear in between, 0 outside.
+    """
+
+    kind: Literal["none", "impulse", "sine", "sampled"] = "none"
+    amplitude_m: float = 0.0
+    start_s: float = 0.0
+    duration_s: float = math.inf
+    frequency_hz: float = 0.0
+    samples_m: tuple[float, ...] = ()
+    sample_interval_s: float = 0.0
+
+    @classmethod
+    def impulse(cls, amplitude_m: float, duration_s: float, start_s: float = 0.0) -> "Disturbance":
+        """A pulse of ``amplitude_m`` [m] for ``duration_s`` [s] from ``start_s``."""
+        return cls("impulse", amplitude_m=amplitude_m, duration_s=duration_s, start_s=start_s)
+
+    @classmethod
+    def sine(cls, amplitude_m: float, frequency_hz: float, duration_s: float = math.inf,
+             start_s: float = 0.0) -> "Disturbance":
+        """``amplitude_m sin(2 pi frequency_hz (t - start_s))`` [m] for ``duration_s`` [s]."""
+        return cls("sine", amplitude_m=amplitude_m, frequency_hz=frequency_hz, duration_s=duration_s, start_s=start_s)
+
+    @classmethod
+    def sampled(cls, samples_m: Sequence[float], sample_interval_s: float, start_s: float = 0.0) -> "Disturbance":
+        """Samples [m] every ``sample_interval_s`` [s] from ``start_s``, linear in between."""
+        return cls("sampled", samples_m=tuple(float(v) for v in samples_m), sample_interval_s=sample_interval_s,
+                   start_s=start_s)
+
+    def core(self) -> "_core.Disturbance":
+        """The C++ disturbance, validated (``ValueError`` naming a field out of range)."""
+        kinds = {"none": _core.DisturbanceKind.none, "impulse": _core.DisturbanceKind.impulse,
+                 "sine": _core.DisturbanceKind.sine, "sampled": _core.DisturbanceKind.sampled}
+        if self.kind not in kinds:
+            raise ValueError(f"disturbance kind must be one of {sorted(kinds)}, got {self.kind!r}")
+        d = _core.Disturbance()
+        d.kind = kinds[self.kind]
+        d.amplitude, d.start, d.duration = self.amplitude_m, self.start_s, self.duration_s
+        d.frequency, d.sample_interval = self.frequency_hz, self.sample_interval_s
+        d.samples = np.asarray(self.samples_m, dtype=float)
+        _core.validate(d)
+        return d
+
+    def value(self, t_s: float | np.ndarray) -> np.ndarray:
+        """``d(t)`` [m]."""
+        return np.asarray(self.core().value(np.asarray(t_s, dtype=float)))
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationSettings:
+    """Integration settings (SI): RK4 step, duration, kept samples, ramp, stop criteria."""
+
+    step_s: float = 5e-4
+    duration_s: float = 10.0
+    decimation: int = 10          # keep every n-th step; 0 keeps none (amplitudes only)
+    speed_rate_kmh_per_s: float = 0.0  # the speed changes by this per second (ramp test: < 0)
+    flange_margin_m: float = 0.01      # stop when |y_w| > flange_clearance + this
+    divergence_limit: float = 10.0     # stop when any state leaves +-this (m, rad, m/s, rad/s)
+    window_s: float = 2.0              # amplitude windows at the end of the run
+
+    def core(self) -> "_core.SimulationOptions":
+        """The C++ options (the speed rate in m/s^2), validated (``ValueError`` naming a setting)."""
+        o = _core.SimulationOptions()
+        o.step, o.duration, o.decimation = self.step_s, self.duration_s, integer(self.decimation, "decimation", 0)
+        o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)
+        o.flange_margin, o.divergence_limit, o.window = self.flange_margin_m, self.divergence_limit, self.window_s
+        _core.validate(o)
+        return o
+
+
+@dataclasses.dataclass(frozen=True)
+class Simulation:
+    """One run: kept samples of every state (SI) and how it ended."""
+
+    speed_kmh: float
+    delay_s: float
+    gains: tuple[float, ...] | None
+    status: Status
+    end_time_s: float
+    times_s: np.ndarray
+    states: np.ndarray            # rows: samples; columns: state_names
+    final_state: np.ndarray
+    amplitude_m: float            # max |y_w1| over the last window
+    previous_amplitude_m: float   # max |y_w1| over the window before it
+    state_names: tuple[str, ...]
+    speed_rate_kmh_per_s: float = 0.0
+    final_history: np.ndarray | None = None  # u [N] at history_nodes before end_time_s (given an initial history)
+    limit: "LimitCrossing | None" = None     # what stopped a run that did not complete
+
+    @property
+    def completed(self) -> bool:
+        """True when the run reached its duration (no divergence, no flange limit)."""
+        return self.status == "completed"
+
+    def describe_end(self) -> str:
+        """One line on how the run ended: its duration, or the time and the state that crossed a limit."""
+        if self.limit is None:
+            return f"completed {self.end_time_s:g} s"
+        return f"{self.status} at t = {self.end_time_s:.4g} s: {self.limit}"
+
+    def state(self, name: str) -> np.ndarray:
+        """The kept samples of one state, by name (``"y_w1"``, ``"dy_f/dt"``, ...)."""
+        try:
+            return self.states[:, self.state_names.index(name)]
+        except ValueError:
+            raise ValueError(f"unknown state {name!r}; states: {', '.join(self.state_names)}") from None
+
+    @property
+    def speeds_kmh(self) -> np.ndarray:
+        """The speed at each kept sample [km/h] (constant unless a ramp)."""
+        return self.speed_kmh + self.speed_rate_kmh_per_s * self.times_s
+
+    def save_csv(self, path: str | Path) -> None:
+        """Time [s] and every state (SI), with a header naming them."""
+        data = np.column_stack([self.times_s, self.states])
+        header = ",".join(["t_s", *self.state_names])
+        text = io.StringIO()
+        np.savetxt(text, data, delimiter=",", header=header, comments="")
+        write_atomically(path, text.getvalue())
+
+
+@dataclasses.dataclass(frozen=True)
+class LimitCrossing:
+    """The state that crossed a stop limit, its value at the end of the run and the limit (SI)."""
+
+    state: str
+    value: float
+    limit: float
+
+    def __str__(self) -> str:
+        return f"{self.state} = {self.value:.4g} beyond the limit {self.limit:.4g}"
+
+    def to_dict(self) -> dict:
+        """A JSON-ready form (a non-finite value as its text: JSON has no NaN)."""
+        text = lambda x: x if math.isfinite(x) else str(x)  # noqa: E731
+        return {"state": self.state, "value": text(self.value), "limit": text(self.limit)}
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "LimitCrossing":
+        """The crossing of :meth:`to_dict` (a non-finite value from its text)."""
+        return cls(data["state"], float(data["value"]), float(data["limit"]))
+
+
+def _limit_crossing(status: str, final_state: np.ndarray, names: Sequence[str], params: BogieParameters,
+                    settings: SimulationSettings) -> LimitCrossing | None:
+    """Which state stopped a run (the C++ core ends on the first step that crosses a limit)."""
+    if status == "completed":
+        return None
+    if status == "flange_exceeded":
+        wheelset = 0 if abs(final_state[0]) >= abs(final_state[2]) else 2
+        return LimitCrossing(names[wheelset], float(final_state[wheelset]),
+                             params.flange_clearance + settings.flange_margin_m)
+    magnitude = np.where(np.isfinite(final_state), np.abs(final_state), np.inf)
+    worst = int(np.argmax(magnitude))
+    return LimitCrossing(names[worst], float(final_state[worst]), settings.divergence_limit)
+
+
+#: The most memory the kept samples of one :func:`simulate_many` call may take [bytes].
+MAX_KEPT_BYTES = 4 * 2**30
+#: |R(h lambda)| of classical RK4, R(z) = 1 + z + z^2/2 + z^3/6 + z^4/24: a step is stable for a
+#: decaying mode when |R| <= 1 (on the real axis up to h |lambda| = 2.785, on the imaginary 2.828).
+_RK4_COEFFICIENTS = np.array([1 / 24, 1 / 6, 1 / 2, 1.0, 1.0])
+
+
+def _rk4_unstable(step_s: float, eigenvalues: np.ndarray) -> bool:
+    decaying = eigenvalues[eigenvalues.real < 0]
+    return bool(np.any(np.abs(np.polyval(_RK4_COEFFICIENTS, step_s * decaying)) > 1.0 + 1e-12))
+
+
+def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_rows: np.ndarray,
+               settings: SimulationSettings) -> None:
+    """``ValueError`` before any run when the RK4 step is too large for the model's fastest mode.
+
+    The inputs broadcast as in :func:`simulate_many`. The estimate is the linear model's spectrum
+    (creep forces unsaturated, their stiffest) at each run's first and last speed, with the control
+    undelayed, plus the flange spring as an undamped oscillator of the wheelset: saturation only
+    softens the contact, so a refused step would make decaying motion grow. The message gives the
+    largest stable step.
+    """
+    from bogie.linear.stability import eigenvalues
+
+    n = max(len(params), speeds_kmh.size, gain_rows.shape[0], 1)
+    index = np.arange(n)
+    pick = lambda count: index if count > 1 else np.zeros(n, dtype=int)  # noqa: E731 - broadcasting
+    p_index, s_index, g_index = pick(len(params)), pick(speeds_kmh.size), pick(gain_rows.shape[0])
+    cases = {(p, s, g) for p, s, g in zip(p_index, s_index, g_index)}
+    rows = sorted(cases)
+    start = np.array([speeds_kmh[s] for _, s, _ in rows])
+    end = start + settings.speed_rate_kmh_per_s * settings.duration_s
+    case_params = [params[p] for p, _, _ in rows] * 2
+    case_gains = np.array([gain_rows[g] for _, _, g in rows] * 2) if gain_rows.shape[0] else None
+    spectrum = np.ravel(eigenvalues(case_params, np.concatenate([start, end]), case_gains,
+                                    configuration_for(gain_rows), threads=1))  # a few cases: no thread start-up
+    flange = [1j * math.sqrt((p.primary_lateral_stiffness + p.flange_stiffness) / p.wheelset_mass) for p in params]
+    spectrum = np.concatenate([spectrum, np.array(flange) - 1e-12])
+    if not _rk4_unstable(settings.step_s, spectrum):
+        return
+    low, high = 0.0, settings.step_s
+    for _ in range(60):  # the largest stable step, by bisection
+        middle = 0.5 * (low + high)
+        low, high = (low, middle) if _rk4_unstable(middle, spectrum) else (middle, high)
+    fastest = float(np.max(np.abs(spectrum)))
+    raise ValueError(f"step_s = {settings.step_s:g} s is too large for this model: its fastest mode (|lambda| = "
+                     f"{fastest:.4g} 1/s, linear model with the flange spring) makes RK4 grow motion that decays; "
+                     f"the largest stable step is {low:.3g} s (a quarter of it for accuracy)")
+
+
+def _check_ramp(speed_kmh: float, settings: SimulationSettings) -> None:
+    """``ValueError`` when a ramp leaves the model's speed range before the run ends."""
+    final = speed_kmh + settings.speed_rate_kmh_per_s * settings.duration_s
+    if not MIN_SPEED_KMH <= final <= MAX_SPEED_KMH:
+        raise ValueError(f"speed_rate_kmh_per_s = {settings.speed_rate_kmh_per_s:g} km/h per s brings the speed from "
+                         f"{speed_kmh:g} to {final:g} km/h by the end of the run: it must stay in {SPEED_RANGE_TEXT}")
+
+
+def check_memory(runs: int, state_count: int, settings: SimulationSettings) -> None:
+    """``ValueError`` naming the size when the kept samples of ``runs`` runs exceed ``MAX_KEPT_BYTES``."""
+    if settings.decimation == 0:
+        return
+    samples = int(round(settings.duration_s / settings.step_s)) // settings.decimation + 2
+    needed = runs * samples * (state_count + 1) * 8
+    if needed > MAX_KEPT_BYTES:
+        raise ValueError(f"the kept samples of {runs} run(s) would take {needed / 2**30:.1f} GiB (limit "
+                         f"{MAX_KEPT_BYTES / 2**30:.0f} GiB): {samples} samples of {state_count} states each; raise "
+                         f"decimation (now {settings.decimation}) or step_s, or shorten duration_s")
+
+
+def initial_state(configuration: str, wheelset_lateral_m: float = 0.0, **values: float) -> np.ndarray:
+    """A state vector at rest with the front wheelset displaced by ``wheelset_lateral_m`` [m]; other
+    states by name (``initial_state("passive", 0.004, y_f=0.001)``)."""
+    names = state_names(configuration)
+    x = np.zeros(len(names))
+    x[0] = wheelset_lateral_m
+    for name, value in values.items():
+        if name not in names:
+            raise ValueError(f"unknown state {name!r}; states: {', '.join(names)}")
+        x[names.index(name)] = value
+    return x
+
+
+def simulate_many(
+    params: BogieParameters | Sequence[BogieParameters],
+    speeds_kmh: float | Sequence[float],
+    initial_states: np.ndarray,
+    gains: Sequence[float] | np.ndarray | None = None,
+    delays_s: float | Sequence[float] = 0.0,
+    geometry: ContactGeometry | None = None,
+    disturbance: Disturbance | None = None,
+    settings: SimulationSettings | None = None,
+    threads: int = 0,
+    initial_histories: np.ndarray | None = None,
+) -> list[Simulation]:
+    """Many runs in one C++ call over all cores (GIL released).
+
+    ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: the passive bogie
+    without oscillators), ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n,
+    n_states)``) broadcast against each other. The delayed control's history before ``t = 0`` is
+    the force of the initial state, or ``initial_histories``: the actuator forces ``u1, u2`` [N] at
+    :func:`history_nodes` (``(nodes, 2)`` or ``(n, nodes, 2)``); each run then returns its
+    ``final_history`` at the same nodes. Bad input raises ``ValueError`` naming it.
+    """
+    param_list = [params] if isinstance(params, BogieParameters) else list(params)
+    speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
+    gain_rows = gains_array(gains)
+    configuration = configuration_for(gain_rows)
+    delays = np.atleast_1d(np.asarray(delays_s, dtype=float))
+    states = np.atleast_2d(np.asarray(initial_states, dtype=float))
+    settings = settings or SimulationSettings()
+    histories = np.zeros((0, 4))
+    if initial_histories is not None:
+        histories = np.asarray(initial_histories, dtype=float)
+        if histories.ndim not in (2, 3) or histories.shape[-1] != 2:
+            raise ValueError(f"initial_histories must have shape (nodes, 2) or (n, nodes, 2), got {histories.shape}")
+        histories = histories.reshape(-1 if histories.ndim == 3 else 1, 2 * histories.shape[-2])
+    settings.core()  # validates the settings before the checks below use them
+    if is_empty_batch(param_list, speeds, gains, delays) or states.shape[0] == 0:
+        return []
+    for speed in speeds:
+        _check_ramp(check_speed_kmh(speed), settings)
+    check_step(param_list, speeds, gain_rows, settings)
+    check_memory(max(len(param_list), speeds.size, gain_rows.shape[0], delays.size, states.shape[0]),
+                 len(state_names(configuration)), settings)
+    raw = _core.simulate_batch(
+        [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
+        delays, states, geometry.core() if geometry is not None else None,
+        (disturbance or Disturbance()).core(), settings.core(), thread_count(threads), histories)
+    names = state_names(configuration)
+    out = []
+    for i, r in enumerate(raw):
+        pick = lambda a: a[0] if len(a) == 1 else a[i]  # noqa: E731 - broadcasting
+        final_state = np.asarray(r["final_state"])
+        out.append(Simulation(
+            speed_kmh=float(pick(speeds)), delay_s=float(pick(delays)),
+            gains=None if gain_rows.shape[0] == 0 else tuple(float(g) for g in pick(gain_rows)),
+            status=r["status"], end_time_s=float(r["end_time"]), times_s=np.asarray(r["times"]),
+            states=np.asarray(r["states"]), final_state=final_state,
+            amplitude_m=float(r["amplitude"]), previous_amplitude_m=float(r["previous_amplitude"]),
+            state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s,
+            final_history=np.asarray(r["final_history"]) if initial_histories is not None else None,
+            limit=_limit_crossing(r["status"], final_state, names, pick(param_list), settings)))
+    return out
+
+
+def history_nodes(delay_s: float, count: int) -> np.ndarray:
+    """The times ``theta_j = -tau (1 - cos(j pi / (count - 1))) / 2`` [s] of a control history,
+    from 0 down to ``-delay_s`` (Chebyshev points; the values between are their interpolant)."""
+    return np.asarray(_core.history_nodes(float(delay_s), int(count)))
+
+
+def simulate(
+    params: BogieParameters,
+    speed_kmh: float,
+    initial: np.ndarray | float = 0.005,
+    gains: Sequence[float] | None = None,
+    delay_s: float = 0.0,
+    geometry: ContactGeometry | None = None,
+    disturbance: Disturbance | None = None,
+    settings: SimulationSettings | None = None,
+) -> Simulation:
+    """One run of the nonlinear bogie at ``speed_kmh`` [km/h].
+
+    ``initial``: a full state vector, or a front-wheelset lateral displacement [m] (the rest at
+    rest). ``gains=None`` is the passive bogie (no oscillators); with gains the control acts with
+    delay ``delay_s`` [s] (the history before t = 0 is the initial state).
+    """
+    configuration = configuration_for(gains)
+    x0 = initial_state(configuration, float(initial)) if np.ndim(initial) == 0 else np.asarray(initial, dtype=float)
+    return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings)[0]
+
+
+def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
+                   geometry: ContactGeometry | None = None) -> np.ndarray:
+    """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
+    configuration = core_configuration(configuration_for(gains))
+    core_geometry = geometry.core() if geometry is not None else _core.ContactGeometry.from_parameters(params._core)
+    g = np.zeros(0) if gains is None else gains_array(gains)[0]
+    return np.asarray(_core.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,
+                                                 np.asarray(state, dtype=float), kmh_to_ms(speed_kmh),
+                                                 np.zeros(2), 0.0))
+
+
+__all__ = ["ContactGeometry", "Disturbance", "LimitCrossing", "Simulation", "SimulationSettings", "check_memory",
+           "check_step", "history_nodes", "initial_state",
+           "simulate", "simulate_many", "state_names", "wheel_rail_rhs"]

@@ -1,0 +1,193 @@
+"""``bogie reproduce``: every study of the founding paper in one run, on one bogie.
+
+Each study is a function of :mod:`bogie.studies` at the level's settings (a :class:`Step`, see
+:mod:`bogie.reproduce.steps`), run in its own folder under ``steps/`` of the output; the report
+names the equivalent ``bogie`` command of every figure, so each one can be rerun alone. A finished
+step leaves ``done.json`` (its command and time) and is skipped when the run is repeated; an
+interrupted step resumes from its sweep stores or optimiser checkpoint. The headline
+numbers (:mod:`bogie.reproduce.numbers`) set each number the paper states against ours, with the
+difference and, where they differ, the reason; ``summary.json`` holds them with the steps, and
+``report.html`` (:mod:`bogie.reproduce.report`) shows them with every figure, in one file.
+
+Settings levels: the paper's (the default: its grids, NSGA-II with population 500 for 1000
+generations, 21 delays, 30 root-locus speeds, ...), ``quick`` (coarser grids and budgets, for a
+first look in minutes) and ``smoke`` (the smallest grids that give every number: a check of the
+pipeline); every step says what its settings change. Any parameter file reruns everything for
+another bogie.
+"""
+
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+from typing import Any, Callable, Sequence
+
+from bogie._internal.atomic import own_folder, write_atomically
+from bogie._internal.jsonio import dumps
+from bogie._internal.lock import folder_lock
+from bogie.linear.parameters import BogieParameters
+from bogie.reproduce.steps import LEVELS, PARAMETERS_FILE, Step, steps
+from bogie.studies.settings import ProgressFactory, check_level
+
+SETTINGS_FILE = "reproduce.json"
+#: The layout of the studies' result files; a step finished under another is run again.
+RESULTS_VERSION = 2
+
+
+def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:
+    """The output folder belongs to one level and one bogie: a rerun with others would mix them."""
+    wanted = {"level": level, "parameters": params.to_dict()}
+    path = out / SETTINGS_FILE
+    if path.exists():
+        try:
+            found = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError as error:
+            raise ValueError(f"{path} cannot be read ({error}); delete the folder, or give another --out") from None
+        what, differences = _differences(found if isinstance(found, dict) else {}, wanted)
+        if differences:
+            raise ValueError(f"output folder {out} holds a reproduction with other {what}: "
+                             f"{'; '.join(differences)} (the folder's vs this run's); give another --out, "
+                             "or delete the folder")
+    else:
+        write_atomically(path, dumps(wanted))
+    write_atomically(out / PARAMETERS_FILE, params.to_toml())
+
+
+def _differences(found: dict[str, Any], wanted: dict[str, Any]) -> tuple[str, list[str]]:
+    """What differs between the settings of a folder and those of this run: ``"settings"`` or
+    ``"parameters"``, and one phrase per difference."""
+    if found.get("level") != wanted["level"]:
+        return "settings", [f"level {found.get('level')} vs {wanted['level']}"]
+    theirs = found.get("parameters") if isinstance(found.get("parameters"), dict) else {}
+    ours = wanted["parameters"]
+    return "parameters", [f"{name} {_shown(theirs.get(name))} vs {_shown(ours.get(name))}"
+                          for name in sorted(set(theirs) | set(ours)) if theirs.get(name) != ours.get(name)]
+
+
+def _shown(value: Any) -> str:
+    """A parameter value in a message: numbers short (1.2e+04), a missing one as such."""
+    if value is None:
+        return "(none)"
+    return f"{value:g}" if isinstance(value, float) else str(value)
+
+
+def _finished(step: Step, folder: Path) -> dict[str, Any] | None:
+    """The ``done.json`` of a step that finished with its current command and result files of
+    this version, else ``None``."""
+    try:
+        finished = json.loads((folder / "done.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):  # none, or unreadable: the step is run (again)
+        return None
+    if not isinstance(finished, dict) or finished.get("results_version") != RESULTS_VERSION:
+        return None
+    return finished if finished.get("command") == step.shown() else None
+
+
+def _record(step: Step, seconds: float) -> dict[str, Any]:
+    """A step's record: its command, what its settings change, its figures and time."""
+    return {"name": step.name, "title": step.title, "command": step.shown(), "differs": step.differs,
+            "figures": list(step.figures), "seconds": seconds}
+
+
+def _with_numbers(record: dict[str, Any], step: Step, folder: Path) -> dict[str, Any]:
+    """``record`` with the headline numbers of the step's result (or the error of reading it)."""
+    from bogie.reproduce.numbers import headline_numbers
+
+    try:
+        return {**record, "numbers": headline_numbers(step.name, step.load(folder))}
+    except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
+        return {**record, "error": f"reading the results: {type(error).__name__}: {error}"}
+
+
+def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
+    """A step's folder, ``steps/NAME``; ``ValueError`` if it or ``steps/`` is a symbolic link."""
+    return own_folder(own_folder(out / "steps", create) / step.name, create)
+
+
+#: Runs a step's study: (step, parameters, the step's folder) -> anything (the result is read from the folder).
+Runner = Callable[[Step, BogieParameters, Path], Any]
+
+
+def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> dict[str, Any]:
+    """Run one step unless it is done; returns its record (command, seconds, numbers or error).
+
+    ``done.json`` records that the study finished (and its time); the numbers are computed from
+    the step's result files each time, so a better reader serves runs made before it. A study
+    that fails on its input or its files (``ValueError``, ``OSError``) gives a record with the
+    error, and the step is run again next time; an interruption propagates."""
+    folder = _step_folder(out, step)
+    finished = _finished(step, folder)
+    if finished is not None:
+        return _with_numbers(_record(step, finished["seconds"]), step, folder)
+    start = time.perf_counter()
+    try:
+        runner(step, params, folder)
+    except (ValueError, OSError) as error:  # not marked done: a rerun tries again
+        return {**_record(step, time.perf_counter() - start), "error": f"{type(error).__name__}: {error}"}
+    seconds = time.perf_counter() - start
+    write_atomically(folder / "done.json", dumps({"command": step.shown(), "seconds": seconds,
+                                                  "results_version": RESULTS_VERSION}))
+    return _with_numbers(_record(step, seconds), step, folder)
+
+
+def reproduce(
+    out: str | Path = "bogie-reproduce",
+    params: BogieParameters | None = None,
+    level: str = "paper",
+    only: Sequence[str] | None = None,
+    progress: Callable[[str], None] | None = None,
+    bars: ProgressFactory | None = None,
+    runner: Runner | None = None,
+) -> dict[str, Any]:
+    """Run every step (or those named in ``only``) at settings ``level`` (:data:`LEVELS`) into
+    ``out``, then write ``summary.json`` and ``report.html``, which cover every finished step of
+    the folder (``only`` chooses what runs, not what is reported). Finished steps are not run
+    again; an interrupted run raises :class:`bogie.sweep.SweepInterrupted` and resumes when called
+    again. ``progress`` receives a line per step, ``bars`` (optional) makes the progress callbacks
+    of the studies' sweeps. ``runner`` runs a step's study (default: :meth:`Step.run`; tests give
+    their own). Returns the summary.
+
+    The folder is locked while the run lasts (a second run on it raises
+    :class:`bogie._internal.lock.FolderInUseError`); ``ValueError`` if it, ``steps/`` or a step's folder is a
+    symbolic link."""
+    params = params if params is not None else BogieParameters()
+    out = Path(out)
+    every = steps(check_level(level))
+    names = [s.name for s in every]
+    if only:
+        unknown = sorted(set(only) - set(names))
+        if unknown:
+            raise ValueError(f"unknown steps {unknown}; steps: {', '.join(names)}")
+    chosen = [s for s in every if not only or s.name in only]
+    with folder_lock(own_folder(out), "bogie reproduce"):  # after the checks: a refused call leaves no folder
+        _claim_folder(out, level, params)
+        run = runner or (lambda step, p, folder: step.run(p, folder, progress=bars))
+        return _run_steps(out, level, params, every, chosen, progress or (lambda line: None), run)
+
+
+def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[Step], chosen: Sequence[Step],
+               say: Callable[[str], None], runner: Runner) -> dict[str, Any]:
+    """Run the ``chosen`` steps; write the summary and the report of every finished step."""
+    from bogie.reproduce.report import write_report
+
+    records = {}
+    for i, step in enumerate(chosen, 1):
+        say(f"[{i}/{len(chosen)}] {step.title}\n    {step.shown()}")
+        records[step.name] = run_step(step, out, params, runner)
+        if "error" in records[step.name]:
+            say(f"    failed: {records[step.name]['error']}")
+    for step in every:  # the steps not run now that finished before
+        folder = _step_folder(out, step, create=False)
+        finished = _finished(step, folder) if step.name not in records else None
+        if finished is not None:
+            records[step.name] = _with_numbers(_record(step, finished["seconds"]), step, folder)
+    ordered = [records[s.name] for s in every if s.name in records]
+    summary = {"level": level, "parameters": params.to_dict(), "steps": ordered,
+               "headline": [row for r in ordered for row in r.get("numbers", [])],
+               "seconds": sum(r["seconds"] for r in ordered)}
+    write_atomically(out / "summary.json", dumps(summary))
+    write_report(summary, out)
+    return summary
+
+__all__ = ["LEVELS", "PARAMETERS_FILE", "RESULTS_VERSION", "SETTINGS_FILE", "Runner", "Step", "reproduce", "run_step", "steps"]

@@ -1,0 +1,132 @@
+"""Figs. 5-8 as studies: their settings with the presets, and one function per figure.
+
+The sweeps themselves (tasks, stores, results) are in :mod:`bogie.studies.delay_sweeps`; here each
+figure's grid is chosen (the paper's, ``quick`` or ``smoke``) and its files are written: the sweep
+store ``<tag>_store.jsonl`` (an interrupted run resumes), ``<tag>.json`` and ``<tag>.png``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+
+import numpy as np
+
+from bogie.linear.parameters import BogieParameters
+from bogie.studies import delay_sweeps as sweeps
+from bogie.studies.delay_sweeps import DelayMap, DelayStudy, Robustness
+from bogie.studies.settings import ProgressFactory, Settings, progress_or_silent
+
+#: The quick presets' delays of Figs. 5 and 6 [s]: 0 to 100 ms in steps of 10.
+QUICK_DELAYS_S = tuple(np.linspace(0.0, 0.1, 11))
+
+
+@dataclasses.dataclass(frozen=True)
+class MassDelaySettings(Settings):
+    """Fig. 5: zeta_max against the delay for several oscillator masses (5 Hz / 0.5)."""
+
+    speeds_kmh: tuple[float, ...] = sweeps.PAPER_SPEEDS_KMH  #: [km/h]
+    delays_s: tuple[float, ...] = sweeps.PAPER_DELAYS_S  #: [s]
+    masses_kg: tuple[float, ...] = sweeps.FIG5_MASSES_KG  #: [kg]
+    gains: str = "per-delay"  #: "per-delay" (Eq. 13 at each delay) or "undelayed" (once, without delay)
+
+    @classmethod
+    def quick(cls) -> "MassDelaySettings":
+        """11 delays, 10 and 850 kg."""
+        return cls(delays_s=QUICK_DELAYS_S, masses_kg=(10.0, 850.0))
+
+
+@dataclasses.dataclass(frozen=True)
+class SuspensionDelaySettings(Settings):
+    """Fig. 6: zeta_max against the delay for several oscillator suspensions (10 kg)."""
+
+    speeds_kmh: tuple[float, ...] = sweeps.PAPER_SPEEDS_KMH  #: [km/h]
+    delays_s: tuple[float, ...] = sweeps.PAPER_DELAYS_S  #: [s]
+    frequencies_hz: tuple[float, ...] = sweeps.FIG6_FREQUENCIES_HZ  #: f_o [Hz]
+    damping_ratios: tuple[float, ...] = sweeps.FIG6_DAMPING_RATIOS  #: xi_o [-]
+    gains: str = "per-delay"  #: as :class:`MassDelaySettings`
+
+    @classmethod
+    def quick(cls) -> "SuspensionDelaySettings":
+        """11 delays, f_o 3, 5, 9 Hz at xi_o 0.5."""
+        return cls(delays_s=QUICK_DELAYS_S, frequencies_hz=(3.0, 5.0, 9.0), damping_ratios=(0.5,))
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayMapSettings(Settings):
+    """Fig. 7: zeta_max maps over f_o and xi_o at 0 and 15 ms, Eq. 13 gains at every point."""
+
+    speeds_kmh: tuple[float, ...] = sweeps.PAPER_SPEEDS_KMH  #: [km/h]
+    delays_s: tuple[float, ...] = (0.0, 0.015)  #: [s]
+    frequencies_hz: tuple[float, ...] = tuple(np.linspace(0.5, 10.0, 20))  #: f_o [Hz]
+    damping_ratios: tuple[float, ...] = tuple(np.linspace(0.05, 1.0, 20))  #: xi_o [-]
+
+    @classmethod
+    def quick(cls) -> "DelayMapSettings":
+        """A 6 x 3 map."""
+        return cls(frequencies_hz=tuple(np.linspace(1.0, 10.0, 6)), damping_ratios=(0.2, 0.5, 0.8))
+
+
+@dataclasses.dataclass(frozen=True)
+class RobustnessSettings(Settings):
+    """Fig. 8: designs made at the nominal speed, then zeta_max as one parameter varies."""
+
+    parameter: str = "speed_kmh"  #: speed_kmh, equivalent_conicity or yaw_damping
+    every: int = 1  #: every n-th value of the parameter's grid (``bogie.studies.delay_sweeps.ROBUSTNESS_PARAMETERS``)
+    frequencies_hz: tuple[float, ...] = (3.0, 5.0, 7.0, 9.0)  #: f_o [Hz]
+    delays_s: tuple[float, ...] = (0.0, 0.010)  #: [s]
+    nominal_speed_kmh: float = 350.0  #: where the designs are made [km/h]
+
+    @classmethod
+    def quick(cls) -> "RobustnessSettings":
+        """f_o 3, 5, 9 Hz, every second value."""
+        return cls(frequencies_hz=(3.0, 5.0, 9.0), every=2)
+
+    @property
+    def values(self) -> tuple[float, ...]:
+        """The varied parameter's values (in its unit: km/h, -, N s/m)."""
+        if self.parameter not in sweeps.ROBUSTNESS_PARAMETERS:
+            raise ValueError(f"parameter must be one of {sorted(sweeps.ROBUSTNESS_PARAMETERS)}, got {self.parameter!r}")
+        return sweeps.ROBUSTNESS_PARAMETERS[self.parameter][:: self.every]
+
+
+def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | Path, executor=None,
+               progress: ProgressFactory | None = None) -> DelayStudy:
+    """Fig. 5 into ``out`` (``fig5_store.jsonl``, ``fig5.json``, ``fig5.png``)."""
+    return _run("5", out, progress, lambda store, callback: sweeps.delay_study(
+        store, "5", settings.speeds_kmh, settings.delays_s, masses_kg=settings.masses_kg, params=params,
+        gains=settings.gains, executor=executor, progress=callback))
+
+
+def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings, out: str | Path, executor=None,
+                     progress: ProgressFactory | None = None) -> DelayStudy:
+    """Fig. 6 into ``out`` (``fig6_store.jsonl``, ``fig6.json``, ``fig6.png``)."""
+    return _run("6", out, progress, lambda store, callback: sweeps.delay_study(
+        store, "6", settings.speeds_kmh, settings.delays_s, frequencies_hz=settings.frequencies_hz,
+        damping_ratios=settings.damping_ratios, params=params, gains=settings.gains, executor=executor,
+        progress=callback))
+
+
+def delay_map(params: BogieParameters, settings: DelayMapSettings, out: str | Path, executor=None,
+              progress: ProgressFactory | None = None) -> DelayMap:
+    """Fig. 7 into ``out`` (``fig7_store.jsonl``, ``fig7.json``, ``fig7.png``)."""
+    return _run("7", out, progress, lambda store, callback: sweeps.delay_map(
+        store, settings.speeds_kmh, settings.delays_s, settings.frequencies_hz, settings.damping_ratios, params,
+        executor=executor, progress=callback))
+
+
+def robustness(params: BogieParameters, settings: RobustnessSettings, out: str | Path, executor=None,
+               progress: ProgressFactory | None = None) -> Robustness:
+    """Fig. 8 for one varied parameter into ``out`` (``fig8_<parameter>_store.jsonl``, ``.json``, ``.png``)."""
+    return _run("8", out, progress, lambda store, callback: sweeps.robustness(
+        store, settings.parameter, settings.values, settings.frequencies_hz, settings.delays_s,
+        settings.nominal_speed_kmh, params, executor=executor, progress=callback), f"fig8_{settings.parameter}")
+
+
+def _run(figure: str, out: str | Path, progress: ProgressFactory | None, sweep, tag: str | None = None):
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    with progress_or_silent(progress)(f"Fig. {figure} rows") as callback:
+        result = sweep(out / f"{tag or 'fig' + figure}_store.jsonl", callback)
+    result.save(out)
+    return result

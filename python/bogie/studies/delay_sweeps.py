@@ -1,0 +1,300 @@
+"""The delay studies of the paper's section 4 (Figs. 5-8).
+
+Figs. 5 and 6: zeta_max against the control delay at 200, 350 and 500 km/h, for several oscillator
+masses (Fig. 5) and suspension settings (Fig. 6). Fig. 7: maps of zeta_max over oscillator frequency
+and damping ratio at 0 and 15 ms. Fig. 8: robustness of a design (made at 350 km/h) against speed,
+equivalent conicity and yaw damping, at 0 and 10 ms.
+
+At every condition the gains follow Eq. 13. The paper leaves open whether they are chosen for each
+delay ("zeta_max calculated by MOOP versus time delay") or once without delay; both are offered:
+
+- ``gains="per-delay"`` (default): the Eq. 13 design of the delayed loop at each delay, by the
+  validated fast path (:func:`bogie.design.select_gains`), warm-started from the previous delay;
+- ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
+
+Each (speed, oscillator) row of delays is one task of the sweep engine: parallel, saved as it
+goes, resumable.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from bogie._internal.result import Result, new_axes
+from bogie.delay.cta import delayed_index
+from bogie.design.eq13 import select_gains
+from bogie.design.optimize import delays_tuple
+from bogie.linear.parameters import BogieParameters, check_conditions
+from bogie.sweep import Grid, Progress, run_sweep
+
+GAIN_CHOICES = ("per-delay", "undelayed")
+PAPER_SPEEDS_KMH = (200.0, 350.0, 500.0)
+PAPER_DELAYS_S = tuple(np.round(np.linspace(0.0, 0.1, 21), 6))
+FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
+FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
+FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
+
+
+def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: zeta_max and the gains at every delay of one condition."""
+    values = dict(point)
+    speed = values.pop("speed_kmh")
+    params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    delays = settings["delays_s"]
+    design = select_gains(params, speed, threads=1)
+    if settings["gains"] == "undelayed":
+        zeta = delayed_index(params, speed, design.gains, np.asarray(delays), threads=1).zeta_max
+        return {"zeta_max": [float(z) for z in zeta], "gains": [list(design.gains)] * len(delays)}
+    zetas, gains, previous = [], [], design
+    for tau in delays:
+        if tau > 0:
+            previous = select_gains(params, speed, delays_s=tau, population=32, generations=100,
+                                    warm_start=previous, threads=1)
+        zetas.append(previous.zeta_max)
+        gains.append(list(previous.gains))
+    return {"zeta_max": zetas, "gains": gains}
+
+
+def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: zeta_max along the frequency axis of Fig. 7 at one (speed, delay, damping ratio),
+    each design warm-started from its neighbour at the next lower frequency."""
+    values = dict(point)
+    speed, tau = values.pop("speed_kmh"), values.pop("delay_s")
+    base = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    zetas, previous = [], None
+    for frequency in settings["frequencies_hz"]:
+        params = base.replace(oscillator_frequency=frequency)
+        if previous is None:
+            previous = select_gains(params, speed, delays_s=tau or None, threads=1)
+        else:
+            previous = select_gains(params, speed, delays_s=tau or None, population=20, generations=60,
+                                    warm_start=previous, threads=1)
+        zetas.append(previous.zeta_max)
+    return {"zeta_max": zetas}
+
+
+def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
+    """Sweep task: one Eq. 13 design at the nominal condition, then its index as one parameter varies."""
+    values = dict(point)
+    tau = values.pop("delay_s")
+    params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
+    nominal = settings["nominal_speed_kmh"]
+    design = select_gains(params, nominal, delays_s=tau or None, threads=1)
+    name, grid = settings["parameter"], np.asarray(settings["values"], dtype=float)
+    if name == "speed_kmh":
+        index = delayed_index(params, grid, design.gains, tau, threads=1)
+    else:
+        index = delayed_index([params.replace(**{name: v}) for v in grid], nominal, design.gains, tau, threads=1)
+    return {"zeta_max": [float(z) for z in index.zeta_max], "gains": list(design.gains)}
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayMap(Result):
+    """Fig. 7: zeta_max (speeds, delays, damping ratios, frequencies) with gains by Eq. 13 at each point."""
+
+    FILE = "fig7.json"
+    FIGURE = "fig7.png"
+
+    speeds_kmh: np.ndarray
+    delays_s: np.ndarray
+    damping_ratios: np.ndarray
+    frequencies_hz: np.ndarray
+    zeta_max: np.ndarray
+
+    def plot(self, ax=None):
+        """One panel per (speed, delay): zeta_max over f_o and xi_o (lines when one axis has one value); returns the figure."""
+        fig, axes = new_axes(ax, len(self.speeds_kmh), len(self.delays_s), size=(5, 3.8))
+        for i, speed in enumerate(self.speeds_kmh):
+            for j, tau in enumerate(self.delays_s):
+                ax = axes[i, j]
+                ax.set_title(f"{speed:g} km/h, {tau * 1e3:g} ms")
+                ax.set_xlabel("f_o [Hz]")
+                if min(len(self.frequencies_hz), len(self.damping_ratios)) < 2:  # no area to contour: lines
+                    for ratio, row in zip(self.damping_ratios, self.zeta_max[i, j]):
+                        ax.plot(self.frequencies_hz, row, "o-", markersize=3, label=f"xi_o = {ratio:g}")
+                    ax.set_ylabel("zeta_max [-]")
+                    ax.legend(fontsize=7)
+                    continue
+                contour = ax.contourf(self.frequencies_hz, self.damping_ratios, self.zeta_max[i, j], levels=15,
+                                      cmap="viridis_r")
+                fig.colorbar(contour, ax=ax, label="zeta_max [-]")
+                ax.set_ylabel("xi_o [-]")
+        fig.suptitle("Fig. 7: zeta_max with Eq. 13 gains at every point")
+        fig.tight_layout()
+        return fig
+
+
+def delay_map(
+    store: str | Path,
+    speeds_kmh: Sequence[float] = PAPER_SPEEDS_KMH,
+    delays_s: Sequence[float] = (0.0, 0.015),
+    frequencies_hz: Sequence[float] = np.linspace(0.5, 10.0, 20),
+    damping_ratios: Sequence[float] = np.linspace(0.05, 1.0, 20),
+    params: BogieParameters | None = None,
+    executor=None,
+    progress: Progress | None = None,
+) -> DelayMap:
+    """Fig. 7 on the sweep engine; one task per (speed, delay, damping ratio) row of frequencies."""
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    frequencies = [float(f) for f in frequencies_hz]
+    grid = Grid({"speed_kmh": list(speeds_kmh), "delay_s": list(delays_tuple(delays_s)),
+                 "oscillator_damping_ratio": list(damping_ratios)})
+    check_conditions(params, [{**p, "oscillator_frequency": f} for p in grid.points() for f in frequencies])
+    settings = {"params": params.to_dict(), "frequencies_hz": frequencies}
+    result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.map_row", **settings}, executor=executor, progress=progress)
+    return DelayMap(np.asarray(speeds_kmh, float), np.asarray(delays_s, float), np.asarray(damping_ratios, float),
+                    np.asarray(frequencies), result.array("zeta_max"))
+
+
+#: Fig. 8: the varied parameter and its values (the design is made at the nominal condition).
+ROBUSTNESS_PARAMETERS = {
+    "speed_kmh": tuple(np.linspace(100.0, 600.0, 21)),
+    "equivalent_conicity": tuple(np.linspace(0.05, 0.4, 15)),
+    "yaw_damping": tuple(np.linspace(100e3, 1000e3, 19)),
+}
+
+
+def robustness(
+    store: str | Path,
+    parameter: str,
+    values: Sequence[float] | None = None,
+    frequencies_hz: Sequence[float] = (3.0, 5.0, 7.0, 9.0),
+    delays_s: Sequence[float] = (0.0, 0.010),
+    nominal_speed_kmh: float = 350.0,
+    params: BogieParameters | None = None,
+    executor=None,
+    progress: Progress | None = None,
+) -> Robustness:
+    """Fig. 8: a design by Eq. 13 at the nominal condition for each (f_o, delay), then zeta_max as
+    ``parameter`` (speed_kmh, equivalent_conicity or yaw_damping) varies over ``values``."""
+    if parameter not in ROBUSTNESS_PARAMETERS:
+        raise ValueError(f"parameter must be one of {sorted(ROBUSTNESS_PARAMETERS)}, got {parameter!r}")
+    values = [float(v) for v in (values if values is not None else ROBUSTNESS_PARAMETERS[parameter])]
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    grid = Grid({"delay_s": list(delays_tuple(delays_s)), "oscillator_frequency": list(frequencies_hz)})
+    varied = [{"speed_kmh": nominal_speed_kmh, parameter: v} for v in values]  # speed_kmh may be the varied one
+    check_conditions(params, [{**p, **change} for p in grid.points() for change in varied])
+    settings = {"params": params.to_dict(), "parameter": parameter, "values": values,
+                "nominal_speed_kmh": float(nominal_speed_kmh)}
+    result = run_sweep(functools.partial(_robustness_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.robustness_row", **settings}, executor=executor,
+                       progress=progress)
+    return Robustness(parameter, np.asarray(values), np.asarray(delays_s, float), np.asarray(frequencies_hz, float),
+                      result.array("zeta_max"), float(nominal_speed_kmh))
+
+
+@dataclasses.dataclass(frozen=True)
+class Robustness(Result):
+    """Fig. 8: zeta_max (delays, frequencies, values of the varied parameter) of fixed designs
+    (``fig8_<parameter>.json``, ``.png``)."""
+
+    parameter: str
+    values: np.ndarray
+    delays_s: np.ndarray
+    frequencies_hz: np.ndarray
+    zeta_max: np.ndarray
+    nominal_speed_kmh: float
+
+    def file_name(self) -> str:
+        return f"fig8_{self.parameter}.json"
+
+    def figure_name(self) -> str:
+        return f"fig8_{self.parameter}.png"
+
+    def plot(self, ax=None):
+        """One panel per delay: zeta_max against the varied parameter, a line per f_o; returns the figure."""
+        fig, axes = new_axes(ax, 1, len(self.delays_s), size=(5.5, 4))
+        for ax, tau, zeta in zip(axes[0], self.delays_s, self.zeta_max):
+            for f, row in zip(self.frequencies_hz, zeta):
+                ax.plot(self.values, row, "o-", markersize=3, label=f"f_o = {f:g} Hz")
+            ax.set_title(f"{tau * 1e3:g} ms (designed at {self.nominal_speed_kmh:g} km/h)")
+            ax.set_xlabel(self.parameter)
+            ax.set_ylabel("zeta_max [-]")
+            ax.legend(fontsize=7)
+        fig.suptitle(f"Fig. 8: robustness against {self.parameter}")
+        fig.tight_layout()
+        return fig
+
+
+@dataclasses.dataclass(frozen=True)
+class DelayStudy(Result):
+    """zeta_max against delay: ``zeta_max`` has the grid's shape followed by the delays
+    (``fig<figure>.json``, ``.png``)."""
+
+    axes: dict[str, list[float]]  #: speed_kmh first, then the oscillator axes
+    delays_s: np.ndarray
+    zeta_max: np.ndarray
+    gains: str
+    figure: str
+
+    def file_name(self) -> str:
+        return f"fig{self.figure}.json"
+
+    def figure_name(self) -> str:
+        return f"fig{self.figure}.png"
+
+    def plot(self, ax=None):
+        """One panel per speed (and per varied axis); lines per value of the other axes; returns the figure."""
+        speeds = self.axes["speed_kmh"]
+        varied = [name for name, values in self.axes.items() if name != "speed_kmh" and len(values) > 1]
+        panels = varied or ["speed_kmh"]
+        fig, axes = new_axes(ax, len(panels), len(speeds), size=(5, 3.8))
+        names = list(self.axes)
+        for row, name in enumerate(panels):
+            for col, speed in enumerate(speeds):
+                ax = axes[row, col]
+                zeta = self.zeta_max[col]
+                for index in np.ndindex(zeta.shape[:-1]):
+                    labels = {n: self.axes[n][i] for n, i in zip(names[1:], index)}
+                    if any(labels[n] != self.axes[n][len(self.axes[n]) // 2] for n in varied if n != name):
+                        continue  # a panel varies one axis, the others at their middle value
+                    text = ", ".join(f"{n.replace('oscillator_', '')} {v:g}" for n, v in labels.items())
+                    ax.plot(self.delays_s * 1e3, zeta[index], "o-", markersize=3, label=text)
+                ax.set_title(f"{speed:g} km/h")
+                ax.set_xlabel("delay [ms]")
+                ax.set_ylabel("zeta_max [-]")
+                ax.legend(fontsize=7)
+        fig.suptitle(f"Fig. {self.figure}: zeta_max against delay, gains {self.gains}")
+        fig.tight_layout()
+        return fig
+
+
+def delay_study(
+    store: str | Path,
+    figure: str = "5",
+    speeds_kmh: Sequence[float] = PAPER_SPEEDS_KMH,
+    delays_s: Sequence[float] = PAPER_DELAYS_S,
+    masses_kg: Sequence[float] | None = None,
+    frequencies_hz: Sequence[float] | None = None,
+    damping_ratios: Sequence[float] | None = None,
+    params: BogieParameters | None = None,
+    gains: str = "per-delay",
+    executor=None,
+    progress: Progress | None = None,
+) -> DelayStudy:
+    """Fig. 5 (masses; 5 Hz, 0.5) or Fig. 6 (frequencies and damping ratios; 10 kg) on the sweep engine."""
+    if figure not in ("5", "6"):
+        raise ValueError(f"figure must be '5' or '6', got {figure!r}")
+    if gains not in GAIN_CHOICES:
+        raise ValueError(f"gains must be one of {GAIN_CHOICES}, got {gains!r}")
+    delays = list(delays_tuple(delays_s))
+    params = params if params is not None else BogieParameters().with_yaw_damper_fault()
+    if figure == "5":
+        axes = {"speed_kmh": list(speeds_kmh), "oscillator_mass": list(masses_kg or FIG5_MASSES_KG)}
+    else:
+        axes = {"speed_kmh": list(speeds_kmh), "oscillator_frequency": list(frequencies_hz or FIG6_FREQUENCIES_HZ),
+                "oscillator_damping_ratio": list(damping_ratios or FIG6_DAMPING_RATIOS)}
+    grid = Grid(axes)
+    check_conditions(params, grid.points())
+    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains}
+    result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
+                       header={"task": "bogie.delay_study.delay_row", **settings}, executor=executor,
+                       progress=progress)
+    return DelayStudy({k: [float(v) for v in vals] for k, vals in grid.axes.items()}, np.asarray(delays),
+                      result.array("zeta_max"), gains, figure)

@@ -1,0 +1,121 @@
+"""Fig. 3: the Pareto fronts of zeta_max and control effort (Eq. 12) and the Eq. 13 design, per oscillator mass."""
+
+from __future__ import annotations
+
+import dataclasses
+import re
+from pathlib import Path
+
+from bogie._internal.result import Result, new_axes
+from bogie.design.optimize import (DEFAULT_GAIN_BOUND, PAPER_GENERATIONS, PAPER_POPULATION, PAPER_ZETA_LIMIT,
+                                   ParetoFront, SelectedDesign, optimize_gains)
+from bogie.linear.parameters import BogieParameters
+from bogie.studies.settings import ProgressFactory, Settings, progress_or_silent
+
+FIGURE = "pareto_fronts.png"
+
+
+@dataclasses.dataclass(frozen=True)
+class ParetoFrontsSettings(Settings):
+    """NSGA-II's settings and the masses of the fronts."""
+
+    speed_kmh: float = 350.0  #: design speed [km/h]
+    masses_kg: tuple[float, ...] | None = None  #: one front per oscillator mass [kg]; None: the parameters' mass
+    population: int = PAPER_POPULATION
+    generations: int = PAPER_GENERATIONS
+    seed: int = 1
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)  #: every gain's box [N/m, N s/m]
+    zeta_limit: float = PAPER_ZETA_LIMIT  #: the -0.15 of Eq. 13
+    delays_s: tuple[float, ...] | None = None  #: design for these delays (the worst case over them) [s]
+    driver: str = "pymoo"  #: "pymoo" or "pygmo"
+
+    @classmethod
+    def quick(cls) -> "ParetoFrontsSettings":
+        """Population 100 for 100 generations (the paper's 500 for 1000)."""
+        return cls(population=100, generations=100)
+
+
+def _tag(mass_kg: float) -> str:
+    return f"m{mass_kg:g}kg"
+
+
+@dataclasses.dataclass(frozen=True)
+class ParetoFronts(Result):
+    """One front per mass (``pareto_front_m<mass>kg.npz|csv|json``) and their figure."""
+
+    FIGURE = FIGURE
+    FIGURE_DPI = 120
+
+    masses_kg: tuple[float, ...]
+    fronts: tuple[ParetoFront, ...]
+    zeta_limit: float
+
+    def designs(self) -> tuple[SelectedDesign, ...]:
+        """The Eq. 13 design of each front."""
+        return tuple(front.select(self.zeta_limit) for front in self.fronts)
+
+    def save(self, folder: str | Path) -> Path:
+        folder = Path(folder)
+        folder.mkdir(parents=True, exist_ok=True)
+        for mass, front in zip(self.masses_kg, self.fronts):
+            front.save(folder / f"pareto_front_{_tag(mass)}")
+        self.save_figure(folder / FIGURE)
+        return folder / FIGURE
+
+    @classmethod
+    def load(cls, folder: str | Path, name: str | None = None, zeta_limit: float = PAPER_ZETA_LIMIT) -> "ParetoFronts":
+        """Every front saved in ``folder``, by increasing mass."""
+        found = []
+        for path in Path(folder).glob("pareto_front_m*kg.json"):
+            match = re.fullmatch(r"pareto_front_m(.+)kg\.json", path.name)
+            found.append((float(match.group(1)), ParetoFront.load(path)))
+        if not found:
+            raise ValueError(f"{folder} holds no Pareto front (pareto_front_m<mass>kg.json)")
+        found.sort(key=lambda item: item[0])
+        return cls(tuple(m for m, _ in found), tuple(f for _, f in found), zeta_limit)
+
+    def front(self, mass_kg: float) -> ParetoFront:
+        """The front of one mass; ``ValueError`` naming the masses if there is none."""
+        for mass, front in zip(self.masses_kg, self.fronts):
+            if mass == mass_kg:
+                return front
+        raise ValueError(f"no front for {mass_kg:g} kg; masses: {', '.join(f'{m:g}' for m in self.masses_kg)}")
+
+    def plot(self, ax=None):
+        """A panel per mass: effort against zeta_max, the Eq. 13 design marked; returns the figure."""
+        figure, axes = new_axes(ax, 1, len(self.fronts), size=(6.5, 4.5))
+        for panel, mass, front in zip(axes[0], self.masses_kg, self.fronts):
+            front.plot(ax=panel, zeta_limit=self.zeta_limit)
+            panel.set_title(f"Pareto front, {front.settings['speed_kmh']:g} km/h, m_o = {mass:g} kg")
+        figure.tight_layout()
+        return figure
+
+    def rows(self) -> list[tuple[str, str]]:
+        return [(f"m_o = {mass:g} kg", f"{len(front.zeta_max)} designs, min zeta_max {front.zeta_max.min():.4f}, "
+                 f"Eq. 13 zeta_max {design.zeta_max:.4f}")
+                for mass, front, design in zip(self.masses_kg, self.fronts, self.designs())]
+
+
+def pareto_fronts(
+    params: BogieParameters,
+    settings: ParetoFrontsSettings,
+    out: str | Path,
+    progress: ProgressFactory | None = None,
+) -> ParetoFronts:
+    """NSGA-II at each mass (a checkpoint ``checkpoint_m<mass>kg.npz`` in ``out`` while it runs: an
+    interrupted run resumes); the fronts and their figure are saved in ``out``."""
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    bar = progress_or_silent(progress)
+    masses = settings.masses_kg or (params.oscillator_mass,)
+    fronts = []
+    for mass in masses:
+        with bar(f"NSGA-II, m_o = {mass:g} kg") as callback:
+            fronts.append(optimize_gains(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
+                                         settings.population, settings.generations, settings.seed, progress=callback,
+                                         checkpoint=out / f"checkpoint_{_tag(mass)}.npz", driver=settings.driver,
+                                         delays_s=list(settings.delays_s) if settings.delays_s else None))
+    result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit))
+    result.save(out)
+    return result
+
