@@ -45,7 +45,9 @@ add_library(bogie_core STATIC
   cpp/src/parameters.cpp
   cpp/src/model.cpp
   cpp/src/stability.cpp
+  cpp/src/case_batch.cpp
   cpp/src/batch.cpp
+  cpp/src/critical_speed.cpp
   cpp/src/eigenvalues.cpp
   cpp/src/delay.cpp
   cpp/src/contact.cpp

@@ -6,7 +6,9 @@
 
 #include "bindings.hpp"
 #include "bogie/batch.hpp"
+#include "bogie/critical_speed.hpp"
 #include "bogie/delay.hpp"
+#include "bogie/stability.hpp"
 
 namespace py = pybind11;
 using namespace bogie;

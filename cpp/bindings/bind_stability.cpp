@@ -8,6 +8,8 @@
 
 #include "bindings.hpp"
 #include "bogie/batch.hpp"
+#include "bogie/critical_speed.hpp"
+#include "bogie/stability.hpp"
 
 namespace py = pybind11;
 using namespace bogie;

@@ -6,7 +6,9 @@
 
 #include <pybind11/pybind11.h>
 
-#include "bogie/batch.hpp"
+#include "bogie/case_batch.hpp"
+#include "bogie/model.hpp"
+#include "bogie/parameters.hpp"
 
 void bind_parameters(pybind11::module_& m);
 void bind_model(pybind11::module_& m);

@@ -3,7 +3,9 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "bogie/batch.hpp"
+#include "bogie/critical_speed.hpp"
+#include "bogie/model.hpp"
+#include "bogie/stability.hpp"
 #include "helpers.hpp"
 
 using namespace bogie;

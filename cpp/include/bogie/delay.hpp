@@ -6,7 +6,23 @@
 
 #include <Eigen/Dense>
 
+#include "bogie/parameters.hpp"
+#include "bogie/stability.hpp"
+
 namespace bogie {
+
+// The delayed closed loop u(t) = -K_c z(t - tau): x' = A x(t) - B G x(t - tau), G = K_c D T_1, and
+// how its CTA is built and its index read.
+enum class CtaForm { reduced, full };
+struct DelayOptions {
+    int nodes = 20;                  // Chebyshev nodes N (the paper: 20 points)
+    double band = 2.0 * kPi * 60.0;  // |Im lambda| limit of the index [rad/s]
+    CtaForm form = CtaForm::reduced;
+    double neutral_tolerance = kDefaultNeutralTolerance;
+    // > 0: the index is also computed with this many nodes, and the difference of the two reported
+    // (the CTA's convergence, checked wherever a delayed result is reported); 0: not checked.
+    int check_nodes = 0;
+};
 
 // Chebyshev differentiation matrix on the N + 1 nodes x_j = cos(j pi / N), j = 0..N (Trefethen).
 Eigen::MatrixXd chebyshev_differentiation(int N);

@@ -9,7 +9,7 @@
 
 #include <Eigen/Dense>
 
-#include "bogie/batch.hpp"
+#include "bogie/case_batch.hpp"
 #include "bogie/contact.hpp"
 #include "bogie/model.hpp"
 
