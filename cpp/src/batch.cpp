@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "bogie/checks.hpp"
 #include "bogie/delay.hpp"
 #include "bogie/eigenvalues.hpp"
 #include "bogie/model.hpp"
@@ -142,7 +143,7 @@ Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, 
 Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,
                                       const DelayOptions& options) {
     const long long n = validate_delays(cases, delays, options);
-    if (i < 0 || i >= n) throw std::invalid_argument("case index out of range");
+    check_in_range("case index", static_cast<double>(i), {0.0, static_cast<double>(n), true, false});
     CaseMatrices matrices(cases);
     return delayed_matrix(matrices, i, delays(broadcast_index(delays.size(), i)), options);
 }

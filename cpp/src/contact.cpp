@@ -4,6 +4,9 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
+
+#include "bogie/checks.hpp"
 
 namespace bogie {
 namespace {
@@ -21,11 +24,10 @@ ContactGeometry ContactGeometry::polynomial(std::vector<double> conicity_coeffic
     if (conicity_coefficients.empty())
         throw std::invalid_argument("conicity polynomial needs at least one coefficient (lambda(y) = c_0 + c_1 y + ...)");
     for (std::size_t k = 0; k < conicity_coefficients.size(); ++k) {
-        if (!std::isfinite(conicity_coefficients[k])) {
-            std::ostringstream msg;
-            msg << "conicity polynomial coefficient c_" << k << " = " << conicity_coefficients[k]
-                << " is outside the allowed range (-inf, inf)";
-            throw std::invalid_argument(msg.str());
+        if (!std::isfinite(conicity_coefficients[k])) {  // c_k multiplies y^k: its unit is 1/m^k
+            const std::string unit = k == 0 ? "" : k == 1 ? "1/m" : "1/m^" + std::to_string(k);
+            out_of_range("conicity polynomial coefficient c_" + std::to_string(k), conicity_coefficients[k],
+                         describe_range(finite()), unit);
         }
     }
     ContactGeometry g;
@@ -88,7 +90,8 @@ ContactGeometry ContactGeometry::table(const Eigen::VectorXd& y, const Eigen::Ve
     if (std::abs(at_centre) > kCentreTolerance) {
         std::ostringstream msg;
         msg << "rolling-radius difference table gives r_left - r_right = " << at_centre
-            << " m at y = 0: it must be 0 there (within 1e-6 m); shift the table's y or its values";
+            << " m at y = 0: it must be 0 there (within " << format_number(kCentreTolerance)
+            << " m); shift the table's y or its values";
         throw std::invalid_argument(msg.str());
     }
     return g;

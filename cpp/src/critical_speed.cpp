@@ -1,20 +1,21 @@
 #include "bogie/critical_speed.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include "bogie/batch.hpp"
 #include "bogie/case_batch.hpp"
+#include "bogie/checks.hpp"
 
 namespace bogie {
 namespace {
 void validate_speed_search(double lowest, double highest, int grid_points, double speed_tolerance) {
     validate_speed(lowest, "lowest speed");
     validate_speed(highest, "highest speed");
-    if (!(highest > lowest)) throw std::invalid_argument("highest speed must be greater than lowest speed");
-    if (grid_points < 2) throw std::invalid_argument("grid_points must be at least 2");
-    if (!std::isfinite(speed_tolerance) || speed_tolerance <= 0.0)
-        throw std::invalid_argument("speed_tolerance must be in (0, inf) m/s");
+    if (!(highest > lowest))
+        out_of_range("highest speed", highest * 3.6, describe_range({lowest * 3.6, kMaxSpeedKmh, false, true}), "km/h",
+                     " (above the lowest speed)");
+    check_in_range("grid_points", grid_points, at_least(2.0));
+    check_positive("speed_tolerance", speed_tolerance, "m/s");
 }
 
 // index(speeds) -> the stability index at each speed. Grid first (one batch), then bisection of

@@ -1,37 +1,29 @@
 #include "bogie/delay.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <complex>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
 
+#include "bogie/checks.hpp"
 #include "bogie/parameters.hpp"
 
 namespace bogie {
-
-void validate_delay(double tau) {
-    if (!std::isfinite(tau) || tau < 0.0) {
-        std::ostringstream msg;
-        msg << "delay = " << tau << " s is outside the allowed range [0, inf)";
-        throw std::invalid_argument(msg.str());
-    }
+namespace {
+void validate_discretised_delay(double tau) {
+    check_positive("delay", tau, "s", ": the CTA discretises a delay (at 0, use the undelayed matrix)");
 }
+}  // namespace
+
+void validate_delay(double tau) { check_in_range("delay", tau, at_least(0.0), "s"); }
 
 void validate_nodes(int N) {
-    if (N < 2 || N > 400) {
-        std::ostringstream msg;
-        msg << "nodes = " << N << " is outside the allowed range [2, 400] (Chebyshev nodes of the CTA)";
-        throw std::invalid_argument(msg.str());
-    }
+    check_in_range("nodes", N, closed(kMinNodes, kMaxNodes), "", " (Chebyshev nodes of the CTA)");
 }
 
-void validate_band(double band) {
-    if (!(band > 0.0)) {  // also rejects NaN; inf means no band limit
-        std::ostringstream msg;
-        msg << "band = " << band << " rad/s is outside the allowed range (0, inf]";
-        throw std::invalid_argument(msg.str());
-    }
-}
+void validate_band(double band) { check_in_range("band", band, {0.0, kInf, false, true}, "rad/s"); }  // inf: no limit
 
 Eigen::MatrixXd chebyshev_differentiation(int N) {
     validate_nodes(N);
@@ -54,8 +46,7 @@ Eigen::MatrixXd chebyshev_differentiation(int N) {
 }
 
 Eigen::MatrixXd cta_full(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau, int N) {
-    validate_delay(tau);
-    if (tau == 0.0) throw std::invalid_argument("delay = 0 s has no delay to discretise: use the undelayed matrix");
+    validate_discretised_delay(tau);
     const Eigen::Index n = A0.rows();
     const Eigen::MatrixXd D = chebyshev_differentiation(N) * (2.0 / tau);
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n * (N + 1), n * (N + 1));
@@ -69,8 +60,7 @@ Eigen::MatrixXd cta_full(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, d
 
 Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
                             double tau, int N) {
-    validate_delay(tau);
-    if (tau == 0.0) throw std::invalid_argument("delay = 0 s has no delay to discretise: use the undelayed matrix");
+    validate_discretised_delay(tau);
     const Eigen::Index n = A0.rows(), r = Cd.rows();
     const Eigen::MatrixXd D = chebyshev_differentiation(N) * (2.0 / tau);
     Eigen::MatrixXd M = Eigen::MatrixXd::Zero(n + r * N, n + r * N);

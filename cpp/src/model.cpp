@@ -152,9 +152,10 @@ void validate_gains(const Eigen::Ref<const Eigen::VectorXd>& gains) {
         msg << "gains must have 4 entries [k1, k2, k3, k4], got " << gains.size();
         throw std::invalid_argument(msg.str());
     }
-    for (Eigen::Index i = 0; i < 4; ++i)
-        if (!(std::abs(gains(i)) <= kMaxGain))  // also refuses NaN
-            out_of_range("gains[" + std::to_string(i) + "]", gains(i), "[-1e9, 1e9] N/m (k1, k3) or N s/m (k2, k4)");
+    const Range allowed = closed(-kMaxGain, kMaxGain);
+    for (Eigen::Index i = 0; i < 4; ++i)  // k1, k3 act on displacements, k2, k4 on rates
+        if (!allowed.contains(gains(i)))
+            out_of_range("gains[" + std::to_string(i) + "]", gains(i), describe_range(allowed), i % 2 == 0 ? "N/m" : "N s/m");
 }
 
 

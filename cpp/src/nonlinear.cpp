@@ -30,31 +30,29 @@ double Disturbance::value(double t) const {
 }
 
 void validate(const Disturbance& d) {
-    if (!std::isfinite(d.amplitude)) out_of_range("disturbance amplitude", d.amplitude, "(-inf, inf) m");
-    if (!std::isfinite(d.start) || d.start < 0.0) out_of_range("disturbance start", d.start, "[0, inf) s");
-    if (std::isnan(d.duration) || d.duration <= 0.0) out_of_range("disturbance duration", d.duration, "(0, inf] s");
-    if (d.kind == DisturbanceKind::sine && (!std::isfinite(d.frequency) || d.frequency <= 0.0))
-        out_of_range("disturbance frequency", d.frequency, "(0, inf) Hz");
+    check_finite("disturbance amplitude", d.amplitude, "m");
+    check_in_range("disturbance start", d.start, at_least(0.0), "s");
+    check_in_range("disturbance duration", d.duration, {0.0, kInf, false, true}, "s");  // inf: for ever
+    if (d.kind == DisturbanceKind::sine) check_positive("disturbance frequency", d.frequency, "Hz");
     if (d.kind == DisturbanceKind::sampled) {
-        if (!std::isfinite(d.sample_interval) || d.sample_interval <= 0.0)
-            out_of_range("disturbance sample_interval", d.sample_interval, "(0, inf) s");
-        if (d.samples.size() < 2)
-            out_of_range("disturbance sample count", static_cast<double>(d.samples.size()), "[2, inf)");
-        if (!d.samples.allFinite()) throw std::invalid_argument("disturbance samples must be finite");
+        check_positive("disturbance sample_interval", d.sample_interval, "s");
+        check_in_range("disturbance sample count", static_cast<double>(d.samples.size()), at_least(2.0));
+        check_finite_entries("disturbance samples", d.samples, "m");
     }
 }
 
 void validate(const SimulationOptions& o) {
-    if (!std::isfinite(o.step) || o.step <= 0.0) out_of_range("step", o.step, "(0, inf) s");
-    if (!std::isfinite(o.duration) || o.duration <= 0.0) out_of_range("duration", o.duration, "(0, inf) s");
-    if (o.step > o.duration) out_of_range("step", o.step, "(0, duration] s", ": the run would take no step");
-    if (o.duration / o.step > 2e9) out_of_range("duration / step", o.duration / o.step, "(0, 2e9]", ": too many steps");
-    if (o.decimation < 0) out_of_range("decimation", o.decimation, "[0, inf)", " (0 keeps no samples)");
-    if (!std::isfinite(o.speed_rate)) out_of_range("speed_rate", o.speed_rate, "(-inf, inf) m/s^2");
-    if (std::isnan(o.flange_margin) || o.flange_margin < 0.0) out_of_range("flange_margin", o.flange_margin, "[0, inf] m");
-    if (std::isnan(o.divergence_limit) || o.divergence_limit <= 0.0)
-        out_of_range("divergence_limit", o.divergence_limit, "(0, inf]");
-    if (!std::isfinite(o.window) || o.window <= 0.0) out_of_range("window", o.window, "(0, inf) s");
+    check_positive("step", o.step, "s");
+    check_positive("duration", o.duration, "s");
+    if (o.step > o.duration)  // the end is the duration itself, named so (the Python layer matches on it)
+        out_of_range("step", o.step, "(0, duration]", "s",
+                     ": duration = " + format_number(o.duration) + " s, the run would take no step");
+    check_in_range("duration / step", o.duration / o.step, {0.0, kMaxSteps, false, true}, "", ": too many steps");
+    check_in_range("decimation", o.decimation, at_least(0.0), "", " (0 keeps no samples)");
+    check_finite("speed_rate", o.speed_rate, "m/s^2");
+    check_in_range("flange_margin", o.flange_margin, {0.0, kInf, true, true}, "m");  // inf: never stop
+    check_in_range("divergence_limit", o.divergence_limit, {0.0, kInf, false, true});  // m, rad, m/s, rad/s
+    check_positive("window", o.window, "s");
 }
 
 NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
@@ -62,7 +60,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     : params_(p), geometry_(std::move(geometry)) {
     validate(p);
     validate_delay(delay);
-    if (gains.size() == 0 && delay != 0.0) out_of_range("delay", delay, "{0} s", " without gains (open loop)");
+    if (gains.size() == 0 && delay != 0.0) out_of_range("delay", delay, "{0}", "s", " without gains (open loop)");
     if (gains.size() != 0) validate_gains(gains);
     if (gains.size() != 0 && config == Configuration::passive)
         throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
@@ -159,12 +157,11 @@ double contact_crossing(const State& a, const State& b, int index, int n_dof, do
 void check_speed_range(double speed, const SimulationOptions& o) {
     validate_speed(speed);
     const double final_speed = speed + o.speed_rate * o.duration;
-    if (!(final_speed >= kMinSpeed && final_speed <= kMaxSpeed)) {
-        std::ostringstream msg;
-        msg << "speed_rate = " << o.speed_rate << " m/s^2 brings the speed from " << speed * 3.6 << " km/h to "
-            << final_speed * 3.6 << " km/h by the end of the run: the speed must stay in [1, 1500] km/h";
-        throw std::invalid_argument(msg.str());
-    }
+    if (closed(kMinSpeed, kMaxSpeed).contains(final_speed)) return;  // the refusal's text only when needed
+    std::ostringstream why;
+    why << ": speed_rate = " << o.speed_rate << " m/s^2 brings the speed there from " << speed * 3.6
+        << " km/h by the end of the run";
+    validate_speed(final_speed, "final speed", why.str());
 }
 
 }  // namespace
@@ -181,7 +178,7 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
         msg << "initial state has " << x0.size() << " entries, the model has " << ns << " states";
         throw std::invalid_argument(msg.str());
     }
-    if (!x0.allFinite()) throw std::invalid_argument("initial state must be finite");
+    check_finite_entries("initial state", x0);
 
     const double h = options.step;
     const long long steps = static_cast<long long>(std::llround(options.duration / h));
@@ -199,10 +196,10 @@ SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen
     State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
     std::optional<ChebyshevHistory> prehistory;
     if (initial_history.size() > 0) {
-        if (!model.delayed_control()) out_of_range("delay", model.delay(), "(0, inf) s", " for an initial history");
+        check_positive("delay", model.delay(), "s", " for an initial history");
         if (initial_history.cols() != 2 || initial_history.rows() < 2)
             throw std::invalid_argument("initial history must have 2 columns (u1, u2) and at least 2 rows (nodes)");
-        if (!initial_history.allFinite()) throw std::invalid_argument("initial history must be finite");
+        check_finite_entries("initial history", initial_history, "N");
         prehistory.emplace(model.delay(), initial_history);
     }
     DelayLine history(h, std::min(model.delay(), duration), model.control_force(x), prehistory);

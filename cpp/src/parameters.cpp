@@ -1,9 +1,9 @@
 #include "bogie/parameters.hpp"
 
-#include <cmath>
-#include <limits>
 #include <sstream>
-#include <stdexcept>
+#include <string>
+
+#include "bogie/checks.hpp"
 
 namespace bogie {
 namespace {
@@ -52,44 +52,35 @@ const std::vector<ParameterSpec> kSpecs = {
     {"flange_stiffness", "k_fl", "N/m", "lateral flange contact stiffness beyond the clearance (nonlinear model; 0: no flange)", &P::flange_stiffness, 0, 1e10, true, true},
 };
 
-std::string format_number(double x) {
-    if (std::isinf(x)) return x > 0 ? "inf" : "-inf";
-    std::ostringstream out;
-    out << x;
-    return out.str();
-}
+Range range_of(const ParameterSpec& s) { return {s.lower, s.upper, s.lower_inclusive, s.upper_inclusive}; }
 
 }  // namespace
 
 const std::vector<ParameterSpec>& parameter_specs() { return kSpecs; }
 
-std::string describe_range(const ParameterSpec& s) {
-    return std::string(s.lower_inclusive ? "[" : "(") + format_number(s.lower) + ", " +
-           format_number(s.upper) + (s.upper_inclusive ? "]" : ")");
-}
+std::string describe_range(const ParameterSpec& s) { return describe_range(range_of(s)); }
 
 void validate(const BogieParameters& p) {
     for (const auto& s : kSpecs) {
         const double x = p.*(s.field);
-        const bool above = s.lower_inclusive ? x >= s.lower : x > s.lower;
-        const bool below = s.upper_inclusive ? x <= s.upper : x < s.upper;
-        if (!std::isfinite(x) || !above || !below) {
-            std::ostringstream msg;
-            msg << s.name << " = " << x << " [" << s.unit << "] is outside the allowed range "
-                << describe_range(s) << " and must be finite (" << s.meaning << ")";
-            throw std::invalid_argument(msg.str());
-        }
+        // Every range has finite ends, so this refuses inf and NaN too.
+        if (!range_of(s).contains(x))
+            out_of_range(s.name, x, describe_range(s), std::string_view(s.unit) == "-" ? "" : s.unit,
+                         std::string(" (") + s.meaning + ")");
     }
 }
 
-void validate_speed(double speed, const char* name) {
-    if (!(speed >= kMinSpeed && speed <= kMaxSpeed)) {  // also refuses NaN
-        std::ostringstream msg;
-        msg << name << " = " << speed << " m/s (" << speed * 3.6 << " km/h) is outside the allowed range [1, 1500] "
-            << "km/h: the creep damping grows as 1/v, and below 1 km/h the eigenproblem spans more decades than "
-            << "double precision resolves; 1500 km/h is far above any wheel-rail vehicle";
-        throw std::invalid_argument(msg.str());
-    }
+void validate_speed(double speed, const char* name, std::string_view why) {
+    if (closed(kMinSpeed, kMaxSpeed).contains(speed)) return;  // in m/s: speed * 3.6 would round at the ends
+    std::ostringstream reason;
+    reason << " (" << format_number(speed) << " m/s)";
+    if (why.empty())
+        reason << ": the creep damping grows as 1/v, and below " << format_number(kMinSpeedKmh) << " km/h the eigenproblem spans "
+               << "more decades than double precision resolves; " << format_number(kMaxSpeedKmh)
+               << " km/h is far above any wheel-rail vehicle";
+    else
+        reason << why;
+    out_of_range(name, speed * 3.6, describe_range(closed(kMinSpeedKmh, kMaxSpeedKmh)), "km/h", reason.str());
 }
 
 double oscillator_stiffness(const BogieParameters& p) {

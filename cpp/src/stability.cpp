@@ -1,5 +1,6 @@
 #include "bogie/stability.hpp"
 
+#include "bogie/checks.hpp"
 #include "bogie/eigenvalues.hpp"
 
 #include <cmath>
@@ -9,13 +10,7 @@
 
 namespace bogie {
 
-void validate_neutral_tolerance(double tolerance) {
-    if (!std::isfinite(tolerance) || tolerance < 0.0) {
-        std::ostringstream msg;
-        msg << "neutral_tolerance = " << tolerance << " rad/s is outside the allowed range [0, inf)";
-        throw std::invalid_argument(msg.str());
-    }
-}
+void validate_neutral_tolerance(double tolerance) { check_in_range("neutral_tolerance", tolerance, at_least(0.0), "rad/s"); }
 
 Eigen::VectorXcd eigenvalues(const Eigen::MatrixXd& A) { return EigenvalueSolver(A.rows()).compute(A); }
 

@@ -44,6 +44,10 @@ Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd
 // phase lag of 1 us at the 60 Hz band edge is 4e-4 rad, below every effect the index shows.
 inline constexpr double kMinResolvedDelay = 1e-6;
 
+// The Chebyshev node counts N the CTA accepts.
+inline constexpr int kMinNodes = 2;
+inline constexpr int kMaxNodes = 400;
+
 void validate_delay(double tau);
 void validate_nodes(int N);
 void validate_band(double band);

@@ -8,12 +8,11 @@
 #include <algorithm>
 #include <cmath>
 #include <optional>
-#include <stdexcept>
-#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
 
+#include "bogie/checks.hpp"
 #include "bogie/parameters.hpp"
 
 namespace bogie {
@@ -21,8 +20,8 @@ namespace bogie {
 // theta_j = -tau (1 - cos(j pi / N)) / 2, j = 0..N: the Chebyshev points of the second kind on
 // [-tau, 0], from theta_0 = 0 to theta_N = -tau (those of the CTA, in the same order).
 inline Eigen::VectorXd history_nodes(double delay, int count) {
-    if (count < 2) throw std::invalid_argument("a history needs at least 2 nodes, got " + std::to_string(count));
-    if (!(delay > 0.0) || !std::isfinite(delay)) throw std::invalid_argument("a history needs a delay in (0, inf) s");
+    check_in_range("history node count", count, at_least(2.0));
+    check_positive("delay", delay, "s", " for a history");
     Eigen::VectorXd theta(count);
     const int n = count - 1;
     for (int j = 0; j < count; ++j) theta(j) = -delay * (1.0 - std::cos(j * kPi / n)) / 2.0;

@@ -44,6 +44,8 @@ struct SimulationOptions {
     double window = 2.0;            // length of the amplitude windows at the end of the run [s]
 };
 void validate(const SimulationOptions& o);
+// The most RK4 steps (duration / step) one run may take.
+inline constexpr double kMaxSteps = 2e9;
 
 enum class SimulationStatus { completed, diverged, flange_exceeded };
 

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace bogie {
@@ -71,8 +72,9 @@ inline constexpr double kMaxSpeedKmh = 1500.0;
 inline constexpr double kMinSpeed = kMinSpeedKmh / 3.6;
 inline constexpr double kMaxSpeed = kMaxSpeedKmh / 3.6;
 
-// Speed check shared by every entry point: v in [kMinSpeed, kMaxSpeed], finite.
-void validate_speed(double speed, const char* name = "speed");
+// Speed check shared by every entry point: v [m/s] in [kMinSpeed, kMaxSpeed], finite. The refusal
+// gives the speed in km/h, the range's unit; why (": ...") replaces its default reason.
+void validate_speed(double speed, const char* name = "speed", std::string_view why = "");
 
 // Eq. 11 of the paper.
 double oscillator_stiffness(const BogieParameters& p);  // k_o = (2 pi f_o)^2 m_o [N/m]
