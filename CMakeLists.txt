@@ -51,7 +51,8 @@ add_library(bogie_core STATIC
   cpp/src/eigenvalues.cpp
   cpp/src/delay.cpp
   cpp/src/contact.cpp
-  cpp/src/nonlinear.cpp)
+  cpp/src/nonlinear.cpp
+  cpp/src/simulation.cpp)
 target_include_directories(bogie_core PUBLIC cpp/include)
 target_link_libraries(bogie_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(bogie_core PRIVATE -Wall -Wextra -Wpedantic)
