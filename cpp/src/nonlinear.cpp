@@ -1,13 +1,14 @@
 #include "bogie/nonlinear.hpp"
 
 #include <cmath>
-#include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "bogie/checks.hpp"
+#include "bogie/contact.hpp"
 #include "bogie/delay.hpp"
-#include "bogie/delay_line.hpp"
-#include "bogie/parallel.hpp"
+#include "bogie/model.hpp"
+#include "bogie/parameters.hpp"
 
 namespace bogie {
 
@@ -30,31 +31,29 @@ double Disturbance::value(double t) const {
 }
 
 void validate(const Disturbance& d) {
-    if (!std::isfinite(d.amplitude)) out_of_range("disturbance amplitude", d.amplitude, "(-inf, inf) m");
-    if (!std::isfinite(d.start) || d.start < 0.0) out_of_range("disturbance start", d.start, "[0, inf) s");
-    if (std::isnan(d.duration) || d.duration <= 0.0) out_of_range("disturbance duration", d.duration, "(0, inf] s");
-    if (d.kind == DisturbanceKind::sine && (!std::isfinite(d.frequency) || d.frequency <= 0.0))
-        out_of_range("disturbance frequency", d.frequency, "(0, inf) Hz");
+    check_finite("disturbance amplitude", d.amplitude, "m");
+    check_in_range("disturbance start", d.start, at_least(0.0), "s");
+    check_in_range("disturbance duration", d.duration, {0.0, kInf, false, true}, "s");  // inf: for ever
+    if (d.kind == DisturbanceKind::sine) check_positive("disturbance frequency", d.frequency, "Hz");
     if (d.kind == DisturbanceKind::sampled) {
-        if (!std::isfinite(d.sample_interval) || d.sample_interval <= 0.0)
-            out_of_range("disturbance sample_interval", d.sample_interval, "(0, inf) s");
-        if (d.samples.size() < 2)
-            out_of_range("disturbance sample count", static_cast<double>(d.samples.size()), "[2, inf)");
-        if (!d.samples.allFinite()) throw std::invalid_argument("disturbance samples must be finite");
+        check_positive("disturbance sample_interval", d.sample_interval, "s");
+        check_in_range("disturbance sample count", static_cast<double>(d.samples.size()), at_least(2.0));
+        check_finite_entries("disturbance samples", d.samples, "m");
     }
 }
 
 void validate(const SimulationOptions& o) {
-    if (!std::isfinite(o.step) || o.step <= 0.0) out_of_range("step", o.step, "(0, inf) s");
-    if (!std::isfinite(o.duration) || o.duration <= 0.0) out_of_range("duration", o.duration, "(0, inf) s");
-    if (o.step > o.duration) out_of_range("step", o.step, "(0, duration] s", ": the run would take no step");
-    if (o.duration / o.step > 2e9) out_of_range("duration / step", o.duration / o.step, "(0, 2e9]", ": too many steps");
-    if (o.decimation < 0) out_of_range("decimation", o.decimation, "[0, inf)", " (0 keeps no samples)");
-    if (!std::isfinite(o.speed_rate)) out_of_range("speed_rate", o.speed_rate, "(-inf, inf) m/s^2");
-    if (std::isnan(o.flange_margin) || o.flange_margin < 0.0) out_of_range("flange_margin", o.flange_margin, "[0, inf] m");
-    if (std::isnan(o.divergence_limit) || o.divergence_limit <= 0.0)
-        out_of_range("divergence_limit", o.divergence_limit, "(0, inf]");
-    if (!std::isfinite(o.window) || o.window <= 0.0) out_of_range("window", o.window, "(0, inf) s");
+    check_positive("step", o.step, "s");
+    check_positive("duration", o.duration, "s");
+    if (o.step > o.duration)  // the end is the duration itself, named so (the Python layer matches on it)
+        out_of_range("step", o.step, "(0, duration]", "s",
+                     ": duration = " + format_number(o.duration) + " s, the run would take no step");
+    check_in_range("duration / step", o.duration / o.step, {0.0, kMaxSteps, false, true}, "", ": too many steps");
+    check_in_range("decimation", o.decimation, at_least(0.0), "", " (0 keeps no samples)");
+    check_finite("speed_rate", o.speed_rate, "m/s^2");
+    check_in_range("flange_margin", o.flange_margin, {0.0, kInf, true, true}, "m");  // inf: never stop
+    check_in_range("divergence_limit", o.divergence_limit, {0.0, kInf, false, true});  // m, rad, m/s, rad/s
+    check_positive("window", o.window, "s");
 }
 
 NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, ContactGeometry geometry,
@@ -62,7 +61,7 @@ NonlinearModel::NonlinearModel(const BogieParameters& p, Configuration config, C
     : params_(p), geometry_(std::move(geometry)) {
     validate(p);
     validate_delay(delay);
-    if (gains.size() == 0 && delay != 0.0) out_of_range("delay", delay, "{0} s", " without gains (open loop)");
+    if (gains.size() == 0 && delay != 0.0) out_of_range("delay", delay, "{0}", "s", " without gains (open loop)");
     if (gains.size() != 0) validate_gains(gains);
     if (gains.size() != 0 && config == Configuration::passive)
         throw std::invalid_argument("gains need configuration = with_oscillators: the passive bogie has no oscillators");
@@ -120,223 +119,6 @@ void NonlinearModel::derivative(const State& x, double speed, const Eigen::Vecto
     }
     if (d != 0.0) dx.tail(n) += d * disturbance_;
     if (delayed_control()) dx.tail(n).noalias() += input_ * u_delayed;
-}
-
-namespace {
-
-// max |y_w1| over the last two windows [T - 2w, T - w) and [T - w, T].
-struct AmplitudeWindows {
-    double last_start, previous_start;
-    double last = 0.0, previous = 0.0;
-    void record(double t, double y) {
-        const double a = std::abs(y);
-        if (t >= last_start) last = std::max(last, a);
-        else if (t >= previous_start) previous = std::max(previous, a);
-    }
-};
-
-// The fraction of a step of length dt at which wheelset DOF `index` meets |y| = clearance, from
-// its value and rate at both ends; 1 if it does not (or only touches it at the start).
-double contact_crossing(const State& a, const State& b, int index, int n_dof, double clearance, double dt) {
-    const double y0 = a(index), y1 = b(index);
-    const double g0 = std::abs(y0) - clearance, g1 = std::abs(y1) - clearance;
-    if (g0 * g1 >= 0.0 || std::abs(g0) <= 1e-14) return 1.0;
-    const double level = std::abs(y0) > clearance ? std::copysign(clearance, y0) : std::copysign(clearance, y1);
-    const double v0 = dt * a(n_dof + index), v1 = dt * b(n_dof + index);
-    auto hermite = [&](double s) {
-        const double s2 = s * s, s3 = s2 * s;
-        return (2 * s3 - 3 * s2 + 1) * y0 + (s3 - 2 * s2 + s) * v0 + (-2 * s3 + 3 * s2) * y1 + (s3 - s2) * v1 - level;
-    };
-    double low = 0.0, high = 1.0;
-    const bool rising = hermite(0.0) < 0.0;
-    for (int i = 0; i < 60; ++i) {
-        const double middle = 0.5 * (low + high);
-        ((hermite(middle) < 0.0) == rising ? low : high) = middle;
-    }
-    return 0.5 * (low + high);
-}
-
-void check_speed_range(double speed, const SimulationOptions& o) {
-    validate_speed(speed);
-    const double final_speed = speed + o.speed_rate * o.duration;
-    if (!(final_speed >= kMinSpeed && final_speed <= kMaxSpeed)) {
-        std::ostringstream msg;
-        msg << "speed_rate = " << o.speed_rate << " m/s^2 brings the speed from " << speed * 3.6 << " km/h to "
-            << final_speed * 3.6 << " km/h by the end of the run: the speed must stay in [1, 1500] km/h";
-        throw std::invalid_argument(msg.str());
-    }
-}
-
-}  // namespace
-
-SimulationResult simulate(const NonlinearModel& model, double speed, const Eigen::VectorXd& x0,
-                          const Disturbance& disturbance, const SimulationOptions& options,
-                          const Eigen::MatrixXd& initial_history) {
-    validate(options);
-    validate(disturbance);
-    check_speed_range(speed, options);
-    const int ns = model.state_count();
-    if (x0.size() != ns) {
-        std::ostringstream msg;
-        msg << "initial state has " << x0.size() << " entries, the model has " << ns << " states";
-        throw std::invalid_argument(msg.str());
-    }
-    if (!x0.allFinite()) throw std::invalid_argument("initial state must be finite");
-
-    const double h = options.step;
-    const long long steps = static_cast<long long>(std::llround(options.duration / h));
-    const double duration = static_cast<double>(steps) * h;
-    const int keep = options.decimation;
-    const long long kept = keep > 0 ? steps / keep + 1 : 0;
-    const BogieParameters& p = model.parameters();
-    const double flange_limit = p.flange_clearance + options.flange_margin;
-
-    SimulationResult result;
-    result.times.resize(kept);
-    result.states.resize(kept, ns);
-    AmplitudeWindows windows{duration - options.window, duration - 2.0 * options.window};
-
-    State x = x0, k1(ns), k2(ns), k3(ns), k4(ns), stage(ns);
-    std::optional<ChebyshevHistory> prehistory;
-    if (initial_history.size() > 0) {
-        if (!model.delayed_control()) out_of_range("delay", model.delay(), "(0, inf) s", " for an initial history");
-        if (initial_history.cols() != 2 || initial_history.rows() < 2)
-            throw std::invalid_argument("initial history must have 2 columns (u1, u2) and at least 2 rows (nodes)");
-        if (!initial_history.allFinite()) throw std::invalid_argument("initial history must be finite");
-        prehistory.emplace(model.delay(), initial_history);
-    }
-    DelayLine history(h, std::min(model.delay(), duration), model.control_force(x), prehistory);
-    const Eigen::Vector2d none = Eigen::Vector2d::Zero();
-    long long row = 0;
-    const double tau = model.delay();
-    const bool delayed = model.delayed_control();
-    auto speed_at = [&](double t) { return speed + options.speed_rate * t; };
-    // One RK4 step of length dt from time t; the delayed force is read at the stage times - tau.
-    auto advance = [&](double t, double dt) {
-        const Eigen::Vector2d u0 = delayed ? history.at(t - tau) : none;
-        const Eigen::Vector2d u_half = delayed ? history.at(t + dt / 2 - tau) : none;
-        const Eigen::Vector2d u1 = delayed ? history.at(t + dt - tau) : none;
-        model.derivative(x, speed_at(t), u0, disturbance.value(t), k1);
-        stage = x + (dt / 2) * k1;
-        model.derivative(stage, speed_at(t + dt / 2), u_half, disturbance.value(t + dt / 2), k2);
-        stage = x + (dt / 2) * k2;
-        model.derivative(stage, speed_at(t + dt / 2), u_half, disturbance.value(t + dt / 2), k3);
-        stage = x + dt * k3;
-        model.derivative(stage, speed_at(t + dt), u1, disturbance.value(t + dt), k4);
-        x += (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
-    };
-    // The flange force has a kink at |y_w| = clearance: a step across it would drop RK4's order, so
-    // the step is split where the motion meets the kink (located on the cubic Hermite interpolant
-    // of y_w and dy_w/dt at the step's ends, accurate to O(h^4)).
-    const int n_dof = ns / 2;
-    const double clearance = p.flange_clearance;
-    auto advance_across_contact = [&](double t, double dt) {
-        double remaining = dt;
-        for (int event = 0; event < 4 && p.flange_stiffness > 0.0; ++event) {
-            const State start = x;
-            advance(t, remaining);
-            const double fraction = std::min(contact_crossing(start, x, 0, n_dof, clearance, remaining),
-                                             contact_crossing(start, x, 2, n_dof, clearance, remaining));
-            if (!(fraction < 1.0)) return;
-            x = start;
-            advance(t, fraction * remaining);
-            t += fraction * remaining;
-            remaining -= fraction * remaining;
-        }
-        advance(t, remaining);
-    };
-    auto finish = [&](SimulationStatus status, double t) {
-        result.status = status;
-        result.end_time = t;
-        result.final_state = x;
-        if (keep > 0 && (row == 0 || result.times(row - 1) < t)) {
-            result.times.conservativeResize(row + 1);
-            result.states.conservativeResize(row + 1, ns);
-            result.times(row) = t;
-            result.states.row(row) = x.transpose();
-            ++row;
-        }
-        result.times.conservativeResize(row);
-        result.states.conservativeResize(row, ns);
-        result.amplitude = windows.last;
-        result.previous_amplitude = windows.previous;
-        if (prehistory) {  // the force of the end state joins the samples, then the nodes before t
-            history.push(model.control_force(x));
-            const Eigen::VectorXd theta = history_nodes(model.delay(), static_cast<int>(initial_history.rows()));
-            result.final_history.resize(theta.size(), 2);
-            for (Eigen::Index j = 0; j < theta.size(); ++j) result.final_history.row(j) = history.at(t + theta(j)).transpose();
-        }
-        return result;
-    };
-
-    for (long long step = 0;; ++step) {
-        const double t = static_cast<double>(step) * h;
-        // Outcome checks on every step, so an event is dated to within h and nothing non-finite
-        // is ever integrated further.
-        const double largest = x.cwiseAbs().maxCoeff();
-        if (!(largest <= options.divergence_limit)) return finish(SimulationStatus::diverged, t);
-        if (std::abs(x(0)) > flange_limit || std::abs(x(2)) > flange_limit)
-            return finish(SimulationStatus::flange_exceeded, t);
-        windows.record(t, x(0));
-        if (keep > 0 && step % keep == 0) {
-            result.times(row) = t;
-            result.states.row(row) = x.transpose();
-            ++row;
-        }
-        if (step == steps) break;
-        if (delayed) history.push(model.control_force(x));
-        // The delayed force has a kink at t = tau, where the history hands over to the motion; a
-        // step across it would drop RK4 to second order, so it is split there.
-        if (delayed && tau - t > 1e-9 * h && t + h - tau > 1e-9 * h) {
-            advance_across_contact(t, tau - t);
-            advance_across_contact(tau, t + h - tau);
-        } else {
-            advance_across_contact(t, h);
-        }
-    }
-    return finish(SimulationStatus::completed, duration);
-}
-
-std::vector<SimulationResult> simulate_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
-                                             const Eigen::MatrixXd& initial_states,
-                                             const std::optional<ContactGeometry>& geometry,
-                                             const Disturbance& disturbance, const SimulationOptions& options,
-                                             int threads, const Eigen::MatrixXd& initial_histories) {
-    long long n = cases.size();
-    n = broadcast_size(n, delays.size(), "delays");
-    n = broadcast_size(n, initial_states.rows(), "initial_states");
-    const bool given_history = initial_histories.rows() > 0;
-    if (given_history) {
-        n = broadcast_size(n, initial_histories.rows(), "initial_histories");
-        if (initial_histories.cols() < 4 || initial_histories.cols() % 2 != 0)
-            throw std::invalid_argument("initial_histories must have 2 (N + 1) columns with N >= 1, got " +
-                                        std::to_string(initial_histories.cols()));
-    }
-    validate(options);
-    validate(disturbance);
-    for (Eigen::Index i = 0; i < delays.size(); ++i) validate_delay(delays(i));
-
-    std::vector<SimulationResult> results(static_cast<std::size_t>(n));
-    parallel_for(n, threads, [&](long long begin, long long end) {
-        for (long long i = begin; i < end; ++i) {
-            const BogieParameters& p = cases.params[broadcast_index(static_cast<long long>(cases.params.size()), i)];
-            Eigen::VectorXd gains;
-            if (cases.gains.rows() > 0) gains = cases.gains.row(broadcast_index(cases.gains.rows(), i)).transpose();
-            const NonlinearModel model(p, cases.config, geometry ? *geometry : ContactGeometry::from_parameters(p),
-                                       gains, delays(broadcast_index(delays.size(), i)));
-            Eigen::MatrixXd history;
-            if (given_history) {  // the row [u1, u2 at theta_0, u1, u2 at theta_1, ...] as nodes x 2
-                const Eigen::VectorXd row = initial_histories.row(broadcast_index(initial_histories.rows(), i));
-                history = Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, 2, Eigen::RowMajor>>(
-                    row.data(), row.size() / 2, 2);
-            }
-            results[static_cast<std::size_t>(i)] =
-                simulate(model, cases.speeds(broadcast_index(cases.speeds.size(), i)),
-                         initial_states.row(broadcast_index(initial_states.rows(), i)).transpose(), disturbance, options,
-                         history);
-        }
-    });
-    return results;
 }
 
 }  // namespace bogie

@@ -6,7 +6,23 @@
 
 #include <Eigen/Dense>
 
+#include "bogie/parameters.hpp"
+#include "bogie/stability.hpp"
+
 namespace bogie {
+
+// The delayed closed loop u(t) = -K_c z(t - tau): x' = A x(t) - B G x(t - tau), G = K_c D T_1, and
+// how its CTA is built and its index read.
+enum class CtaForm { reduced, full };
+struct DelayOptions {
+    int nodes = 20;                  // Chebyshev nodes N (the paper: 20 points)
+    double band = 2.0 * kPi * 60.0;  // |Im lambda| limit of the index [rad/s]
+    CtaForm form = CtaForm::reduced;
+    double neutral_tolerance = kDefaultNeutralTolerance;
+    // > 0: the index is also computed with this many nodes, and the difference of the two reported
+    // (the CTA's convergence, checked wherever a delayed result is reported); 0: not checked.
+    int check_nodes = 0;
+};
 
 // Chebyshev differentiation matrix on the N + 1 nodes x_j = cos(j pi / N), j = 0..N (Trefethen).
 Eigen::MatrixXd chebyshev_differentiation(int N);
@@ -27,6 +43,10 @@ Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd
 // than double precision resolves (at 1e-12 s the index read 1.0 against -0.158 undelayed). The
 // phase lag of 1 us at the 60 Hz band edge is 4e-4 rad, below every effect the index shows.
 inline constexpr double kMinResolvedDelay = 1e-6;
+
+// The Chebyshev node counts N the CTA accepts.
+inline constexpr int kMinNodes = 2;
+inline constexpr int kMaxNodes = 400;
 
 void validate_delay(double tau);
 void validate_nodes(int N);
