@@ -27,6 +27,6 @@ print(" ".join(["bogie"] + names))
 ')
 version=$("$python" -c 'import bogie; print(bogie.__version__)')
 
-"$python" -m pdoc --docformat restructuredtext --footer-text "bogie $version" \
+"$python" -m pdoc --docformat numpy --footer-text "bogie $version" \
   --output-directory "$out" "${modules[@]}"
 echo "API reference of bogie $version (${#modules[@]} modules): $out/index.html"

@@ -161,3 +161,13 @@ def test_the_compiled_modules_stub_names_every_public_name():
                  for t in (node.targets if isinstance(node, ast.Assign) else [node.target]) if isinstance(t, ast.Name)}
     public = {name for name in dir(_core) if not name.startswith("_")}
     assert public <= declared, f"missing from _core.pyi (rerun pybind11-stubgen bogie._core): {sorted(public - declared)}"
+
+
+@pytest.mark.parametrize("module", ["bogie.studies.linear_report", "bogie.studies.critical_speeds",
+                                    "bogie.linear.control", "bogie.studies.settings"])
+def test_the_examples_in_the_docstrings_run(module):
+    import doctest
+    import importlib
+
+    result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
+    assert result.attempted > 0 and result.failed == 0

@@ -174,3 +174,11 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
     assert "Failed" in (tmp_path / "report.html").read_text(encoding="utf-8")
     reproduce(tmp_path, level="smoke", only=["linear"], runner=failing)
     assert calls == ["linear", "linear"]
+
+    def broken(step, params, folder):  # a bug in one study: recorded, the other steps still run
+        if step.name == "linear":
+            raise ZeroDivisionError("a bug")
+
+    summary = reproduce(tmp_path, level="smoke", only=["linear", "critical-15ms"], runner=broken)
+    errors = {s["name"]: s.get("error", "") for s in summary["steps"]}
+    assert "ZeroDivisionError: a bug (a bug in bogie" in errors["linear"] and "critical-15ms" in errors

@@ -20,7 +20,35 @@ from bogie.linear.model import Configuration
 
 @dataclasses.dataclass(frozen=True)
 class Control:
-    """The oscillators (attached or not), the feedback gains (``None``: none) and the control delay [s]."""
+    """The oscillators (attached or not), the feedback gains (``None``: none) and the control delay [s].
+
+    Parameters
+    ----------
+    gains : tuple of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 on the relative displacement [N/m], k2, k4 on the absolute
+        velocity [N s/m]; ``None``: no feedback.
+    delay_s : float
+        The feedback's delay [s], 0 without feedback.
+    oscillators : bool
+        The two oscillators attached (``False``: the passive bogie, which takes no gains).
+
+    Raises
+    ------
+    ValueError
+        Gains that are not 4 finite numbers, gains without oscillators, a negative or non-finite
+        delay, a delay without gains.
+
+    Examples
+    --------
+    >>> Control.passive().configuration, Control.open_loop().configuration
+    ('passive', 'with_oscillators')
+    >>> Control.feedback((1858, 40630, 1858, 40630), delay_s=0.015).describe()
+    'gains [1858, 40630, 1858, 40630], delay 15 ms'
+    >>> Control(delay_s=0.015)
+    Traceback (most recent call last):
+    ...
+    ValueError: a delay of 0.015 s acts in the feedback: give gains
+    """
 
     gains: tuple[float, float, float, float] | None = None  #: k1, k3 [N/m]; k2, k4 [N s/m]
     delay_s: float = 0.0  #: the feedback's delay [s]; 0 without feedback

@@ -29,6 +29,7 @@ from bogie._internal.lock import folder_lock
 from bogie.linear.parameters import BogieParameters
 from bogie.reproduce.steps import LEVELS, PARAMETERS_FILE, Step, steps
 from bogie.studies.settings import ProgressFactory, check_level
+from bogie.sweep import SweepInterrupted
 
 SETTINGS_FILE = "reproduce.json"
 #: The layout of the studies' result files; a step finished under another is run again.
@@ -114,8 +115,8 @@ def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> 
 
     ``done.json`` records that the study finished (and its time); the numbers are computed from
     the step's result files each time, so a better reader serves runs made before it. A study
-    that fails on its input or its files (``ValueError``, ``OSError``) gives a record with the
-    error, and the step is run again next time; an interruption propagates."""
+    that fails (on its input, its files, or a bug) gives a record with the error, and the step is
+    run again next time; an interruption (Ctrl-C, :class:`bogie.sweep.SweepInterrupted`) propagates."""
     folder = _step_folder(out, step)
     finished = _finished(step, folder)
     if finished is not None:
@@ -123,8 +124,11 @@ def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> 
     start = time.perf_counter()
     try:
         runner(step, params, folder)
-    except (ValueError, OSError) as error:  # not marked done: a rerun tries again
-        return {**_record(step, time.perf_counter() - start), "error": f"{type(error).__name__}: {error}"}
+    except SweepInterrupted:  # saved what it had: the rerun resumes
+        raise
+    except Exception as error:  # noqa: BLE001 - one failed study must not cost the others; a rerun retries it
+        where = "" if isinstance(error, (ValueError, OSError)) else " (a bug in bogie: please report it)"
+        return {**_record(step, time.perf_counter() - start), "error": f"{type(error).__name__}: {error}{where}"}
     seconds = time.perf_counter() - start
     write_atomically(folder / "done.json", dumps({"command": step.shown(), "seconds": seconds,
                                                   "results_version": RESULTS_VERSION}))
@@ -140,17 +144,46 @@ def reproduce(
     bars: ProgressFactory | None = None,
     runner: Runner | None = None,
 ) -> dict[str, Any]:
-    """Run every step (or those named in ``only``) at settings ``level`` (:data:`LEVELS`) into
-    ``out``, then write ``summary.json`` and ``report.html``, which cover every finished step of
-    the folder (``only`` chooses what runs, not what is reported). Finished steps are not run
-    again; an interrupted run raises :class:`bogie.sweep.SweepInterrupted` and resumes when called
-    again. ``progress`` receives a line per step, ``bars`` (optional) makes the progress callbacks
-    of the studies' sweeps. ``runner`` runs a step's study (default: :meth:`Step.run`; tests give
-    their own). Returns the summary.
+    """Every study of the paper at one settings level, the headline numbers and the HTML report.
 
-    The folder is locked while the run lasts (a second run on it raises
-    :class:`bogie._internal.lock.FolderInUseError`); ``ValueError`` if it, ``steps/`` or a step's folder is a
-    symbolic link."""
+    Finished steps are not run again; an interrupted run resumes when called again.
+
+    Parameters
+    ----------
+    out : str or Path
+        The output folder: ``steps/<name>/`` per study, ``summary.json``, ``report.html``; it belongs
+        to one level and one bogie (a call with others is refused).
+    params : BogieParameters, optional
+        The bogie (default: the built-in one).
+    level : {"paper", "quick", "smoke"}
+        The studies' settings presets (:data:`LEVELS`).
+    only : sequence of str, optional
+        Run only these steps; the summary and the report still cover every finished step.
+    progress : callable, optional
+        Receives a line per step.
+    bars : ProgressFactory, optional
+        Makes the progress callbacks of the studies' sweeps.
+    runner : callable, optional
+        ``runner(step, params, folder)`` runs a step's study (default: :meth:`Step.run`; tests give
+        their own).
+
+    Returns
+    -------
+    dict
+        The summary as written to ``summary.json``: ``level``, ``parameters``, ``steps`` (command,
+        seconds, figures, numbers or error), ``headline`` (one row per number the paper states),
+        ``seconds``.
+
+    Raises
+    ------
+    ValueError
+        An unknown step or level, a folder of another level or bogie, a folder (``out``, ``steps/``,
+        a step's) that is a symbolic link.
+    bogie._internal.lock.FolderInUseError
+        Another run holds the folder.
+    bogie.sweep.SweepInterrupted
+        Interrupted; what was computed is saved and the same call resumes.
+    """
     params = params if params is not None else BogieParameters()
     out = Path(out)
     every = steps(check_level(level))

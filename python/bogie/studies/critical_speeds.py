@@ -58,8 +58,35 @@ class CriticalSpeeds(Result):
 
 def critical_speeds(params: BogieParameters, settings: CriticalSpeedSettings | None = None,
                     out: str | Path | None = None) -> CriticalSpeeds:
-    """The linear critical speed of the passive bogie, the open loop and (with ``settings.control``)
-    the controlled one, with the design yaw damping and with the fault (saved in ``out`` if given)."""
+    """The linear critical speeds of the passive bogie, the open loop and the controlled one.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; each row sets the yaw damper's state (design, fault).
+    settings : CriticalSpeedSettings, optional
+        The speed range [km/h], the controlled case (gains and delay [s]) and the fault states.
+    out : str or Path, optional
+        Folder for ``result.json``.
+
+    Returns
+    -------
+    CriticalSpeeds
+        One row per case: the critical speed [km/h] or what was found instead.
+
+    Raises
+    ------
+    ValueError
+        A speed range or gain out of its range.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> from bogie.linear.control import Control
+    >>> settings = CriticalSpeedSettings(control=Control.feedback(PAPER_GAINS, 0.015), fault_only=True)
+    >>> critical_speeds(BogieParameters(), settings).controlled().text
+    '401.5 km/h'
+    """
     settings = settings or CriticalSpeedSettings()
     cases = [("passive bogie (no oscillators)", Control.passive()), ("oscillators, no control", Control.open_loop())]
     control = settings.control

@@ -22,7 +22,27 @@ class CtaAccuracySettings(Settings):
 
 def cta_accuracy_study(params: BogieParameters, settings: CtaAccuracySettings | None = None,
                        out: str | Path | None = None) -> CtaAccuracy:
-    """:func:`bogie.delay.accuracy.cta_accuracy` at the settings' condition (saved in ``out`` if given)."""
+    """The CTA's root error against Newton-refined roots, by number of nodes and form.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's study: the faulty one).
+    settings : CtaAccuracySettings, optional
+        The speed [km/h] and the delayed control (gains, delay > 0 s).
+    out : str or Path, optional
+        Folder for ``cta_accuracy.json``, ``cta_accuracy.csv`` and ``cta_accuracy.png``.
+
+    Returns
+    -------
+    CtaAccuracy
+        The largest relative root error of each form at each number of nodes.
+
+    Raises
+    ------
+    ValueError
+        No gains, or a delay that is not positive.
+    """
     settings = settings or CtaAccuracySettings()
     if not settings.control.controlled:
         raise ValueError("the CTA's accuracy needs a delayed feedback: give gains and a delay")

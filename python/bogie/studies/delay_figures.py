@@ -92,7 +92,32 @@ class RobustnessSettings(Settings):
 
 def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | Path, executor=None,
                progress: ProgressFactory | None = None) -> DelayStudy:
-    """Fig. 5 into ``out`` (``fig5_store.jsonl``, ``fig5.json``, ``fig5.png``)."""
+    """Fig. 5: zeta_max against the control delay for several oscillator masses (5 Hz / 0.5).
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's delay studies use the faulty one).
+    settings : MassDelaySettings
+        Speeds [km/h], delays [s], oscillator masses [kg], and how the gains follow Eq. 13.
+    out : str or Path
+        Folder of the sweep store ``fig5_store.jsonl`` (an interrupted run resumes from it), of
+        ``fig5.json`` and ``fig5.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the rows run (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callback of the sweep.
+
+    Returns
+    -------
+    DelayStudy
+        zeta_max (speeds, masses, delays), Eq. 13 gains at each point.
+
+    Raises
+    ------
+    ValueError
+        A grid value or setting out of its range, or a store of other settings in ``out``.
+    """
     return _run("5", out, progress, lambda store, callback: sweeps.delay_study(
         store, "5", settings.speeds_kmh, settings.delays_s, masses_kg=settings.masses_kg, params=params,
         gains=settings.gains, executor=executor, progress=callback))
@@ -100,7 +125,32 @@ def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | 
 
 def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings, out: str | Path, executor=None,
                      progress: ProgressFactory | None = None) -> DelayStudy:
-    """Fig. 6 into ``out`` (``fig6_store.jsonl``, ``fig6.json``, ``fig6.png``)."""
+    """Fig. 6: zeta_max against the control delay for several oscillator suspensions (10 kg).
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's delay studies use the faulty one).
+    settings : SuspensionDelaySettings
+        Speeds [km/h], delays [s], f_o [Hz] and xi_o, and how the gains follow Eq. 13.
+    out : str or Path
+        Folder of the sweep store ``fig6_store.jsonl`` (an interrupted run resumes from it), of
+        ``fig6.json`` and ``fig6.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the rows run (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callback of the sweep.
+
+    Returns
+    -------
+    DelayStudy
+        zeta_max (speeds, frequencies, damping ratios, delays).
+
+    Raises
+    ------
+    ValueError
+        A grid value or setting out of its range, or a store of other settings in ``out``.
+    """
     return _run("6", out, progress, lambda store, callback: sweeps.delay_study(
         store, "6", settings.speeds_kmh, settings.delays_s, frequencies_hz=settings.frequencies_hz,
         damping_ratios=settings.damping_ratios, params=params, gains=settings.gains, executor=executor,
@@ -109,7 +159,32 @@ def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings,
 
 def delay_map(params: BogieParameters, settings: DelayMapSettings, out: str | Path, executor=None,
               progress: ProgressFactory | None = None) -> DelayMap:
-    """Fig. 7 into ``out`` (``fig7_store.jsonl``, ``fig7.json``, ``fig7.png``)."""
+    """Fig. 7: maps of zeta_max over f_o and xi_o at each delay, Eq. 13 gains at every point.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's delay studies use the faulty one).
+    settings : DelayMapSettings
+        Speeds [km/h], delays [s], f_o [Hz] and xi_o of the maps.
+    out : str or Path
+        Folder of the sweep store ``fig7_store.jsonl`` (an interrupted run resumes from it), of
+        ``fig7.json`` and ``fig7.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the rows run (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callback of the sweep.
+
+    Returns
+    -------
+    DelayMap
+        zeta_max (speeds, delays, damping ratios, frequencies), Eq. 13 gains at every point.
+
+    Raises
+    ------
+    ValueError
+        A grid value or setting out of its range, or a store of other settings in ``out``.
+    """
     return _run("7", out, progress, lambda store, callback: sweeps.delay_map(
         store, settings.speeds_kmh, settings.delays_s, settings.frequencies_hz, settings.damping_ratios, params,
         executor=executor, progress=callback))
@@ -117,7 +192,32 @@ def delay_map(params: BogieParameters, settings: DelayMapSettings, out: str | Pa
 
 def robustness(params: BogieParameters, settings: RobustnessSettings, out: str | Path, executor=None,
                progress: ProgressFactory | None = None) -> Robustness:
-    """Fig. 8 for one varied parameter into ``out`` (``fig8_<parameter>_store.jsonl``, ``.json``, ``.png``)."""
+    """Fig. 8: the robustness of designs made at 350 km/h as one parameter varies.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's delay studies use the faulty one).
+    settings : RobustnessSettings
+        The varied parameter and its values, f_o [Hz], delays [s], the design speed [km/h].
+    out : str or Path
+        Folder of the sweep store ``fig8_<parameter>_store.jsonl`` (an interrupted run resumes from it), of
+        ``fig8_<parameter>.json`` and ``fig8_<parameter>.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the rows run (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callback of the sweep.
+
+    Returns
+    -------
+    Robustness
+        zeta_max (delays, frequencies, values) of designs made at the nominal speed.
+
+    Raises
+    ------
+    ValueError
+        A grid value or setting out of its range, or a store of other settings in ``out``.
+    """
     return _run("8", out, progress, lambda store, callback: sweeps.robustness(
         store, settings.parameter, settings.values, settings.frequencies_hz, settings.delays_s,
         settings.nominal_speed_kmh, params, executor=executor, progress=callback), f"fig8_{settings.parameter}")

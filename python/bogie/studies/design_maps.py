@@ -81,8 +81,32 @@ def design_maps(
     executor=None,
     progress: ProgressFactory | None = None,
 ) -> DesignMaps:
-    """Figs. 2 and 4 on the sweep engine (stores ``fig2_store.jsonl``, ``fig4_store.jsonl`` in
-    ``out``: an interrupted run resumes); the results and figures are saved in ``out``."""
+    """Figs. 2 and 4: the least zeta_max any gains reach, over f_o, xi_o and the oscillator mass.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (the paper's design studies use the faulty one).
+    settings : DesignMapsSettings
+        The grids and the optimiser's budget (``DesignMapsSettings.quick()`` for a first look).
+    out : str or Path
+        Folder of the sweep stores ``fig2_store.jsonl``, ``fig4_store.jsonl`` (an interrupted run
+        resumes from them) and of the results and figures.
+    executor : concurrent.futures.Executor, optional
+        Where the grid points run (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes a progress callback per sweep.
+
+    Returns
+    -------
+    DesignMaps
+        Fig. 2 (``design_map``) and Fig. 4 (``mass_effect``).
+
+    Raises
+    ------
+    ValueError
+        A grid value or setting out of its range, or stores of other settings in ``out``.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     bar = progress_or_silent(progress)

@@ -154,9 +154,35 @@ def linear_report(
     out: str | Path | None = None,
     progress: Callable[[str], None] | None = None,
 ) -> LinearReport:
-    """Run the four cases; with ``out``, write figures, ``summary.json`` and ``summary.md`` there.
+    """The linear analyses of four cases: design or faulty yaw damping, passive or with the paper's gains.
 
-    ``progress`` receives a line per case. Returns the :class:`LinearReport`.
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one); each case sets its own fault state.
+    settings : LinearReportSettings, optional
+        The operating speed [km/h] and the speed grids [km/h] of the curves and the root loci.
+    out : str or Path, optional
+        Folder for ``summary.json``, ``summary.md``, the root-locus CSVs and the figures.
+    progress : callable, optional
+        Receives one line per case.
+
+    Returns
+    -------
+    LinearReport
+        Per case the linear critical speed [km/h], zeta_max and the hunting mode at the operating
+        speed; zeta_max against speed; the root loci.
+
+    Raises
+    ------
+    ValueError
+        A parameter or speed out of its range (the message names it and the range).
+
+    Examples
+    --------
+    >>> report = linear_report()
+    >>> [c.critical_speed_text for c in report.cases]
+    ['631.1 km/h', '333.2 km/h', 'stable up to 800 km/h', '517.0 km/h']
     """
     params = params or BogieParameters()
     settings = settings or LinearReportSettings()

@@ -104,7 +104,28 @@ class RampSettings(Settings):
 
 def fig10_time_histories(params: BogieParameters, settings: TimeHistorySettings,
                          out: str | Path | None = None) -> TimeHistories:
-    """Fig. 10 (or the custom case) at the settings' speed; saved in ``out`` when given."""
+    """Fig. 10: time histories of the nonlinear bogie from a lateral displacement, one run per case.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; each case sets its fault state and oscillator.
+    settings : TimeHistorySettings
+        Speed [km/h], initial ``y_w1`` [m], the cases (or one custom case), RK4 step and duration [s],
+        a track input and the contact geometry.
+    out : str or Path, optional
+        Folder for ``fig10.json``, one ``fig10_<case>.csv`` per case and ``fig10.png``.
+
+    Returns
+    -------
+    TimeHistories
+        How each run ended: its final amplitude [m] and envelope growth [1/s], or the limit it crossed.
+
+    Raises
+    ------
+    ValueError
+        An unknown case, a step too large for the model, a setting out of its range.
+    """
     cases = [settings.custom] if settings.custom is not None else select_cases(figure_10_cases(), settings.cases)
     result = time_histories(with_gains(cases, params), params, settings.speed_kmh, settings.initial_m,
                             settings.simulation, settings.disturbance, settings.geometry)
@@ -123,7 +144,33 @@ def _diagrams(params: BogieParameters, settings: BifurcationSettings, cases, out
 
 def fig11_bifurcation(params: BogieParameters, settings: BifurcationSettings, out: str | Path, executor=None,
                       progress: ProgressFactory | None = None) -> BifurcationStudy:
-    """Fig. 11 by brute force (stores in ``out``: resumable); diagrams and critical speeds saved there."""
+    """Fig. 11 by brute force: runs over a grid of speeds and initial amplitudes, the stable branch
+    followed down to its fold, and each case's linear and nonlinear critical speeds.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; each case sets its fault state and oscillator.
+    settings : BifurcationSettings
+        The cases, speeds [km/h], initial amplitudes [m], initial states, RK4 step and duration [s].
+    out : str or Path
+        Folder of the sweep stores (an interrupted run resumes from them), ``fig11_<case>.json``,
+        ``fig11_summary.json``, ``critical_speeds.csv`` and ``fig11.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the runs go (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callback of the sweeps.
+
+    Returns
+    -------
+    BifurcationStudy
+        The diagrams; ``summary()`` gives the critical speeds [km/h] of each case.
+
+    Raises
+    ------
+    ValueError
+        An unknown case, a grid or setting out of its range, stores of other settings in ``out``.
+    """
     out = Path(out)
     result = BifurcationStudy(tuple(_diagrams(params, settings, settings.chosen_cases(params), out, executor,
                                               progress)))
@@ -133,7 +180,33 @@ def fig11_bifurcation(params: BogieParameters, settings: BifurcationSettings, ou
 
 def fig11_continuation(params: BogieParameters, settings: ContinuationSettings, out: str | Path, executor=None,
                        progress: ProgressFactory | None = None) -> ContinuationStudy:
-    """Each case's branch by continuation over its brute-force diagram (stores in ``out``: resumable)."""
+    """Fig. 11 by continuation: each case's branch of limit cycles (shooting, pseudo-arclength) with
+    its folds and Hopf point, over its brute-force diagram.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; each case sets its fault state and oscillator.
+    settings : ContinuationSettings
+        The brute force (``bifurcation``), the speed range of the branches [km/h], RK4 steps per period.
+    out : str or Path
+        Folder of the sweep stores (resumable), ``branch_<case>.json``, ``continuation_summary.json``
+        and ``continuation.png``.
+    executor : concurrent.futures.Executor, optional
+        Where the runs go (default: local processes on all cores).
+    progress : ProgressFactory, optional
+        Makes the progress callbacks of the sweeps.
+
+    Returns
+    -------
+    ContinuationStudy
+        The diagrams and the branches (a ``NoBranch`` where a case has none, with the reason).
+
+    Raises
+    ------
+    ValueError
+        An unknown case, a grid or setting out of its range, stores of other settings in ``out``.
+    """
     out = Path(out)
     cases = settings.bifurcation.chosen_cases(params)
     diagrams = _diagrams(params, settings.bifurcation, cases, out, executor, progress)
@@ -146,7 +219,28 @@ def fig11_continuation(params: BogieParameters, settings: ContinuationSettings, 
 
 
 def ramp(params: BogieParameters, settings: RampSettings, out: str | Path | None = None) -> RampTest:
-    """The ramp test of one Fig. 11 case; saved in ``out`` when given."""
+    """The ramp test of one Fig. 11 case: settle on its hunting cycle, then let the speed fall slowly.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; the case sets its fault state and oscillator.
+    settings : RampSettings
+        The case, start and end speeds [km/h], deceleration [km/h per s], initial ``y_w1`` and the
+        threshold [m] below which hunting has stopped, RK4 step [s].
+    out : str or Path, optional
+        Folder for ``ramp_<case>.json`` and ``ramp_<case>.png``.
+
+    Returns
+    -------
+    RampTest
+        Where hunting stopped [km/h] (or why it did not), and ``y_w1`` [m] against the falling speed.
+
+    Raises
+    ------
+    ValueError
+        An unknown case, a rate that is not negative after the sign, speeds out of order.
+    """
     (case,) = with_gains(select_cases(figure_11_cases(settings.harder_hz), [settings.case]), params)
     result = ramp_test(case, params, settings.start_speed_kmh, settings.end_speed_kmh, -abs(settings.rate_kmh_per_s),
                        settings.initial_m, threshold_m=settings.threshold_m, step_s=settings.step_s,

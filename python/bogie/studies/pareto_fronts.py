@@ -102,8 +102,31 @@ def pareto_fronts(
     out: str | Path,
     progress: ProgressFactory | None = None,
 ) -> ParetoFronts:
-    """NSGA-II at each mass (a checkpoint ``checkpoint_m<mass>kg.npz`` in ``out`` while it runs: an
-    interrupted run resumes); the fronts and their figure are saved in ``out``."""
+    """Fig. 3: the Pareto front of zeta_max and effort (Eq. 12) at each mass, and its Eq. 13 design.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie; each front replaces its oscillator mass.
+    settings : ParetoFrontsSettings
+        Speed [km/h], masses [kg], NSGA-II's population, generations, seed and driver, the gain box,
+        the zeta limit of Eq. 13, delays [s].
+    out : str or Path
+        Folder of the fronts (``pareto_front_m<mass>kg.npz|csv|json``), the figure, and while it runs
+        a checkpoint per mass (an interrupted run resumes from it).
+    progress : ProgressFactory, optional
+        Makes a progress callback per front.
+
+    Returns
+    -------
+    ParetoFronts
+        The fronts by mass; ``designs()`` gives their Eq. 13 designs.
+
+    Raises
+    ------
+    ValueError
+        A setting out of its range, or a checkpoint of other settings.
+    """
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     bar = progress_or_silent(progress)

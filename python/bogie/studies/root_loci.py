@@ -76,7 +76,28 @@ class RootLocusStudy(Result):
 
 
 def root_loci(params: BogieParameters, settings: RootLocusSettings, out: str | Path | None = None) -> RootLocusStudy:
-    """The root locus of ``settings`` (saved in ``out`` when given)."""
+    """Fig. 9: the root locus over speed, with its hunting branch.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie (with its fault state and oscillator).
+    settings : RootLocusSettings
+        Speeds [km/h], the control (gains or the Eq. 13 design, delay [s], passive) and the views.
+    out : str or Path, optional
+        Folder for ``root_locus.json``, ``root_locus.csv`` and ``root_locus.png``.
+
+    Returns
+    -------
+    RootLocusStudy
+        The hunting frequency [Hz] and damping ratio at each speed; with a delay, the band-limited
+        zeta_max of the CTA.
+
+    Raises
+    ------
+    ValueError
+        A speed or gain out of its range, a delay without gains, gains with ``design_gains``.
+    """
     control = settings.control(params)
     gains = control.gains
     label = f"{'fault' if params.yaw_damper_fault else 'design'}, " \

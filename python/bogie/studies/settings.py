@@ -26,7 +26,20 @@ def check_level(level: str) -> str:
 
 
 class Settings:
-    """Mixin of the studies' settings dataclasses: the presets and ``replace``."""
+    """Mixin of the studies' settings dataclasses: the presets and ``replace``.
+
+    Examples
+    --------
+    >>> from bogie.studies.delay_figures import MassDelaySettings
+    >>> MassDelaySettings.preset("quick").masses_kg, len(MassDelaySettings.paper().delays_s)
+    ((10.0, 850.0), 21)
+    >>> MassDelaySettings.quick().replace(masses_kg=(300.0,), gains=None).masses_kg
+    (300.0,)
+    >>> MassDelaySettings.preset("fast")
+    Traceback (most recent call last):
+    ...
+    ValueError: level must be one of paper, quick, smoke, got 'fast'
+    """
 
     @classmethod
     def paper(cls):
