@@ -62,19 +62,19 @@ def test_a_figure_that_is_a_link_is_not_embedded(tmp_path):
 
 def test_only_chooses_what_runs_and_the_summary_covers_every_finished_step(tmp_path):
     first = reproduce(tmp_path, level="smoke", only=["linear"])
-    assert [s["name"] for s in first["steps"]] == ["linear"] and first["headline"]
+    assert [s.name for s in first.steps] == ["linear"] and first.headline
     calls = []
     summary = reproduce(tmp_path, level="smoke", only=["critical-15ms"],
                         runner=lambda step, params, folder: calls.append(step.name))
     assert calls == ["critical-15ms"]  # only the chosen step ran
-    assert [s["name"] for s in summary["steps"]] == ["linear", "critical-15ms"]  # the paper's order
-    linear = {r["key"] for r in first["headline"]}
-    assert linear <= {r["key"] for r in summary["headline"]}
-    assert summary["steps"][0]["seconds"] == first["steps"][0]["seconds"]
+    assert [s.name for s in summary.steps] == ["linear", "critical-15ms"]  # the paper's order
+    linear = {r.key for r in first.headline}
+    assert linear <= {r.key for r in summary.headline}
+    assert summary.steps[0].seconds == first.steps[0].seconds
     saved = json.loads((tmp_path / "summary.json").read_text(encoding="utf-8"))
     assert [s["name"] for s in saved["steps"]] == ["linear", "critical-15ms"]
     page = (tmp_path / "report.html").read_text(encoding="utf-8")
-    assert all(step["command"] in page for step in summary["steps"])
+    assert all(step.command in page for step in summary.steps)
 
 
 def test_a_refused_rerun_says_which_setting_differs(tmp_path):

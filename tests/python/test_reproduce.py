@@ -168,8 +168,8 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
         raise ValueError("a value out of its range")  # what a study raises on bad input
 
     summary = reproduce(tmp_path, level="smoke", only=["linear"], runner=failing)
-    step = summary["steps"][0]
-    assert "error" in step and "a value out of its range" in step["error"] and summary["headline"] == []
+    step = summary.steps[0]
+    assert step.failed and "a value out of its range" in step.error and summary.headline == ()
     assert not (tmp_path / "steps" / "linear" / "done.json").exists()
     assert "Failed" in (tmp_path / "report.html").read_text(encoding="utf-8")
     reproduce(tmp_path, level="smoke", only=["linear"], runner=failing)
@@ -180,5 +180,5 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
             raise ZeroDivisionError("a bug")
 
     summary = reproduce(tmp_path, level="smoke", only=["linear", "critical-15ms"], runner=broken)
-    errors = {s["name"]: s.get("error", "") for s in summary["steps"]}
+    errors = {s.name: s.error or "" for s in summary.steps}
     assert "ZeroDivisionError: a bug (a bug in bogie" in errors["linear"] and "critical-15ms" in errors

@@ -12,18 +12,17 @@ def cmd_reproduce(args) -> None:
 
     summary = reproduce(args.out, shared.params(args), level=shared.level(args), only=args.only,
                         progress=lambda line: print(line, flush=True), bars=shared.ProgressBar)
-    rows = summary["headline"]
-    width = max((len(r["claim"]) for r in rows), default=10)
+    rows = summary.headline
+    width = max((len(r.claim) for r in rows), default=10)
     print(f"\n{'claim':<{min(width, 90)}}  {'paper':>22}  {'ours':>12}  verdict")
     for r in rows:
-        ours = "-" if r["ours"] is None else f"{r['ours']:.4g}"
-        print(f"{r['claim'][:90]:<{min(width, 90)}}  {r['paper_text'][:22]:>22}  {ours:>12}  "
-              f"{'agrees' if r['agrees'] else 'differs'}")
-    failed = [s["name"] for s in summary["steps"] if "error" in s]
-    print(f"{sum(r['agrees'] for r in rows)} of {len(rows)} agree; {summary['seconds'] / 60:.1f} min; "
+        ours = "-" if r.ours is None else f"{r.ours:.4g}"
+        print(f"{r.claim[:90]:<{min(width, 90)}}  {r.paper_text[:22]:>22}  {ours:>12}  "
+              f"{'agrees' if r.agrees else 'differs'}")
+    print(f"{summary.agreeing} of {len(rows)} agree; {summary.seconds / 60:.1f} min; "
           f"wrote {args.out}/report.html, summary.json and steps/")
-    if failed:
-        raise ValueError(f"steps failed: {', '.join(failed)}; rerun the same command to retry them")
+    if summary.failed:
+        raise ValueError(f"steps failed: {', '.join(summary.failed)}; rerun the same command to retry them")
 
 def add_parsers(sub) -> None:
     """``bogie reproduce`` on the ``bogie`` parser."""

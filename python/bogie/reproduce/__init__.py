@@ -18,6 +18,7 @@ another bogie.
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import time
 from pathlib import Path
@@ -28,6 +29,7 @@ from bogie._internal.jsonio import dumps
 from bogie._internal.lock import folder_lock
 from bogie.linear.parameters import BogieParameters
 from bogie.reproduce.steps import LEVELS, PARAMETERS_FILE, Step, steps
+from bogie.reproduce.summary import HeadlineRow, Reproduction, StepRecord
 from bogie.studies.settings import ProgressFactory, check_level
 from bogie.sweep import SweepInterrupted
 
@@ -85,20 +87,19 @@ def _finished(step: Step, folder: Path) -> dict[str, Any] | None:
     return finished if finished.get("command") == step.shown() else None
 
 
-def _record(step: Step, seconds: float) -> dict[str, Any]:
+def _record(step: Step, seconds: float, error: str | None = None) -> StepRecord:
     """A step's record: its command, what its settings change, its figures and time."""
-    return {"name": step.name, "title": step.title, "command": step.shown(), "differs": step.differs,
-            "figures": list(step.figures), "seconds": seconds}
+    return StepRecord(step.name, step.title, step.shown(), step.differs, step.figures, seconds, error=error)
 
 
-def _with_numbers(record: dict[str, Any], step: Step, folder: Path) -> dict[str, Any]:
+def _with_numbers(record: StepRecord, step: Step, folder: Path) -> StepRecord:
     """``record`` with the headline numbers of the step's result (or the error of reading it)."""
     from bogie.reproduce.numbers import headline_numbers
 
     try:
-        return {**record, "numbers": headline_numbers(step.name, step.load(folder))}
+        return dataclasses.replace(record, numbers=tuple(headline_numbers(step.name, step.load(folder))))
     except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
-        return {**record, "error": f"reading the results: {type(error).__name__}: {error}"}
+        return dataclasses.replace(record, error=f"reading the results: {type(error).__name__}: {error}")
 
 
 def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
@@ -110,7 +111,7 @@ def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
 Runner = Callable[[Step, BogieParameters, Path], Any]
 
 
-def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> dict[str, Any]:
+def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> StepRecord:
     """Run one step unless it is done; returns its record (command, seconds, numbers or error).
 
     ``done.json`` records that the study finished (and its time); the numbers are computed from
@@ -128,7 +129,7 @@ def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> 
         raise
     except Exception as error:  # noqa: BLE001 - one failed study must not cost the others; a rerun retries it
         where = "" if isinstance(error, (ValueError, OSError)) else " (a bug in bogie: please report it)"
-        return {**_record(step, time.perf_counter() - start), "error": f"{type(error).__name__}: {error}{where}"}
+        return _record(step, time.perf_counter() - start, f"{type(error).__name__}: {error}{where}")
     seconds = time.perf_counter() - start
     write_atomically(folder / "done.json", dumps({"command": step.shown(), "seconds": seconds,
                                                   "results_version": RESULTS_VERSION}))
@@ -143,7 +144,7 @@ def reproduce(
     progress: Callable[[str], None] | None = None,
     bars: ProgressFactory | None = None,
     runner: Runner | None = None,
-) -> dict[str, Any]:
+) -> Reproduction:
     """Every study of the paper at one settings level, the headline numbers and the HTML report.
 
     Finished steps are not run again; an interrupted run resumes when called again.
@@ -169,10 +170,9 @@ def reproduce(
 
     Returns
     -------
-    dict
-        The summary as written to ``summary.json``: ``level``, ``parameters``, ``steps`` (command,
-        seconds, figures, numbers or error), ``headline`` (one row per number the paper states),
-        ``seconds``.
+    Reproduction
+        What ``summary.json`` holds: the level, the parameters, each step's record (command,
+        seconds, figures, numbers or error) and every headline row.
 
     Raises
     ------
@@ -200,7 +200,7 @@ def reproduce(
 
 
 def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[Step], chosen: Sequence[Step],
-               say: Callable[[str], None], runner: Runner) -> dict[str, Any]:
+               say: Callable[[str], None], runner: Runner) -> Reproduction:
     """Run the ``chosen`` steps; write the summary and the report of every finished step."""
     from bogie.reproduce.report import write_report
 
@@ -208,19 +208,19 @@ def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[S
     for i, step in enumerate(chosen, 1):
         say(f"[{i}/{len(chosen)}] {step.title}\n    {step.shown()}")
         records[step.name] = run_step(step, out, params, runner)
-        if "error" in records[step.name]:
-            say(f"    failed: {records[step.name]['error']}")
+        if records[step.name].failed:
+            say(f"    failed: {records[step.name].error}")
     for step in every:  # the steps not run now that finished before
         folder = _step_folder(out, step, create=False)
         finished = _finished(step, folder) if step.name not in records else None
         if finished is not None:
             records[step.name] = _with_numbers(_record(step, finished["seconds"]), step, folder)
-    ordered = [records[s.name] for s in every if s.name in records]
-    summary = {"level": level, "parameters": params.to_dict(), "steps": ordered,
-               "headline": [row for r in ordered for row in r.get("numbers", [])],
-               "seconds": sum(r["seconds"] for r in ordered)}
-    write_atomically(out / "summary.json", dumps(summary))
+    ordered = tuple(records[s.name] for s in every if s.name in records)
+    summary = Reproduction(level, params.to_dict(), ordered, tuple(row for r in ordered for row in r.numbers),
+                           sum(r.seconds for r in ordered))
+    summary.save(out)
     write_report(summary, out)
     return summary
 
-__all__ = ["LEVELS", "PARAMETERS_FILE", "RESULTS_VERSION", "SETTINGS_FILE", "Runner", "Step", "reproduce", "run_step", "steps"]
+__all__ = ["HeadlineRow", "LEVELS", "PARAMETERS_FILE", "RESULTS_VERSION", "Reproduction", "SETTINGS_FILE", "Runner", "Step",
+           "StepRecord", "reproduce", "run_step", "steps"]

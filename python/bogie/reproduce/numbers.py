@@ -14,6 +14,7 @@ from typing import Any, Callable
 import numpy as np
 
 from bogie._internal.result import Result
+from bogie.reproduce.summary import HeadlineRow
 
 #: Why a number may differ, by cause.
 REPRESENTATIVE = ("the default bogie is representative: the paper's parameter table is incomplete "
@@ -25,20 +26,18 @@ UNKNOWN_GAINS = "the paper does not give its gains for this oscillator; ours are
 
 def _row(key: str, where: str, claim: str, unit: str, ours: float | None, paper: float | None = None,
          tolerance: float | None = None, agrees: bool | None = None, paper_text: str = "",
-         reason: str = "") -> dict[str, Any]:
+         reason: str = "") -> HeadlineRow:
     """One headline row; ``agrees`` is decided by ``|ours - paper| <= tolerance`` unless given."""
     ours = None if ours is None or not np.isfinite(ours) else float(ours)
     difference = ours - paper if ours is not None and paper is not None else None
     if agrees is None:
         agrees = difference is not None and abs(difference) <= tolerance
-    return {"key": key, "where": where, "claim": claim, "unit": unit, "paper": paper,
-            "paper_text": paper_text or (f"{paper:g}" + (f" {unit}" if unit != "-" else "") if paper is not None else ""),
-            "ours": ours,
-            "difference": difference, "tolerance": tolerance, "agrees": bool(agrees),
-            "reason": "" if agrees else reason}
+    return HeadlineRow(key, where, claim, unit, paper,
+                       paper_text or (f"{paper:g}" + (f" {unit}" if unit != "-" else "") if paper is not None else ""),
+                       ours, difference, tolerance, bool(agrees), "" if agrees else reason)
 
 
-def _linear(report) -> list[dict[str, Any]]:
+def _linear(report) -> list[HeadlineRow]:
     cases = {c.case: c for c in report.cases}
     controlled, passive = cases["fault, paper gains"], cases["fault, passive"]
     return [
@@ -52,7 +51,7 @@ def _linear(report) -> list[dict[str, Any]]:
     ]
 
 
-def _design_maps(maps) -> list[dict[str, Any]]:
+def _design_maps(maps) -> list[HeadlineRow]:
     fig2, fig4 = maps.design_map, maps.mass_effect
     frequencies, ratios = fig2.frequencies_hz, fig2.damping_ratios
     zeta = fig2.zeta_max[int(np.argmin(fig2.masses_kg))]
@@ -72,7 +71,7 @@ def _design_maps(maps) -> list[dict[str, Any]]:
     ]
 
 
-def _fronts(fronts) -> list[dict[str, Any]]:
+def _fronts(fronts) -> list[HeadlineRow]:
     rows = []
     for mass, paper, tolerance in ((10, -0.16, 0.02), (850, -0.21, 0.02)):
         zeta = fronts.front(mass).zeta_max
@@ -93,7 +92,7 @@ def _fronts(fronts) -> list[dict[str, Any]]:
     return rows
 
 
-def _fig5(study) -> list[dict[str, Any]]:
+def _fig5(study) -> list[HeadlineRow]:
     axes, delays, zeta = study.axes, study.delays_s, study.zeta_max
     speeds, masses = np.asarray(axes["speed_kmh"]), np.asarray(axes["oscillator_mass"])
     at = lambda speed, mass: zeta[int(np.argmin(np.abs(speeds - speed))), int(np.argmin(np.abs(masses - mass)))]  # noqa: E731
@@ -115,7 +114,7 @@ def _fig5(study) -> list[dict[str, Any]]:
     ]
 
 
-def _fig6(study) -> list[dict[str, Any]]:
+def _fig6(study) -> list[HeadlineRow]:
     axes, delays, zeta = study.axes, study.delays_s, study.zeta_max
     speeds, frequencies = np.asarray(axes["speed_kmh"]), np.asarray(axes["oscillator_frequency"])
     ratios = np.asarray(axes["oscillator_damping_ratio"])
@@ -138,7 +137,7 @@ def _fig6(study) -> list[dict[str, Any]]:
                  agrees=gain < 0, reason=per_delay)]
 
 
-def _fig7(study) -> list[dict[str, Any]]:
+def _fig7(study) -> list[HeadlineRow]:
     speeds, delays = study.speeds_kmh, study.delays_s
     frequencies, zeta = study.frequencies_hz, study.zeta_max
     spacing = float(np.max(np.diff(frequencies)))
@@ -159,14 +158,14 @@ def _robustness(study) -> tuple[np.ndarray, np.ndarray]:
     return study.values, study.zeta_max[int(np.argmin(study.delays_s)), five]
 
 
-def _fig8_speed(study) -> list[dict[str, Any]]:
+def _fig8_speed(study) -> list[HeadlineRow]:
     values, zeta = _robustness(study)
     best = float(values[np.argmin(zeta)])
     return [_row("fig8-best-speed", "Fig. 8 a, b, section 4.3", "the most stable speed of the 5 Hz design (0 ms)",
                  "km/h", best, paper_text="200-350", agrees=200.0 <= best <= 350.0, reason=REPRESENTATIVE)]
 
 
-def _fig8_conicity(study) -> list[dict[str, Any]]:
+def _fig8_conicity(study) -> list[HeadlineRow]:
     values, zeta = _robustness(study)
     best = float(values[np.argmin(zeta)])
     return [_row("fig8-best-conicity", "Fig. 8 c, d, section 4.3", "the most favourable conicity of the 5 Hz "
@@ -174,7 +173,7 @@ def _fig8_conicity(study) -> list[dict[str, Any]]:
                  reason=REPRESENTATIVE)]
 
 
-def _fig8_yaw(study) -> list[dict[str, Any]]:
+def _fig8_yaw(study) -> list[HeadlineRow]:
     values, zeta = _robustness(study)
     change = float(zeta[-1] - zeta[0])
     return [_row("fig8-yaw-damping", "Fig. 8 e, f, section 4.3", f"stability improves with the yaw damping: "
@@ -182,7 +181,7 @@ def _fig8_yaw(study) -> list[dict[str, Any]]:
                  paper_text="< 0", agrees=change < 0, reason=REPRESENTATIVE)]
 
 
-def _fig9_nine_hz(locus) -> list[dict[str, Any]]:
+def _fig9_nine_hz(locus) -> list[HeadlineRow]:
     speeds, zeta = locus.speeds_kmh, locus.zeta_max
     worst = float(np.max(zeta[speeds <= 350.0]))
     return [_row("fig9-9hz-15ms", "Fig. 9 e, f, section 5", "9 Hz / 0.9 with 15 ms: largest zeta_max from 20 to "
@@ -190,7 +189,7 @@ def _fig9_nine_hz(locus) -> list[dict[str, Any]]:
                  reason=UNKNOWN_GAINS + "; with them the delayed loop stays stable")]
 
 
-def _critical_15ms(speeds) -> list[dict[str, Any]]:
+def _critical_15ms(speeds) -> list[HeadlineRow]:
     row = speeds.controlled()
     return [_row("critical-5hz-15ms", "Fig. 9 d, section 5", "linear critical speed, 5 Hz / 0.5, the paper's "
                  "gains, 15 ms delay (CTA)", "km/h", row.critical_speed_kmh, 460.0, 0.05 * 460.0,
@@ -198,7 +197,7 @@ def _critical_15ms(speeds) -> list[dict[str, Any]]:
                         "(the CTA is checked against Newton-refined roots, docs/delay.md); " + REPRESENTATIVE)]
 
 
-def _fig10(histories) -> list[dict[str, Any]]:
+def _fig10(histories) -> list[HeadlineRow]:
     def stopped(name: str) -> bool:  # diverged or beyond the flange: it grew, with no amplitude or rate measured
         return histories.case(name).stopped
 
@@ -235,7 +234,7 @@ def _fig10(histories) -> list[dict[str, Any]]:
     ]
 
 
-def _fig11(study) -> list[dict[str, Any]]:
+def _fig11(study) -> list[HeadlineRow]:
     reasons = {
         "passive-fault": "the paper's brute force from lateral offsets gives about 310 here too (next rows); the "
                          "cycle survives down to the fold found by continuation",
@@ -255,7 +254,7 @@ def _fig11(study) -> list[dict[str, Any]]:
     return rows
 
 
-def _fig11_offsets(study) -> list[dict[str, Any]]:
+def _fig11_offsets(study) -> list[HeadlineRow]:
     rows = []
     for diagram, case in zip(study.diagrams, study.summary()):
         if case.case not in ("passive-nofault", "passive-fault"):
@@ -275,7 +274,7 @@ def _subject(title: str) -> str:
 
 
 #: Each step's reader of its headline numbers, from the step's result.
-READERS: dict[str, Callable[[Any], list[dict[str, Any]]]] = {
+READERS: dict[str, Callable[[Any], list[HeadlineRow]]] = {
     "linear": _linear, "fig2-fig4": _design_maps, "fig3": _fronts, "fig5": _fig5, "fig6": _fig6, "fig7": _fig7,
     "fig8-speed": _fig8_speed, "fig8-conicity": _fig8_conicity, "fig8-yaw-damping": _fig8_yaw,
     "fig9-9hz": _fig9_nine_hz, "critical-15ms": _critical_15ms, "fig10": _fig10, "fig11": _fig11,
@@ -283,7 +282,7 @@ READERS: dict[str, Callable[[Any], list[dict[str, Any]]]] = {
 }
 
 
-def headline_numbers(step: str, result: Result) -> list[dict[str, Any]]:
+def headline_numbers(step: str, result: Result) -> list[HeadlineRow]:
     """The rows of step ``step`` from its ``result`` (no rows for a step without numbers)."""
     reader = READERS.get(step)
     return reader(result) if reader is not None else []

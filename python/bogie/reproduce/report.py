@@ -10,10 +10,11 @@ from __future__ import annotations
 import base64
 import html
 from pathlib import Path
-from typing import Any
+from typing import Any, Sequence
 
 from bogie._internal.atomic import write_atomically
 from bogie.linear.parameters import PARAMETER_SPECS
+from bogie.reproduce.summary import HeadlineRow, Reproduction, StepRecord
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; color: #222; }
@@ -38,19 +39,19 @@ def _number(value: float | None, unit: str) -> str:
     return f"{text} {unit}" if unit not in ("-", "") else text
 
 
-def _headline_table(rows: list[dict[str, Any]]) -> str:
+def _headline_table(rows: Sequence[HeadlineRow]) -> str:
     head = ("<tr><th>where</th><th>claim</th><th>paper</th><th>ours</th><th>difference</th><th>verdict</th>"
             "<th>reason where they differ</th></tr>")
     body = []
     for r in rows:
-        verdict = "agrees" if r["agrees"] else "differs"
-        tolerance = f" (within {_number(r['tolerance'], r['unit'])})" if r["agrees"] and r["tolerance"] else ""
+        verdict = "agrees" if r.agrees else "differs"
+        tolerance = f" (within {_number(r.tolerance, r.unit)})" if r.agrees and r.tolerance else ""
         body.append(
-            f'<tr class="{verdict}" id="{html.escape(r["key"])}"><td>{html.escape(r["where"])}</td>'
-            f"<td class=\"claim\">{html.escape(r['claim'])}</td><td class=\"paper\">{html.escape(r['paper_text'])}</td>"
-            f"<td class=\"number\">{_number(r['ours'], r['unit'])}</td>"
-            f"<td class=\"number\">{_number(r['difference'], r['unit'])}</td>"
-            f"<td class=\"verdict\">{verdict}{html.escape(tolerance)}</td><td>{html.escape(r['reason'])}</td></tr>")
+            f'<tr class="{verdict}" id="{html.escape(r.key)}"><td>{html.escape(r.where)}</td>'
+            f"<td class=\"claim\">{html.escape(r.claim)}</td><td class=\"paper\">{html.escape(r.paper_text)}</td>"
+            f"<td class=\"number\">{_number(r.ours, r.unit)}</td>"
+            f"<td class=\"number\">{_number(r.difference, r.unit)}</td>"
+            f"<td class=\"verdict\">{verdict}{html.escape(tolerance)}</td><td>{html.escape(r.reason)}</td></tr>")
     return f"<table>{head}{''.join(body)}</table>"
 
 
@@ -63,17 +64,17 @@ def _figure(path: Path) -> str:
     return f'<figure><img alt="{html.escape(path.name)}" src="data:image/png;base64,{data}"></figure>'
 
 
-def _step_section(step: dict[str, Any], out: Path) -> str:
-    parts = [f'<h2 id="step-{html.escape(step["name"])}">{html.escape(step["title"])}</h2>',
-             f"<p>Made by <code>{html.escape(step['command'])}</code> in {step['seconds']:.1f} s "
-             f"(data files in <code>steps/{html.escape(step['name'])}/</code>).</p>"]
-    if step.get("differs"):
-        parts.append(f"<p>Against the paper's settings: {html.escape(step['differs'])}.</p>")
-    if "error" in step:
-        parts.append(f'<p class="error">Failed: {html.escape(step["error"])}</p>')
-    parts += [_figure(out / "steps" / step["name"] / name) for name in step["figures"]]
-    if step.get("numbers"):
-        parts.append(_headline_table(step["numbers"]))
+def _step_section(step: StepRecord, out: Path) -> str:
+    parts = [f'<h2 id="step-{html.escape(step.name)}">{html.escape(step.title)}</h2>',
+             f"<p>Made by <code>{html.escape(step.command)}</code> in {step.seconds:.1f} s "
+             f"(data files in <code>steps/{html.escape(step.name)}/</code>).</p>"]
+    if step.differs:
+        parts.append(f"<p>Against the paper's settings: {html.escape(step.differs)}.</p>")
+    if step.failed:
+        parts.append(f'<p class="error">Failed: {html.escape(step.error)}</p>')
+    parts += [_figure(out / "steps" / step.name / name) for name in step.figures]
+    if step.numbers:
+        parts.append(_headline_table(step.numbers))
     return "\n".join(parts)
 
 
@@ -88,23 +89,22 @@ def _parameter_table(values: dict[str, Any]) -> str:
             + "".join(rows) + "</table>")
 
 
-def write_report(summary: dict[str, Any], out: str | Path) -> Path:
+def write_report(summary: Reproduction, out: str | Path) -> Path:
     """Write ``report.html`` into ``out`` from the summary of :func:`bogie.reproduce.reproduce`."""
     out = Path(out)
-    rows = summary["headline"]
-    agree = sum(r["agrees"] for r in rows)
-    failed = [s["name"] for s in summary["steps"] if "error" in s]
+    rows = summary.headline
+    agree, failed = summary.agreeing, summary.failed
     setting = {"paper": "the paper's settings",
                "quick": "quick settings (reduced grids and budgets; each step says what it reduces)",
                "smoke": "smoke settings (minimal grids to check the pipeline: the numbers are too coarse to judge)"}[
-        summary["level"]]
+        summary.level]
     page = [
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',
         "<title>bogie: reproduction of Yao et al. (2019)</title>", f"<style>{STYLE}</style></head><body>",
         "<h1>Reproduction of Yao, Li, Sardahi &amp; Sun, <i>Vehicle System Dynamics</i> 57(3), 2019</h1>",
         f"<p>Computed by <code>bogie reproduce</code> with {setting}, on the bogie of "
         "<code>parameters.toml</code> (table at the end), in "
-        f"{summary['seconds'] / 60:.1f} min of computing. Every figure names the command that made it; "
+        f"{summary.seconds / 60:.1f} min of computing. Every figure names the command that made it; "
         "run it in this folder to make it again.</p>",
         f"<h2>Headline numbers</h2><p>{len(rows)} statements of the paper: {agree} agree with ours, "
         f"{len(rows) - agree} differ (with the reason).</p>",
@@ -112,8 +112,8 @@ def write_report(summary: dict[str, Any], out: str | Path) -> Path:
     if failed:
         page.append(f'<p class="error">Steps that failed: {html.escape(", ".join(failed))} (rerun to retry).</p>')
     page.append(_headline_table(rows))
-    page += [_step_section(step, out) for step in summary["steps"]]
-    page += ["<h2>Parameters</h2>", _parameter_table(summary["parameters"]), "</body></html>"]
+    page += [_step_section(step, out) for step in summary.steps]
+    page += ["<h2>Parameters</h2>", _parameter_table(summary.parameters), "</body></html>"]
     path = out / "report.html"
     write_atomically(path, "\n".join(page))
     return path
