@@ -11,7 +11,7 @@ def test_optimize_writes_fronts_selected_gains_and_figure(tmp_path, capsys):
                  "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "Eq. 13 design" in out and "m_o = 850 kg" in out
-    front = ParetoFront.load(tmp_path / "pareto_front_m850kg")
+    front = ParetoFront.load(tmp_path, "pareto_front_m850kg.json")
     assert front.settings["params"]["oscillator_mass"] == 850.0 and front.settings["params"]["yaw_damper_fault"]
     meta = json.loads((tmp_path / "pareto_front_m10kg.json").read_text())
     assert np.isfinite(meta["selected"]["zeta_max"])

@@ -101,10 +101,10 @@ def test_front_saves_loads_and_plots(tmp_path):
     matplotlib = pytest.importorskip("matplotlib")
     matplotlib.use("Agg")
     front = optimize_gains(FAULT, population=20, generations=5, seed=2)
-    stem = front.save(tmp_path / "front")
-    loaded = ParetoFront.load(stem)
+    saved = front.save(tmp_path)
+    loaded = ParetoFront.load(tmp_path, saved.name)
     assert np.array_equal(loaded.gains, front.gains) and loaded.settings["seed"] == 2
-    assert (tmp_path / "front.csv").read_text().startswith("k1_N_per_m,k2_Ns_per_m")
+    assert (tmp_path / f"{front.stem}.csv").read_text().startswith("k1_N_per_m,k2_Ns_per_m")
     ax = front.plot().axes[0]
     assert ax.get_yscale() == "log" and len(ax.lines) == 2
 

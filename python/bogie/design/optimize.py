@@ -26,9 +26,9 @@ from pymoo.algorithms.moo.nsga2 import NSGA2
 from pymoo.core.population import Population
 from pymoo.core.problem import Problem
 
-from bogie._internal.jsonio import dumps
 from bogie._internal.atomic import write_atomically
 from bogie._internal.lock import folder_lock
+from bogie._internal.result import Result, new_axes
 from bogie.linear.parameters import BogieParameters
 from bogie._internal.inputs import check_speed_kmh, delays_s as checked_delays, integer, real
 from bogie.linear.stability import zeta_max
@@ -135,8 +135,9 @@ def select_design(gains: np.ndarray, zeta: np.ndarray, effort: np.ndarray,
 
 
 @dataclasses.dataclass(frozen=True)
-class ParetoFront:
-    """The non-dominated designs of one NSGA-II run, sorted by increasing ``zeta_max``."""
+class ParetoFront(Result):
+    """The non-dominated designs of one NSGA-II run, sorted by increasing ``zeta_max``
+    (``pareto_front_m<mass>kg.json|npz|csv``)."""
 
     gains: np.ndarray  #: (n, 4)
     zeta_max: np.ndarray  #: (n,)
@@ -162,32 +163,34 @@ class ParetoFront:
         points = np.column_stack([self.zeta_max, self.effort / self.settings["max_effort"]])
         return float(HV(ref_point=np.array([zeta_reference, 1.0]))(points))
 
-    def save(self, path: str | Path) -> Path:
-        """Write ``<path>.npz`` (arrays), ``<path>.csv`` (one design per row) and ``<path>.json``
-        (settings and the selected design). Returns the stem."""
-        stem = Path(path).with_suffix("")
-        stem.parent.mkdir(parents=True, exist_ok=True)
-        write_atomically(stem.with_suffix(".npz"), _npz(gains=self.gains, zeta_max=self.zeta_max, effort=self.effort))
+    @property
+    def stem(self) -> str:
+        """The files' name without suffix: ``pareto_front_m<oscillator mass>kg``."""
+        return f"pareto_front_m{self.settings['params']['oscillator_mass']:g}kg"
+
+    def file_name(self) -> str:
+        return f"{self.stem}.json"
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field and the Eq. 13 design of the front (``selected``), JSON-ready."""
+        return {**super().to_dict(), "selected": self.select().to_dict()}
+
+    def write_files(self, folder: Path) -> None:
+        """``<stem>.npz`` (the arrays, read without pickle) and ``<stem>.csv`` (one design per row)."""
+        write_atomically(folder / f"{self.stem}.npz", _npz(gains=self.gains, zeta_max=self.zeta_max, effort=self.effort))
         rows = ["k1_N_per_m,k2_Ns_per_m,k3_N_per_m,k4_Ns_per_m,zeta_max,effort"]
         rows += [",".join(f"{x:.10g}" for x in (*g, z, e)) for g, z, e in zip(self.gains, self.zeta_max, self.effort)]
-        write_atomically(stem.with_suffix(".csv"), "\n".join(rows) + "\n")
-        meta = {"settings": self.settings, "selected": self.select().to_dict()}
-        write_atomically(stem.with_suffix(".json"), dumps(meta, indent=2))
-        return stem
+        write_atomically(folder / f"{self.stem}.csv", "\n".join(rows) + "\n")
 
-    @classmethod
-    def load(cls, path: str | Path) -> "ParetoFront":
-        """The front written by :meth:`save` (``path`` with or without suffix)."""
-        stem = Path(path).with_suffix("")
-        arrays = np.load(stem.with_suffix(".npz"), allow_pickle=False)
-        meta = json.loads(stem.with_suffix(".json").read_text(encoding="utf-8"))
-        return cls(gains=arrays["gains"], zeta_max=arrays["zeta_max"], effort=arrays["effort"], settings=meta["settings"])
+    def rows(self) -> list[tuple[str, str]]:
+        chosen = self.select()
+        return [("designs", str(len(self.zeta_max))), ("least zeta_max", f"{self.zeta_max.min():.4f}"),
+                ("Eq. 13 design", f"gains {[round(g, 1) for g in chosen.gains]}, zeta_max {chosen.zeta_max:.4f}")]
 
     def plot(self, ax=None, zeta_limit: float = PAPER_ZETA_LIMIT, label: str | None = None):
         """The paper's Fig. 3 view: effort against zeta_max, with the Eq. 13 design marked; returns the figure."""
-        import matplotlib.pyplot as plt
-
-        ax = ax if ax is not None else plt.subplots(figsize=(6, 4.5))[1]
+        figure, axes = new_axes(ax, size=(6, 4.5))
+        ax = axes[0, 0]
         ax.plot(self.zeta_max, self.effort, ".", markersize=4, label=label or "Pareto front")
         chosen = self.select(zeta_limit)
         ax.plot([chosen.zeta_max], [chosen.effort], "r*", markersize=12,
@@ -196,7 +199,7 @@ class ParetoFront:
         ax.set_xlabel("zeta_max [-]")
         ax.set_ylabel("K_c^T K_c [(N/m)^2, (N s/m)^2]")
         ax.legend(fontsize=8)
-        return ax.figure
+        return figure
 
 
 def optimize_gains(

@@ -57,8 +57,8 @@ class ParetoFronts(Result):
     def save(self, folder: str | Path) -> Path:
         folder = Path(folder)
         folder.mkdir(parents=True, exist_ok=True)
-        for mass, front in zip(self.masses_kg, self.fronts):
-            front.save(folder / f"pareto_front_{_tag(mass)}")
+        for front in self.fronts:
+            front.save(folder)
         self.save_figure(folder / FIGURE)
         return folder / FIGURE
 
@@ -68,7 +68,7 @@ class ParetoFronts(Result):
         found = []
         for path in Path(folder).glob("pareto_front_m*kg.json"):
             match = re.fullmatch(r"pareto_front_m(.+)kg\.json", path.name)
-            found.append((float(match.group(1)), ParetoFront.load(path)))
+            found.append((float(match.group(1)), ParetoFront.load(folder, path.name)))
         if not found:
             raise ValueError(f"{folder} holds no Pareto front (pareto_front_m<mass>kg.json)")
         found.sort(key=lambda item: item[0])
