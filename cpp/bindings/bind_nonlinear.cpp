@@ -4,6 +4,7 @@
 
 #include <optional>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "bindings.hpp"
@@ -12,17 +13,6 @@
 
 namespace py = pybind11;
 using namespace bogie;
-
-namespace {
-const char* status_name(SimulationStatus s) {
-    switch (s) {
-        case SimulationStatus::completed: return "completed";
-        case SimulationStatus::diverged: return "diverged";
-        case SimulationStatus::flange_exceeded: return "flange_exceeded";
-    }
-    throw std::logic_error("unknown simulation status");
-}
-}  // namespace
 
 void bind_nonlinear(py::module_& m) {
     py::class_<ContactGeometry>(m, "ContactGeometry", "Half rolling-radius difference rho(y) of a wheelset [m].")
@@ -65,32 +55,31 @@ void bind_nonlinear(py::module_& m) {
     m.def("validate", py::overload_cast<const Disturbance&>(&validate), py::arg("disturbance"),
           "ValueError naming the first disturbance field out of its range.");
 
+    py::enum_<SimulationStatus>(m, "SimulationStatus", "How a run ended.")
+        .value("completed", SimulationStatus::completed)
+        .value("diverged", SimulationStatus::diverged)
+        .value("flange_exceeded", SimulationStatus::flange_exceeded);
+    py::class_<SimulationResult>(m, "SimulationResult", "One RK4 run (SI): its end, kept samples and amplitudes.")
+        .def_readonly("status", &SimulationResult::status)
+        .def_readonly("end_time", &SimulationResult::end_time, "Time of the event, or the duration when completed [s].")
+        .def_readonly("times", &SimulationResult::times, "Kept samples [s].")
+        .def_readonly("states", &SimulationResult::states, "Kept samples, one row each.")
+        .def_readonly("final_state", &SimulationResult::final_state, "The state at end_time.")
+        .def_readonly("amplitude", &SimulationResult::amplitude, "max |y_w1| over the last window [m].")
+        .def_readonly("previous_amplitude", &SimulationResult::previous_amplitude,
+                      "max |y_w1| over the window before it [m].")
+        .def_readonly("final_history", &SimulationResult::final_history,
+                      "u(end_time + theta_j) [N] at the initial history's nodes (rows).");
+
     m.def("simulate_batch",
           [](std::vector<BogieParameters> params, Eigen::VectorXd speeds, Eigen::MatrixXd gains, Configuration config,
              Eigen::VectorXd delays, Eigen::MatrixXd initial_states, std::optional<ContactGeometry> geometry,
              const Disturbance& disturbance, const SimulationOptions& options, int threads,
              Eigen::MatrixXd initial_histories) {
               const CaseBatch cases = make_batch(std::move(params), std::move(speeds), std::move(gains), config);
-              std::vector<SimulationResult> results;
-              {
-                  py::gil_scoped_release release;
-                  results = simulate_batch(cases, delays, initial_states, geometry, disturbance, options, threads,
-                                           initial_histories);
-              }
-              py::list out;
-              for (auto& r : results) {
-                  py::dict d;
-                  d["status"] = status_name(r.status);
-                  d["end_time"] = r.end_time;
-                  d["times"] = std::move(r.times);
-                  d["states"] = std::move(r.states);
-                  d["final_state"] = std::move(r.final_state);
-                  d["amplitude"] = r.amplitude;
-                  d["previous_amplitude"] = r.previous_amplitude;
-                  d["final_history"] = std::move(r.final_history);
-                  out.append(d);
-              }
-              return out;
+              py::gil_scoped_release release;
+              return simulate_batch(cases, delays, initial_states, geometry, disturbance, options, threads,
+                                    initial_histories);
           },
           py::arg("params"), py::arg("speeds"), py::arg("gains"), py::arg("config"), py::arg("delays"),
           py::arg("initial_states"), py::arg("geometry"), py::arg("disturbance"), py::arg("options"),

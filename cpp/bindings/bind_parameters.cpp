@@ -8,6 +8,7 @@
 
 namespace py = pybind11;
 using bogie::BogieParameters;
+using bogie::ParameterSpec;
 
 void bind_parameters(py::module_& m) {
     py::class_<BogieParameters> cls(m, "BogieParameters", "Numeric bogie parameters (SI), validated in C++.");
@@ -48,23 +49,19 @@ void bind_parameters(py::module_& m) {
     m.def("oscillator_damping", &bogie::oscillator_damping, py::arg("params"), "c_o of Eq. 11 [N s/m].");
     m.def("effective_yaw_damping", &bogie::effective_yaw_damping, py::arg("params"),
           "c_sx in use, with the fault factor applied when faulty [N s/m].");
-    m.def("parameter_specs", [] {
-        const BogieParameters defaults;
-        py::list specs;
-        for (const auto& s : bogie::parameter_specs()) {
-            py::dict d;
-            d["name"] = s.name;
-            d["symbol"] = s.symbol;
-            d["unit"] = s.unit;
-            d["meaning"] = s.meaning;
-            d["default"] = defaults.*(s.field);
-            d["lower"] = s.lower;
-            d["upper"] = s.upper;
-            d["lower_inclusive"] = s.lower_inclusive;
-            d["upper_inclusive"] = s.upper_inclusive;
-            d["range"] = bogie::describe_range(s);
-            specs.append(d);
-        }
-        return specs;
-    }, "Name, symbol, unit, meaning, default and allowed range of every numeric parameter.");
+    py::class_<ParameterSpec>(m, "ParameterSpec", "Name, unit, meaning, default and allowed range of one numeric parameter.")
+        .def_property_readonly("name", [](const ParameterSpec& s) { return s.name; })
+        .def_property_readonly("symbol", [](const ParameterSpec& s) { return s.symbol; })
+        .def_property_readonly("unit", [](const ParameterSpec& s) { return s.unit; })
+        .def_property_readonly("meaning", [](const ParameterSpec& s) { return s.meaning; })
+        .def_property_readonly("default", [](const ParameterSpec& s) { return BogieParameters{}.*(s.field); },
+                               "The value of a default BogieParameters (SI).")
+        .def_readonly("lower", &ParameterSpec::lower)
+        .def_readonly("upper", &ParameterSpec::upper)
+        .def_readonly("lower_inclusive", &ParameterSpec::lower_inclusive)
+        .def_readonly("upper_inclusive", &ParameterSpec::upper_inclusive)
+        .def_property_readonly("range", [](const ParameterSpec& s) { return bogie::describe_range(s); },
+                               "The allowed range as the messages print it, \"(0, inf)\".");
+    m.def("parameter_specs", &bogie::parameter_specs,
+          "Name, symbol, unit, meaning, default and allowed range of every numeric parameter.");
 }

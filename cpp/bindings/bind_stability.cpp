@@ -16,6 +16,9 @@ using namespace bogie;
 
 void bind_stability(py::module_& m) {
     m.attr("DEFAULT_NEUTRAL_TOLERANCE") = kDefaultNeutralTolerance;
+    py::class_<Modes>(m, "Modes", "Eigenvalues [rad/s] and right eigenvectors (columns, unit 2-norm) of one case.")
+        .def_readonly("values", &Modes::values)
+        .def_readonly("vectors", &Modes::vectors);
     m.def("eigenvalues", &eigenvalues, py::arg("A"), py::call_guard<py::gil_scoped_release>());
     m.def("damping_ratio", &damping_ratio, py::arg("eigenvalue"));
     m.def("zeta_max", [](const Eigen::VectorXcd& values, double tol) { return zeta_max(values, tol); },

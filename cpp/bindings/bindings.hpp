@@ -1,4 +1,5 @@
-// Registration functions of the bogie._core submodules; module.cpp only wires them.
+// Registration functions of the bogie._core submodules; module.cpp only wires them. Each takes the
+// submodule it fills: bind_parameters, bind_model and bind_stability fill _core.linear.
 #pragma once
 
 #include <utility>

@@ -1,10 +1,23 @@
 #include "bindings.hpp"
 
+// bogie._core has one submodule per layer of the Python package that uses it:
+//   linear     the parameters (BogieParameters, ParameterSpec, validate), the model (Configuration,
+//              assembly, state space), eigen-solves, zeta_max and the critical speed;
+//   delay      the CTA (CtaForm), the band-limited index, delayed modes, the delayed critical speed;
+//   nonlinear  contact geometry, disturbance, integration options, simulate_batch and its result.
+// What several submodules share lives in the lowest one, as in the Python layers: delay and
+// nonlinear build on the linear model, so BogieParameters, Configuration, Modes and
+// CriticalSpeedResult are registered (first) in linear and the others take and return them.
+// validate is an overload set per submodule: linear.validate(params),
+// nonlinear.validate(options | disturbance).
 PYBIND11_MODULE(_core, m) {
-    m.doc() = "Compiled core of bogie: model assembly and batch eigen-analysis (SI units).";
-    bind_parameters(m);
-    bind_model(m);
-    bind_stability(m);
-    bind_delay(m);
-    bind_nonlinear(m);
+    m.doc() = "Compiled core of bogie (SI units): the linear model, the delayed control's CTA, the nonlinear RK4.";
+    auto linear = m.def_submodule("linear", "Parameters, model assembly, batch eigen-analysis, the critical speed.");
+    bind_parameters(linear);
+    bind_model(linear);
+    bind_stability(linear);
+    auto delay = m.def_submodule("delay", "The delayed control: the CTA, its band-limited index and critical speed.");
+    bind_delay(delay);
+    auto nonlinear = m.def_submodule("nonlinear", "The nonlinear bogie: contact, disturbance, RK4 runs in batches.");
+    bind_nonlinear(nonlinear);
 }

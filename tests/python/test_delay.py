@@ -27,9 +27,9 @@ def test_scalar_delay_equation_against_lambert_w(form):
 
     def errors(nodes):
         if form == "full":
-            matrix = _core.cta_full(A0, A1, tau, nodes)
+            matrix = _core.delay.cta_full(A0, A1, tau, nodes)
         else:
-            matrix = _core.cta_reduced(A0, np.array([[b]]), np.array([[1.0]]), tau, nodes)
+            matrix = _core.delay.cta_reduced(A0, np.array([[b]]), np.array([[1.0]]), tau, nodes)
         return nearest_distance(np.linalg.eigvals(matrix), exact)
 
     coarse, fine = errors(10), errors(20)
@@ -92,7 +92,7 @@ def test_bad_delay_inputs():
     with pytest.raises(ValueError, match="form"):
         delay.delayed_index(FAULT, 350.0, PAPER_GAINS, 0.01, form="half")
     with pytest.raises(ValueError, match="excludes every root"):
-        _core.band_limited_index(np.array([-1 + 5j, -1 - 5j]), 1.0)
+        _core.delay.band_limited_index(np.array([-1 + 5j, -1 - 5j]), 1.0)
 
 
 def test_critical_speed_with_delay_is_where_the_delayed_index_crosses_zero():

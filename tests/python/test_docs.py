@@ -149,15 +149,35 @@ def test_every_public_function_and_class_has_a_docstring():
 
 
 def test_the_compiled_modules_stub_names_every_public_name():
-    # python/bogie/_core.pyi (pybind11-stubgen) is what editors and type checkers see: it must not
-    # fall behind the bindings.
+    # python/bogie/_core/*.pyi (pybind11-stubgen: a package stub, one file per submodule) is what
+    # editors and type checkers see: it must name every public name of every submodule, and no
+    # name the bindings no longer have.
     import ast
+    import types
 
     from bogie import _core
 
-    stub = ast.parse((Path(__file__).parents[2] / "python" / "bogie" / "_core.pyi").read_text(encoding="utf-8"))
-    declared = {node.name for node in stub.body if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
-    declared |= {t.id for node in stub.body if isinstance(node, (ast.Assign, ast.AnnAssign))
-                 for t in (node.targets if isinstance(node, ast.Assign) else [node.target]) if isinstance(t, ast.Name)}
-    public = {name for name in dir(_core) if not name.startswith("_")}
-    assert public <= declared, f"missing from _core.pyi (rerun pybind11-stubgen bogie._core): {sorted(public - declared)}"
+    stubs = Path(__file__).parents[2] / "python" / "bogie" / "_core"
+    hint = "rerun pybind11-stubgen bogie._core and copy its bogie/_core/*.pyi to python/bogie/_core/"
+
+    def declared(stub: Path) -> set[str]:
+        body = ast.parse(stub.read_text(encoding="utf-8")).body
+        names = {node.name for node in body if isinstance(node, (ast.ClassDef, ast.FunctionDef))}
+        names |= {t.id for node in body if isinstance(node, (ast.Assign, ast.AnnAssign))
+                  for t in (node.targets if isinstance(node, ast.Assign) else [node.target]) if isinstance(t, ast.Name)}
+        names |= {alias.asname or alias.name for node in body if isinstance(node, ast.ImportFrom) and node.level
+                  for alias in node.names}
+        return {name for name in names if not name.startswith("_")}
+
+    def public(module: types.ModuleType) -> set[str]:
+        return {name for name in dir(module) if not name.startswith("_")}
+
+    submodules = {name for name in public(_core) if isinstance(getattr(_core, name), types.ModuleType)}
+    assert submodules == {"linear", "delay", "nonlinear"}
+    assert declared(stubs / "__init__.pyi") == public(_core), hint
+    assert {stub.stem for stub in stubs.glob("*.pyi")} == submodules | {"__init__"}, hint
+    for name in sorted(submodules):
+        module = getattr(_core, name)
+        stub = declared(stubs / f"{name}.pyi")
+        assert public(module) <= stub, f"missing from _core/{name}.pyi ({hint}): {sorted(public(module) - stub)}"
+        assert stub <= public(module), f"not in bogie._core.{name} any more ({hint}): {sorted(stub - public(module))}"

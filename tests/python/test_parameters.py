@@ -59,7 +59,7 @@ def test_bad_values_name_the_parameter_and_range(name, value, expected):
     with pytest.raises(ValueError, match=expected):
         BogieParameters(**{name: value})
     with pytest.raises(ValueError, match=expected):  # the same check when entering through C++
-        _core.BogieParameters(**{name: value})
+        _core.linear.BogieParameters(**{name: value})
 
 
 def test_non_numbers_and_unknown_names_are_rejected():
@@ -72,7 +72,7 @@ def test_non_numbers_and_unknown_names_are_rejected():
     with pytest.raises(ValueError, match="unknown parameter name.*wheel_mass"):
         BogieParameters().replace(wheel_mass=1.0)
     with pytest.raises(ValueError, match="unknown parameter name 'wheel_mass'"):
-        _core.BogieParameters(wheel_mass=1.0)
+        _core.linear.BogieParameters(wheel_mass=1.0)
 
 
 def test_toml_round_trip(tmp_path):

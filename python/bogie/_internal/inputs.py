@@ -16,11 +16,13 @@ import numpy as np
 from bogie import _core
 from bogie._internal.units import kmh_to_ms
 
-MIN_SPEED_KMH: float = _core.MIN_SPEED_KMH
-MAX_SPEED_KMH: float = _core.MAX_SPEED_KMH
+MIN_SPEED_KMH: float = _core.linear.MIN_SPEED_KMH
+MAX_SPEED_KMH: float = _core.linear.MAX_SPEED_KMH
 #: The largest |gain| [N/m or N s/m] the core accepts.
-MAX_GAIN: float = _core.MAX_GAIN
+MAX_GAIN: float = _core.linear.MAX_GAIN
 SPEED_RANGE_TEXT = f"[{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h"
+#: The CTA's forms by the names the library takes (``form="reduced"``): the core's enum's members.
+CTA_FORMS: dict[str, Any] = dict(_core.delay.CtaForm.__members__)
 
 
 def check_speed_kmh(value: Any, name: str = "speed_kmh") -> float:
@@ -97,6 +99,13 @@ def integer(value: Any, name: str, low: int, high: int | None = None) -> int:
     if number < low or (high is not None and number > high):
         raise ValueError(f"{name} = {number} is outside the allowed range {allowed}")
     return number
+
+
+def cta_form(form: Any) -> "_core.delay.CtaForm":
+    """The core's ``CtaForm`` of a form's name (``"reduced"`` or ``"full"``); ``ValueError`` otherwise."""
+    if not isinstance(form, str) or form not in CTA_FORMS:
+        raise ValueError(f"form must be one of {tuple(CTA_FORMS)}, got {form!r}")
+    return CTA_FORMS[form]
 
 
 def threads(value: Any) -> int:

@@ -110,8 +110,9 @@ def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), d
     limited, unrestricted = [], []
     for n in nodes:
         values = delayed_eigenvalues(params, speed_kmh, gains, delay_s, n, form)
-        limited.append(_core.band_limited_index(values, band_rad_per_s(band_hz), DEFAULT_NEUTRAL_TOLERANCE)[0])
-        unrestricted.append(_core.band_limited_index(values, np.inf, DEFAULT_NEUTRAL_TOLERANCE)[0])
+        band = band_rad_per_s(band_hz)
+        limited.append(_core.delay.band_limited_index(values, band, DEFAULT_NEUTRAL_TOLERANCE).zeta_max)
+        unrestricted.append(_core.delay.band_limited_index(values, np.inf, DEFAULT_NEUTRAL_TOLERANCE).zeta_max)
     return NodeConvergence(np.asarray(nodes), np.asarray(limited), np.asarray(unrestricted))
 
 

@@ -25,16 +25,17 @@ from bogie import _core
 from bogie._internal.atomic import write_atomically
 from bogie._internal.convergence import MAX_NODES, check_nodes_for, warn_unconverged
 from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
-from bogie._internal.inputs import band_rad_per_s, delays_s, integer, real, speeds_ms, threads as thread_count
+from bogie._internal.inputs import (CTA_FORMS, band_rad_per_s, cta_form, delays_s, integer, real, speeds_ms,
+                                    threads as thread_count)
 from bogie.linear.model import gains_array
 from bogie.linear.parameters import BogieParameters
 from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE, hunting_index, plot_locus
 
-DEFAULT_NODES: int = _core.DEFAULT_DELAY_NODES
-DEFAULT_BAND_HZ: float = round(_core.DEFAULT_DELAY_BAND / (2 * np.pi), 9)  # 60 Hz, not 59.99999999999999
-FORMS = ("reduced", "full")
+DEFAULT_NODES: int = _core.delay.DEFAULT_NODES
+DEFAULT_BAND_HZ: float = round(_core.delay.DEFAULT_BAND / (2 * np.pi), 9)  # 60 Hz, not 59.99999999999999
+FORMS: tuple[str, ...] = tuple(CTA_FORMS)  # ("reduced", "full")
 #: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
-MIN_RESOLVED_DELAY_S: float = _core.MIN_RESOLVED_DELAY
+MIN_RESOLVED_DELAY_S: float = _core.delay.MIN_RESOLVED_DELAY
 @dataclasses.dataclass(frozen=True)
 class DelayIndex:
     """Band-limited stability index of the delayed closed loop (scalars or arrays of cases)."""
@@ -67,14 +68,14 @@ def delayed_index(
     evaluate thousands of candidates pass ``check=False`` and check the design they report.
     One C++ call, all cores; an empty batch gives empty arrays.
     """
-    if form not in FORMS:
-        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
+    core_form = cta_form(form)
     nodes, band, threads = integer(nodes, "nodes", 2, MAX_NODES), band_rad_per_s(band_hz), thread_count(threads)
     neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
     if is_empty_batch(params, speed_kmh, gains, delay_s):
         return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
-    table = _core.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains), delays_s(delay_s),
-                                      nodes, band, form, neutral_tolerance, threads, check_nodes_for(nodes) if check else 0)
+    table = _core.delay.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+                                            delays_s(delay_s), nodes, band, core_form, neutral_tolerance, threads,
+                                            check_nodes_for(nodes) if check else 0)
     spread = table[:, 3] if check else None
     if check:
         warn_unconverged(spread, nodes, "delayed_index")
@@ -99,17 +100,16 @@ def delayed_eigenvalues(
 ) -> np.ndarray:
     """Every eigenvalue [rad/s] of the CTA matrix of one case (only the rightmost approximate roots)."""
     matrix = delay_matrix(params, speed_kmh, gains, delay_s, nodes, form)
-    return _core.eigenvalues(matrix)
+    return _core.linear.eigenvalues(matrix)
 
 
 def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015, nodes=DEFAULT_NODES,
                  form="reduced") -> np.ndarray:
     """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
-    if form not in FORMS:
-        raise ValueError(f"form must be one of {FORMS}, got {form!r}")
-    return _core.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
-                                       delays_s(delay_s), 0, integer(nodes, "nodes", 2, MAX_NODES),
-                                       _core.DEFAULT_DELAY_BAND, form)
+    core_form = cta_form(form)
+    return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+                                             delays_s(delay_s), 0, integer(nodes, "nodes", 2, MAX_NODES),
+                                             _core.delay.DEFAULT_BAND, core_form)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -168,11 +168,12 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
     """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
     root's index (the rule of the undelayed analysis), from one C++ batch."""
     band = band_rad_per_s(band_hz)
-    cases = _core.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains), delays_s(delay_s),
-                                      integer(nodes, "nodes", 2, MAX_NODES), band, "reduced", 0)
-    for speed, (values, vectors) in zip(speeds, cases):
-        inside = (np.abs(values.imag) <= band) & (np.abs(values) > DEFAULT_NEUTRAL_TOLERANCE)
-        values, vectors = values[inside], vectors[:, inside]
+    cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains),
+                                            delays_s(delay_s), integer(nodes, "nodes", 2, MAX_NODES), band,
+                                            _core.delay.CtaForm.reduced, 0)
+    for speed, modes in zip(speeds, cases):
+        inside = (np.abs(modes.values.imag) <= band) & (np.abs(modes.values) > DEFAULT_NEUTRAL_TOLERANCE)
+        values, vectors = modes.values[inside], modes.vectors[:, inside]
         yield values, vectors, hunting_index(params, speed, values, vectors, "with_oscillators")
 
 

@@ -22,10 +22,10 @@ INPUT_NAMES: tuple[str, ...] = ("u1", "u2")
 PAPER_GAINS: tuple[float, float, float, float] = (1858.0, 40630.0, 1858.0, 40630.0)
 
 Configuration = Literal["with_oscillators", "passive"]
-_CONFIG = {"with_oscillators": _core.Configuration.with_oscillators, "passive": _core.Configuration.passive}
+_CONFIG = dict(_core.linear.Configuration.__members__)  # "with_oscillators", "passive"
 
 
-def core_configuration(configuration: str) -> "_core.Configuration":
+def core_configuration(configuration: str) -> "_core.linear.Configuration":
     """The compiled enum for a configuration name; ``ValueError`` for an unknown one."""
     try:
         return _CONFIG[configuration]
@@ -87,8 +87,9 @@ class LinearModel:
         self.params = params or BogieParameters()
         self.speed_kmh = check_speed_kmh(speed_kmh)
         self.configuration = configuration
-        self._second = _core.assemble(self.params._core, float(kmh_to_ms(speed_kmh)), core_configuration(configuration))
-        self._ss = _core.state_space(self._second)
+        self._second = _core.linear.assemble(self.params._core, float(kmh_to_ms(speed_kmh)),
+                                             core_configuration(configuration))
+        self._ss = _core.linear.state_space(self._second)
 
     # -- Eq. 1 ------------------------------------------------------------------------------------
     @property
@@ -166,13 +167,13 @@ class LinearModel:
     def T(self) -> np.ndarray:
         """Reordering of Eq. 6-7, x_N = T x (permutation, T^-1 = T^T)."""
         self._require_oscillators("T")
-        return _core.reorder_matrix()
+        return _core.linear.reorder_matrix()
 
     @property
     def D(self) -> np.ndarray:
         """Output matrix of Eq. 9 on the subsystem states x_N1 (4 x 8)."""
         self._require_oscillators("D")
-        return _core.output_matrix(self.params._core)
+        return _core.linear.output_matrix(self.params._core)
 
     def subsystem(self) -> dict[str, np.ndarray]:
         """A_N11, A_N12, A_N21, A_N22, B_N1 and F_N2 of Eq. 7-8."""
@@ -189,7 +190,7 @@ class LinearModel:
         k = gains_array(gains)
         if k.shape[0] != 1:
             raise ValueError(f"closed_loop takes one gain vector of 4 entries, got shape {np.shape(gains)}")
-        build = _core.closed_loop_reordered if reordered else _core.closed_loop
+        build = _core.linear.closed_loop_reordered if reordered else _core.linear.closed_loop
         return build(self._ss, self.params._core, k[0])
 
     def control_force_matrix(self, gains: Sequence[float]) -> np.ndarray:
@@ -198,7 +199,7 @@ class LinearModel:
         k = gains_array(gains)
         if k.shape[0] != 1:
             raise ValueError(f"control_force_matrix takes one gain vector of 4 entries, got shape {np.shape(gains)}")
-        return -_core.gain_matrix(k[0]) @ _core.output_matrix_full_state(self.params._core)
+        return -_core.linear.gain_matrix(k[0]) @ _core.linear.output_matrix_full_state(self.params._core)
 
     def to_control(self, gains: Sequence[float] | None = None):
         """A ``control.StateSpace`` (python-control, optional extra ``bogie[control]``).
@@ -217,7 +218,7 @@ class LinearModel:
             C = np.eye(n)[: n // 2]
             outputs = list(self.dof_names)
         else:
-            C = _core.output_matrix_full_state(self.params._core)
+            C = _core.linear.output_matrix_full_state(self.params._core)
             outputs = list(OUTPUT_NAMES)
         if gains is None:
             B = np.column_stack([self.B, self.F])

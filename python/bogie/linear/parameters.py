@@ -25,8 +25,12 @@ if sys.version_info >= (3, 11):
 else:  # pragma: no cover - exercised on Python < 3.11 only
     import tomli as tomllib
 
-#: One dict per numeric parameter: name, symbol, unit, meaning, default, lower, upper, range.
-PARAMETER_SPECS: tuple[dict[str, Any], ...] = tuple(_core.parameter_specs())
+_SPEC_FIELDS = ("name", "symbol", "unit", "meaning", "default", "lower", "upper", "lower_inclusive", "upper_inclusive",
+                "range")
+#: One dict per numeric parameter: name, symbol, unit, meaning, default, lower, upper, range
+#: (the fields of the core's ``ParameterSpec``).
+PARAMETER_SPECS: tuple[dict[str, Any], ...] = tuple({field: getattr(spec, field) for field in _SPEC_FIELDS}
+                                                    for spec in _core.linear.parameter_specs())
 _SPEC_BY_NAME = {spec["name"]: spec for spec in PARAMETER_SPECS}
 
 
@@ -90,7 +94,7 @@ class BogieParameters:
             object.__setattr__(self, "yaw_damper_fault", bool(self.yaw_damper_fault))
         if not isinstance(self.yaw_damper_fault, bool):
             raise ValueError(f"yaw_damper_fault must be true or false, got {self.yaw_damper_fault!r}")
-        object.__setattr__(self, "_core", _core.BogieParameters(**self.to_dict()))
+        object.__setattr__(self, "_core", _core.linear.BogieParameters(**self.to_dict()))
 
     def __reduce__(self):
         # The compiled mirror is rebuilt on unpickling (it does not pickle itself).
@@ -117,17 +121,17 @@ class BogieParameters:
     @property
     def oscillator_stiffness(self) -> float:
         """k_o = (2 pi f_o)^2 m_o [N/m] (Eq. 11)."""
-        return _core.oscillator_stiffness(self._core)
+        return _core.linear.oscillator_stiffness(self._core)
 
     @property
     def oscillator_damping(self) -> float:
         """c_o = 2 xi_o m_o 2 pi f_o [N s/m] (Eq. 11)."""
-        return _core.oscillator_damping(self._core)
+        return _core.linear.oscillator_damping(self._core)
 
     @property
     def effective_yaw_damping(self) -> float:
         """The yaw damping in use [N s/m]: design value, or faulty value when ``yaw_damper_fault``."""
-        return _core.effective_yaw_damping(self._core)
+        return _core.linear.effective_yaw_damping(self._core)
 
     # -- text forms -----------------------------------------------------------------------------
     def to_dict(self) -> dict[str, Any]:

@@ -26,7 +26,7 @@ from bogie.linear.model import DOF_NAMES, Configuration, core_configuration, gai
 from bogie.linear.parameters import BogieParameters
 from bogie.linear.tracking import describe, find_hunting, klingel_frequency_hz, participation, track
 
-DEFAULT_NEUTRAL_TOLERANCE: float = _core.DEFAULT_NEUTRAL_TOLERANCE
+DEFAULT_NEUTRAL_TOLERANCE: float = _core.linear.DEFAULT_NEUTRAL_TOLERANCE
 #: The paper's root-locus speeds (Fig. 9): 30 speeds from 20 to 600 km/h.
 PAPER_ROOT_LOCUS_SPEEDS_KMH = np.linspace(20.0, 600.0, 30)
 
@@ -52,8 +52,8 @@ def zeta_max(
     """
     if is_empty_batch(params, speed_kmh, gains):
         return np.empty(0)
-    result = _core.zeta_max_batch(*_batch_args(params, speed_kmh, gains, configuration), neutral_tolerance,
-                                  thread_count(threads))
+    result = _core.linear.zeta_max_batch(*_batch_args(params, speed_kmh, gains, configuration), neutral_tolerance,
+                                         thread_count(threads))
     return float(result[0]) if is_scalar_call(params, speed_kmh, gains) else result
 
 
@@ -67,7 +67,8 @@ def eigenvalues(
     """Eigenvalues [rad/s] of one case ``(s,)`` or of a batch ``(n, s)`` (broadcast as :func:`zeta_max`)."""
     if is_empty_batch(params, speed_kmh, gains):
         return np.empty((0, 2 * (6 if configuration == "passive" else 8)), dtype=complex)
-    result = _core.eigenvalues_batch(*_batch_args(params, speed_kmh, gains, configuration), thread_count(threads))
+    result = _core.linear.eigenvalues_batch(*_batch_args(params, speed_kmh, gains, configuration),
+                                            thread_count(threads))
     return result[0] if is_scalar_call(params, speed_kmh, gains) else result
 
 
@@ -150,7 +151,7 @@ def modal_analysis(
     frequency (see :func:`bogie.linear.tracking.find_hunting`).
     """
     params = params or BogieParameters()
-    values, vectors = _core.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
+    values, vectors = _core.linear.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
     hunting_j = hunting_index(params, speed_kmh, values, vectors, configuration)
     shares = participation(vectors, _masses(params, configuration))
@@ -175,7 +176,7 @@ def modal_analysis(
     return ModalAnalysis(
         speed_kmh=float(speed_kmh), configuration=configuration,
         gains=tuple(float(g) for g in gains) if gains is not None else None,
-        modes=tuple(modes), zeta_max=float(_core.zeta_max(values, neutral_tolerance)), hunting=hunting,
+        modes=tuple(modes), zeta_max=float(_core.linear.zeta_max(values, neutral_tolerance)), hunting=hunting,
     )
 
 
@@ -188,7 +189,7 @@ def hunting_mode_shape(
     """The hunting mode's eigenvector (undelayed linear model), scaled so that its ``y_w1`` entry
     is 1: ``amplitude * shape.real`` is a state of the hunting motion with ``y_w1 = amplitude``."""
     params = params or BogieParameters()
-    values, vectors = _core.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
+    values, vectors = _core.linear.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
     vector = vectors[:, hunting_index(params, speed_kmh, values, vectors, configuration)]
     return vector / vector[0]
@@ -223,8 +224,8 @@ def critical_speed(
     tolerance_kmh: float = 0.01,
     neutral_tolerance: float = DEFAULT_NEUTRAL_TOLERANCE,
     delay_s: float | None = None,
-    nodes: int = _core.DEFAULT_DELAY_NODES,
-    band_hz: float = _core.DEFAULT_DELAY_BAND / (2 * np.pi),
+    nodes: int = _core.delay.DEFAULT_NODES,
+    band_hz: float = _core.delay.DEFAULT_BAND / (2 * np.pi),
 ) -> CriticalSpeed:
     """Linear critical speed: the lowest speed in ``speed_range_kmh`` at which any mode reaches zeta = 0.
 
@@ -247,16 +248,17 @@ def critical_speed(
               float(kmh_to_ms(tolerance)))
     spread = None
     if delay_s is None:
-        result = _core.critical_speed(core_params, gains_array(gains), core_configuration(configuration), *search,
-                                      neutral_tolerance, 0)
+        result = _core.linear.critical_speed(core_params, gains_array(gains), core_configuration(configuration),
+                                             *search, neutral_tolerance, 0)
     else:
         if gains is None or configuration != "with_oscillators":
             raise ValueError("delay_s acts in the feedback: give gains (configuration 'with_oscillators')")
         if np.ndim(delay_s) != 0:
             raise ValueError(f"delay_s must be one delay [s], got shape {np.shape(delay_s)}")
         nodes = integer(nodes, "nodes", 2, MAX_NODES)
-        result = _core.critical_speed_delayed(core_params, gains_array(gains), float(delays_s(delay_s)[0]), nodes,
-                                              band_rad_per_s(band_hz), "reduced", *search, 0, check_nodes_for(nodes))
+        result = _core.delay.critical_speed_delayed(core_params, gains_array(gains), float(delays_s(delay_s)[0]),
+                                                    nodes, band_rad_per_s(band_hz), _core.delay.CtaForm.reduced,
+                                                    *search, 0, check_nodes_for(nodes))
         spread = float(result.node_spread)
         warn_unconverged(spread, nodes, f"critical speed with delay {float(delay_s):g} s")
     status = result.status.name
@@ -377,7 +379,7 @@ def root_locus(
     if speeds.ndim != 1 or speeds.size < 2:
         raise ValueError("speeds_kmh must hold at least two speeds")
     params = params or BogieParameters()
-    values, vectors = _core.modes_batch(*_batch_args(params, speeds, gains, configuration), 0)
+    values, vectors = _core.linear.modes_batch(*_batch_args(params, speeds, gains, configuration), 0)
     order = track(values, vectors)
     values = np.take_along_axis(values, order, axis=1)
     vectors = np.take_along_axis(vectors, order[:, np.newaxis, :], axis=2)

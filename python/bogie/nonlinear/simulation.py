@@ -70,11 +70,11 @@ class ContactGeometry:
             raise ValueError(f"contact geometry file {path} must have 2 columns (y [m], dr [m]), got {data.shape[1]}")
         return cls.table(data[:, 0], data[:, 1])
 
-    def core(self) -> "_core.ContactGeometry":
+    def core(self) -> "_core.nonlinear.ContactGeometry":
         """The C++ geometry (validated)."""
         if self.y_m:
-            return _core.ContactGeometry.table(np.asarray(self.y_m), np.asarray(self.radius_difference_m))
-        return _core.ContactGeometry.polynomial(list(self.conicity_coefficients))
+            return _core.nonlinear.ContactGeometry.table(np.asarray(self.y_m), np.asarray(self.radius_difference_m))
+        return _core.nonlinear.ContactGeometry.polynomial(list(self.conicity_coefficients))
 
     def half_radius_difference(self, y_m: float | np.ndarray) -> np.ndarray:
         """``rho(y)`` [m] at lateral displacements ``y_m`` [m]."""
@@ -129,18 +129,17 @@ class Disturbance:
         return cls("sampled", samples_m=tuple(float(v) for v in samples_m), sample_interval_s=sample_interval_s,
                    start_s=start_s)
 
-    def core(self) -> "_core.Disturbance":
+    def core(self) -> "_core.nonlinear.Disturbance":
         """The C++ disturbance, validated (``ValueError`` naming a field out of range)."""
-        kinds = {"none": _core.DisturbanceKind.none, "impulse": _core.DisturbanceKind.impulse,
-                 "sine": _core.DisturbanceKind.sine, "sampled": _core.DisturbanceKind.sampled}
+        kinds = dict(_core.nonlinear.DisturbanceKind.__members__)  # none, impulse, sine, sampled
         if self.kind not in kinds:
             raise ValueError(f"disturbance kind must be one of {sorted(kinds)}, got {self.kind!r}")
-        d = _core.Disturbance()
+        d = _core.nonlinear.Disturbance()
         d.kind = kinds[self.kind]
         d.amplitude, d.start, d.duration = self.amplitude_m, self.start_s, self.duration_s
         d.frequency, d.sample_interval = self.frequency_hz, self.sample_interval_s
         d.samples = np.asarray(self.samples_m, dtype=float)
-        _core.validate(d)
+        _core.nonlinear.validate(d)
         return d
 
     def value(self, t_s: float | np.ndarray) -> np.ndarray:
@@ -160,13 +159,13 @@ class SimulationSettings:
     divergence_limit: float = 10.0     # stop when any state leaves +-this (m, rad, m/s, rad/s)
     window_s: float = 2.0              # amplitude windows at the end of the run
 
-    def core(self) -> "_core.SimulationOptions":
+    def core(self) -> "_core.nonlinear.SimulationOptions":
         """The C++ options (the speed rate in m/s^2), validated (``ValueError`` naming a setting)."""
-        o = _core.SimulationOptions()
+        o = _core.nonlinear.SimulationOptions()
         o.step, o.duration, o.decimation = self.step_s, self.duration_s, integer(self.decimation, "decimation", 0)
         o.speed_rate = kmh_to_ms(self.speed_rate_kmh_per_s)
         o.flange_margin, o.divergence_limit, o.window = self.flange_margin_m, self.divergence_limit, self.window_s
-        _core.validate(o)
+        _core.nonlinear.validate(o)
         return o
 
 
@@ -382,7 +381,7 @@ def simulate_many(
     check_step(param_list, speeds, gain_rows, settings)
     check_memory(max(len(param_list), speeds.size, gain_rows.shape[0], delays.size, states.shape[0]),
                  len(state_names(configuration)), settings)
-    raw = _core.simulate_batch(
+    raw = _core.nonlinear.simulate_batch(
         [p._core for p in param_list], kmh_to_ms(speeds), gain_rows, core_configuration(configuration),
         delays, states, geometry.core() if geometry is not None else None,
         (disturbance or Disturbance()).core(), settings.core(), thread_count(threads), histories)
@@ -390,23 +389,25 @@ def simulate_many(
     out = []
     for i, r in enumerate(raw):
         pick = lambda a: a[0] if len(a) == 1 else a[i]  # noqa: E731 - broadcasting
-        final_state = np.asarray(r["final_state"])
+        # The result's arrays are read-only views into the C++ result: copied, a Simulation owns
+        # writeable arrays as it always has.
+        final_state, status = np.array(r.final_state), r.status.name
         out.append(Simulation(
             speed_kmh=float(pick(speeds)), delay_s=float(pick(delays)),
             gains=None if gain_rows.shape[0] == 0 else tuple(float(g) for g in pick(gain_rows)),
-            status=r["status"], end_time_s=float(r["end_time"]), times_s=np.asarray(r["times"]),
-            states=np.asarray(r["states"]), final_state=final_state,
-            amplitude_m=float(r["amplitude"]), previous_amplitude_m=float(r["previous_amplitude"]),
+            status=status, end_time_s=float(r.end_time), times_s=np.array(r.times),
+            states=np.array(r.states), final_state=final_state,
+            amplitude_m=float(r.amplitude), previous_amplitude_m=float(r.previous_amplitude),
             state_names=names, speed_rate_kmh_per_s=settings.speed_rate_kmh_per_s,
-            final_history=np.asarray(r["final_history"]) if initial_histories is not None else None,
-            limit=_limit_crossing(r["status"], final_state, names, pick(param_list), settings)))
+            final_history=np.array(r.final_history) if initial_histories is not None else None,
+            limit=_limit_crossing(status, final_state, names, pick(param_list), settings)))
     return out
 
 
 def history_nodes(delay_s: float, count: int) -> np.ndarray:
     """The times ``theta_j = -tau (1 - cos(j pi / (count - 1))) / 2`` [s] of a control history,
     from 0 down to ``-delay_s`` (Chebyshev points; the values between are their interpolant)."""
-    return np.asarray(_core.history_nodes(float(delay_s), int(count)))
+    return np.asarray(_core.nonlinear.history_nodes(float(delay_s), int(count)))
 
 
 def simulate(
@@ -434,11 +435,12 @@ def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray,
                    geometry: ContactGeometry | None = None) -> np.ndarray:
     """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
     configuration = core_configuration(configuration_for(gains))
-    core_geometry = geometry.core() if geometry is not None else _core.ContactGeometry.from_parameters(params._core)
+    core_geometry = (geometry.core() if geometry is not None
+                     else _core.nonlinear.ContactGeometry.from_parameters(params._core))
     g = np.zeros(0) if gains is None else gains_array(gains)[0]
-    return np.asarray(_core.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,
-                                                 np.asarray(state, dtype=float), kmh_to_ms(speed_kmh),
-                                                 np.zeros(2), 0.0))
+    return np.asarray(_core.nonlinear.nonlinear_derivative(params._core, configuration, core_geometry, g, 0.0,
+                                                           np.asarray(state, dtype=float), kmh_to_ms(speed_kmh),
+                                                           np.zeros(2), 0.0))
 
 
 __all__ = ["ContactGeometry", "Disturbance", "LimitCrossing", "Simulation", "SimulationSettings", "check_memory",

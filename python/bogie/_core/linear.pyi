@@ -1,12 +1,12 @@
 """
-Compiled core of bogie: model assembly and batch eigen-analysis (SI units).
+Parameters, model assembly, batch eigen-analysis, the critical speed.
 """
 from __future__ import annotations
 import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BogieParameters', 'Configuration', 'ContactGeometry', 'CriticalSpeedResult', 'CriticalSpeedStatus', 'DEFAULT_DELAY_BAND', 'DEFAULT_DELAY_NODES', 'DEFAULT_NEUTRAL_TOLERANCE', 'Disturbance', 'DisturbanceKind', 'MAX_GAIN', 'MAX_SPEED_KMH', 'MIN_RESOLVED_DELAY', 'MIN_SPEED_KMH', 'SecondOrderModel', 'SimulationOptions', 'StateSpace', 'assemble', 'band_limited_index', 'chebyshev_differentiation', 'closed_loop', 'closed_loop_reordered', 'critical_speed', 'critical_speed_delayed', 'cta_full', 'cta_reduced', 'damping_ratio', 'delayed_index_batch', 'delayed_modes_batch', 'delayed_system_matrix', 'effective_yaw_damping', 'eigenvalues', 'eigenvalues_batch', 'flange_force', 'gain_matrix', 'history_nodes', 'modes_batch', 'nonlinear_derivative', 'oscillator_damping', 'oscillator_stiffness', 'output_matrix', 'output_matrix_full_state', 'parameter_specs', 'reorder_matrix', 'saturation_factor', 'simulate_batch', 'state_space', 'validate', 'zeta_max', 'zeta_max_batch']
+__all__: list[str] = ['BogieParameters', 'Configuration', 'CriticalSpeedResult', 'CriticalSpeedStatus', 'DEFAULT_NEUTRAL_TOLERANCE', 'MAX_GAIN', 'MAX_SPEED_KMH', 'MIN_SPEED_KMH', 'Modes', 'ParameterSpec', 'SecondOrderModel', 'StateSpace', 'assemble', 'closed_loop', 'closed_loop_reordered', 'critical_speed', 'damping_ratio', 'effective_yaw_damping', 'eigenvalues', 'eigenvalues_batch', 'gain_matrix', 'modes_batch', 'oscillator_damping', 'oscillator_stiffness', 'output_matrix', 'output_matrix_full_state', 'parameter_specs', 'reorder_matrix', 'state_space', 'validate', 'zeta_max', 'zeta_max_batch']
 class BogieParameters:
     """
     Numeric bogie parameters (SI), validated in C++.
@@ -264,6 +264,44 @@ class BogieParameters:
     @yaw_damping.setter
     def yaw_damping(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class ParameterSpec:
+    """
+    Name, unit, meaning, default and allowed range of one numeric parameter.
+    """
+    @property
+    def default(self) -> float:
+        """
+        The value of a default BogieParameters (SI).
+        """
+    @property
+    def lower(self) -> float:
+        ...
+    @property
+    def lower_inclusive(self) -> bool:
+        ...
+    @property
+    def meaning(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def range(self) -> str:
+        """
+        The allowed range as the messages print it, "(0, inf)".
+        """
+    @property
+    def symbol(self) -> str:
+        ...
+    @property
+    def unit(self) -> str:
+        ...
+    @property
+    def upper(self) -> float:
+        ...
+    @property
+    def upper_inclusive(self) -> bool:
+        ...
 class Configuration:
     """
     Members:
@@ -341,6 +379,16 @@ class StateSpace:
     @property
     def F(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
         ...
+class Modes:
+    """
+    Eigenvalues [rad/s] and right eigenvectors (columns, unit 2-norm) of one case.
+    """
+    @property
+    def values(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
+        ...
+    @property
+    def vectors(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, n]"]:
+        ...
 class CriticalSpeedStatus:
     """
     Members:
@@ -408,166 +456,7 @@ class CriticalSpeedResult:
     @property
     def upper_speed(self) -> float:
         ...
-class ContactGeometry:
-    """
-    Half rolling-radius difference rho(y) of a wheelset [m].
-    """
-    @staticmethod
-    def from_parameters(params: BogieParameters) -> ContactGeometry:
-        ...
-    @staticmethod
-    def polynomial(conicity_coefficients: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex]) -> ContactGeometry:
-        ...
-    @staticmethod
-    def table(y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], radius_difference: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> ContactGeometry:
-        ...
-    def conicity_at_centre(self) -> float:
-        ...
-    def half_radius_difference(self, y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
-        ...
-class DisturbanceKind:
-    """
-    Members:
-    
-      none
-    
-      impulse
-    
-      sine
-    
-      sampled
-    """
-    __members__: typing.ClassVar[dict[str, DisturbanceKind]]
-    impulse: typing.ClassVar[DisturbanceKind]
-    none: typing.ClassVar[DisturbanceKind]
-    sampled: typing.ClassVar[DisturbanceKind]
-    sine: typing.ClassVar[DisturbanceKind]
-    @typing.overload
-    def __eq__(self, other: DisturbanceKind) -> bool:
-        ...
-    @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    @typing.overload
-    def __ne__(self, other: DisturbanceKind) -> bool:
-        ...
-    @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class Disturbance:
-    kind: DisturbanceKind
-    def __init__(self) -> None:
-        ...
-    def value(self, t: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
-        ...
-    @property
-    def amplitude(self) -> float:
-        ...
-    @amplitude.setter
-    def amplitude(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def duration(self) -> float:
-        ...
-    @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def frequency(self) -> float:
-        ...
-    @frequency.setter
-    def frequency(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def sample_interval(self) -> float:
-        ...
-    @sample_interval.setter
-    def sample_interval(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def samples(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-        ...
-    @samples.setter
-    def samples(self, arg0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> None:
-        ...
-    @property
-    def start(self) -> float:
-        ...
-    @start.setter
-    def start(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-class SimulationOptions:
-    def __init__(self) -> None:
-        ...
-    @property
-    def decimation(self) -> int:
-        ...
-    @decimation.setter
-    def decimation(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def divergence_limit(self) -> float:
-        ...
-    @divergence_limit.setter
-    def divergence_limit(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def duration(self) -> float:
-        ...
-    @duration.setter
-    def duration(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def flange_margin(self) -> float:
-        ...
-    @flange_margin.setter
-    def flange_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def speed_rate(self) -> float:
-        ...
-    @speed_rate.setter
-    def speed_rate(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def step(self) -> float:
-        ...
-    @step.setter
-    def step(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    @property
-    def window(self) -> float:
-        ...
-    @window.setter
-    def window(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
 def assemble(params: BogieParameters, speed: typing.SupportsFloat | typing.SupportsIndex, config: Configuration) -> SecondOrderModel:
-    ...
-def band_limited_index(eigenvalues: typing.Annotated[numpy.typing.ArrayLike, numpy.complex128, "[m, 1]"], band: typing.SupportsFloat | typing.SupportsIndex, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> tuple[float, float, int]:
-    ...
-def chebyshev_differentiation(N: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
 def closed_loop(state_space: StateSpace, params: BogieParameters, gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
@@ -575,23 +464,7 @@ def closed_loop_reordered(state_space: StateSpace, params: BogieParameters, gain
     ...
 def critical_speed(params: BogieParameters, gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, lowest: typing.SupportsFloat | typing.SupportsIndex, highest: typing.SupportsFloat | typing.SupportsIndex, grid_points: typing.SupportsInt | typing.SupportsIndex, speed_tolerance: typing.SupportsFloat | typing.SupportsIndex, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> CriticalSpeedResult:
     ...
-def critical_speed_delayed(params: BogieParameters, gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delay: typing.SupportsFloat | typing.SupportsIndex, nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: str, lowest: typing.SupportsFloat | typing.SupportsIndex, highest: typing.SupportsFloat | typing.SupportsIndex, grid_points: typing.SupportsInt | typing.SupportsIndex, speed_tolerance: typing.SupportsFloat | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0, check_nodes: typing.SupportsInt | typing.SupportsIndex = 0) -> CriticalSpeedResult:
-    ...
-def cta_full(A0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], tau: typing.SupportsFloat | typing.SupportsIndex, N: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-    ...
-def cta_reduced(A0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Bd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], Cd: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], tau: typing.SupportsFloat | typing.SupportsIndex, N: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-    ...
 def damping_ratio(eigenvalue: complex | typing.SupportsComplex | typing.SupportsFloat | typing.SupportsIndex) -> float:
-    ...
-def delayed_index_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: str, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001, threads: typing.SupportsInt | typing.SupportsIndex = 0, check_nodes: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
-    """
-    Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band, and the index's spread against check_nodes nodes (NaN when check_nodes = 0).
-    """
-def delayed_modes_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: str, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> list:
-    """
-    Per case: (eigenvalues, state part of the eigenvectors as columns).
-    """
-def delayed_system_matrix(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], index: typing.SupportsInt | typing.SupportsIndex, nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: str) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
 def effective_yaw_damping(params: BogieParameters) -> float:
     """
@@ -601,21 +474,11 @@ def eigenvalues(A: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 
     ...
 def eigenvalues_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, n]"]:
     ...
-def flange_force(y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], clearance: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], stiffness: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
-    ...
 def gain_matrix(gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
-def history_nodes(delay: typing.SupportsFloat | typing.SupportsIndex, count: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-    """
-    The Chebyshev points theta_j on [-delay, 0] of a control history, from 0 down to -delay [s].
-    """
 def modes_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.complex128], numpy.typing.NDArray[numpy.complex128]]:
     """
     (eigenvalues (n, s), eigenvectors (n, s, s) with vectors[i][:, j] for eigenvalue j).
-    """
-def nonlinear_derivative(params: BogieParameters, config: Configuration, geometry: ContactGeometry, gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], delay: typing.SupportsFloat | typing.SupportsIndex, x: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], speed: typing.SupportsFloat | typing.SupportsIndex, u_delayed: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], d: typing.SupportsFloat | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, 1]"]:
-    """
-    x' of the nonlinear model at one state.
     """
 def oscillator_damping(params: BogieParameters) -> float:
     """
@@ -629,34 +492,17 @@ def output_matrix(params: BogieParameters) -> typing.Annotated[numpy.typing.NDAr
     ...
 def output_matrix_full_state(params: BogieParameters) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
-def parameter_specs() -> list:
+def parameter_specs() -> list[ParameterSpec]:
     """
     Name, symbol, unit, meaning, default and allowed range of every numeric parameter.
     """
 def reorder_matrix() -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
-def saturation_factor(force: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], limit: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> typing.Any:
-    ...
-def simulate_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], initial_states: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], geometry: ContactGeometry | None, disturbance: Disturbance, options: SimulationOptions, threads: typing.SupportsInt | typing.SupportsIndex = 0, initial_histories: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"] = ...) -> list:
-    """
-    RK4 runs of the nonlinear model, one per case; GIL released.
-    """
 def state_space(model: SecondOrderModel) -> StateSpace:
     ...
-@typing.overload
 def validate(params: BogieParameters) -> None:
     """
     Raise ValueError naming the first bad parameter.
-    """
-@typing.overload
-def validate(options: SimulationOptions) -> None:
-    """
-    ValueError naming the first integration setting out of its range.
-    """
-@typing.overload
-def validate(disturbance: Disturbance) -> None:
-    """
-    ValueError naming the first disturbance field out of its range.
     """
 def zeta_max(eigenvalues: typing.Annotated[numpy.typing.ArrayLike, numpy.complex128, "[m, 1]"], neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> float:
     ...
@@ -664,10 +510,7 @@ def zeta_max_batch(params: collections.abc.Sequence[BogieParameters], speeds: ty
     """
     zeta_max of every case (params, speeds [m/s], gains (n, 4) or (0, 4)), broadcasting size-1 inputs.
     """
-DEFAULT_DELAY_BAND: float = 376.99111843077515
-DEFAULT_DELAY_NODES: int = 20
 DEFAULT_NEUTRAL_TOLERANCE: float = 0.001
 MAX_GAIN: float = 1000000000.0
 MAX_SPEED_KMH: float = 1500.0
-MIN_RESOLVED_DELAY: float = 1e-06
 MIN_SPEED_KMH: float = 1.0
