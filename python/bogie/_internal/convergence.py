@@ -9,7 +9,8 @@ import warnings
 
 import numpy as np
 
-MAX_NODES = 400
+from bogie._internal.inputs import MAX_NODES
+
 #: A reported delayed index is also computed with this many more nodes (fewer at the top of the range).
 CHECK_EXTRA_NODES = 10
 #: The largest spread of zeta_max [-] between the two node counts taken as converged. Measured on the

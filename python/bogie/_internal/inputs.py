@@ -1,8 +1,9 @@
 """Input checks shared by every entry point: one message per kind of bad value, always ``ValueError``.
 
-The allowed ranges of speeds, delays and gains are the C++ core's (it checks them again); here they
-are checked first so that a Python caller sees the value in the unit it gave (km/h, s) and so that
-an empty batch returns an empty result instead of reaching the core.
+The allowed ranges of speeds, delays, gains and CTA nodes are the C++ core's (it checks them again;
+its constants are read here, not copied); here they are checked first so that a Python caller sees
+the value in the unit it gave (km/h, s) and so that an empty batch returns an empty result instead
+of reaching the core.
 """
 
 from __future__ import annotations
@@ -21,6 +22,9 @@ MAX_SPEED_KMH: float = _core.linear.MAX_SPEED_KMH
 #: The largest |gain| [N/m or N s/m] the core accepts.
 MAX_GAIN: float = _core.linear.MAX_GAIN
 SPEED_RANGE_TEXT = f"[{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h"
+#: The Chebyshev node counts N the CTA accepts.
+MIN_NODES: int = _core.delay.MIN_NODES
+MAX_NODES: int = _core.delay.MAX_NODES
 #: The CTA's forms by the names the library takes (``form="reduced"``): the core's enum's members.
 CTA_FORMS: dict[str, Any] = dict(_core.delay.CtaForm.__members__)
 
@@ -99,6 +103,11 @@ def integer(value: Any, name: str, low: int, high: int | None = None) -> int:
     if number < low or (high is not None and number > high):
         raise ValueError(f"{name} = {number} is outside the allowed range {allowed}")
     return number
+
+
+def cta_nodes(value: Any, name: str = "nodes") -> int:
+    """A CTA node count in ``[MIN_NODES, MAX_NODES]``."""
+    return integer(value, name, MIN_NODES, MAX_NODES)
 
 
 def cta_form(form: Any) -> "_core.delay.CtaForm":

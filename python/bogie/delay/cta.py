@@ -23,9 +23,9 @@ import numpy as np
 
 from bogie import _core
 from bogie._internal.atomic import write_atomically
-from bogie._internal.convergence import MAX_NODES, check_nodes_for, warn_unconverged
+from bogie._internal.convergence import check_nodes_for, warn_unconverged
 from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
-from bogie._internal.inputs import (CTA_FORMS, band_rad_per_s, cta_form, delays_s, integer, real, speeds_ms,
+from bogie._internal.inputs import (CTA_FORMS, band_rad_per_s, cta_form, cta_nodes, delays_s, real, speeds_ms,
                                     threads as thread_count)
 from bogie.linear.model import gains_array
 from bogie.linear.parameters import BogieParameters
@@ -69,7 +69,7 @@ def delayed_index(
     One C++ call, all cores; an empty batch gives empty arrays.
     """
     core_form = cta_form(form)
-    nodes, band, threads = integer(nodes, "nodes", 2, MAX_NODES), band_rad_per_s(band_hz), thread_count(threads)
+    nodes, band, threads = cta_nodes(nodes), band_rad_per_s(band_hz), thread_count(threads)
     neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
     if is_empty_batch(params, speed_kmh, gains, delay_s):
         return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
@@ -108,8 +108,8 @@ def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay
     """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
     core_form = cta_form(form)
     return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
-                                             delays_s(delay_s), 0, integer(nodes, "nodes", 2, MAX_NODES),
-                                             _core.delay.DEFAULT_BAND, core_form)
+                                             delays_s(delay_s), 0, cta_nodes(nodes), _core.delay.DEFAULT_BAND,
+                                             core_form)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -169,8 +169,7 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
     root's index (the rule of the undelayed analysis), from one C++ batch."""
     band = band_rad_per_s(band_hz)
     cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains),
-                                            delays_s(delay_s), integer(nodes, "nodes", 2, MAX_NODES), band,
-                                            _core.delay.CtaForm.reduced, 0)
+                                            delays_s(delay_s), cta_nodes(nodes), band, _core.delay.CtaForm.reduced, 0)
     for speed, modes in zip(speeds, cases):
         inside = (np.abs(modes.values.imag) <= band) & (np.abs(modes.values) > DEFAULT_NEUTRAL_TOLERANCE)
         values, vectors = modes.values[inside], modes.vectors[:, inside]

@@ -18,9 +18,10 @@ import numpy as np
 from bogie import _core
 from bogie._internal.atomic import write_atomically
 from bogie._internal.jsonio import dumps
-from bogie._internal.convergence import MAX_NODES, check_nodes_for, warn_unconverged
+from bogie._internal.convergence import check_nodes_for, warn_unconverged
 from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
-from bogie._internal.inputs import band_rad_per_s, check_speed_kmh, delays_s, integer, real, speeds_ms, threads as thread_count
+from bogie._internal.inputs import (band_rad_per_s, check_speed_kmh, cta_nodes, delays_s, integer, real, speeds_ms,
+                                    threads as thread_count)
 from bogie._internal.units import kmh_to_ms, ms_to_kmh
 from bogie.linear.model import DOF_NAMES, Configuration, core_configuration, gains_array
 from bogie.linear.parameters import BogieParameters
@@ -255,7 +256,7 @@ def critical_speed(
             raise ValueError("delay_s acts in the feedback: give gains (configuration 'with_oscillators')")
         if np.ndim(delay_s) != 0:
             raise ValueError(f"delay_s must be one delay [s], got shape {np.shape(delay_s)}")
-        nodes = integer(nodes, "nodes", 2, MAX_NODES)
+        nodes = cta_nodes(nodes)
         result = _core.delay.critical_speed_delayed(core_params, gains_array(gains), float(delays_s(delay_s)[0]),
                                                     nodes, band_rad_per_s(band_hz), _core.delay.CtaForm.reduced,
                                                     *search, 0, check_nodes_for(nodes))
