@@ -1,8 +1,9 @@
 """Input checks shared by every entry point: one message per kind of bad value, always ``ValueError``.
 
-The allowed ranges of speeds, delays and gains are the C++ core's (it checks them again); here they
-are checked first so that a Python caller sees the value in the unit it gave (km/h, s) and so that
-an empty batch returns an empty result instead of reaching the core.
+The allowed ranges of speeds, delays, gains and CTA nodes are the C++ core's (it checks them again;
+its constants are read here, not copied); here they are checked first so that a Python caller sees
+the value in the unit it gave (km/h, s) and so that an empty batch returns an empty result instead
+of reaching the core.
 """
 
 from __future__ import annotations
@@ -16,11 +17,16 @@ import numpy as np
 from bogie import _core
 from bogie._internal.units import kmh_to_ms
 
-MIN_SPEED_KMH: float = _core.MIN_SPEED_KMH
-MAX_SPEED_KMH: float = _core.MAX_SPEED_KMH
+MIN_SPEED_KMH: float = _core.linear.MIN_SPEED_KMH
+MAX_SPEED_KMH: float = _core.linear.MAX_SPEED_KMH
 #: The largest |gain| [N/m or N s/m] the core accepts.
-MAX_GAIN: float = _core.MAX_GAIN
+MAX_GAIN: float = _core.linear.MAX_GAIN
 SPEED_RANGE_TEXT = f"[{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h"
+#: The Chebyshev node counts N the CTA accepts.
+MIN_NODES: int = _core.delay.MIN_NODES
+MAX_NODES: int = _core.delay.MAX_NODES
+#: The CTA's forms by the names the library takes (``form="reduced"``): the core's enum's members.
+CTA_FORMS: dict[str, Any] = dict(_core.delay.CtaForm.__members__)
 
 
 def check_speed_kmh(value: Any, name: str = "speed_kmh") -> float:
@@ -97,6 +103,18 @@ def integer(value: Any, name: str, low: int, high: int | None = None) -> int:
     if number < low or (high is not None and number > high):
         raise ValueError(f"{name} = {number} is outside the allowed range {allowed}")
     return number
+
+
+def cta_nodes(value: Any, name: str = "nodes") -> int:
+    """A CTA node count in ``[MIN_NODES, MAX_NODES]``."""
+    return integer(value, name, MIN_NODES, MAX_NODES)
+
+
+def cta_form(form: Any) -> "_core.delay.CtaForm":
+    """The core's ``CtaForm`` of a form's name (``"reduced"`` or ``"full"``); ``ValueError`` otherwise."""
+    if not isinstance(form, str) or form not in CTA_FORMS:
+        raise ValueError(f"form must be one of {tuple(CTA_FORMS)}, got {form!r}")
+    return CTA_FORMS[form]
 
 
 def threads(value: Any) -> int:
