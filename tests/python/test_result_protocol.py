@@ -51,10 +51,28 @@ def results(tmp_path_factory):
                                                                                   duration_s=1.0), folder / "e"),
                       TimeHistories, folder / "e"),
     }
+    import bogie
+    from bogie.delay import delayed_index, delayed_root_locus
+    from bogie.design.optimize import optimize_gains
+
+    low_level = {
+        "modes": bogie.modal_analysis(FAULT, 350.0, PAPER_GAINS),
+        "critical_speed": bogie.critical_speed(FAULT, PAPER_GAINS),
+        "root_locus": bogie.root_locus(FAULT, (100.0, 300.0, 500.0), PAPER_GAINS, label="paper's gains"),
+        "delayed_locus": delayed_root_locus(FAULT, (300.0, 400.0), PAPER_GAINS, 0.015, label="15 ms"),
+        "delay_index": delayed_index(FAULT, np.array([300.0, 400.0]), PAPER_GAINS, 0.015),
+        "front": optimize_gains(FAULT, population=8, generations=2),
+    }
+    for name, result in low_level.items():
+        result.save(folder / name)
+        made[name] = (result, None, folder / name)
     return made
 
 
-@pytest.mark.parametrize("name", ["critical", "report", "locus", "accuracy", "histories"])
+LOW_LEVEL = ["modes", "critical_speed", "root_locus", "delayed_locus", "delay_index", "front"]
+
+
+@pytest.mark.parametrize("name", ["critical", "report", "locus", "accuracy", "histories", *LOW_LEVEL])
 def test_a_saved_result_loads_back_equal(results, name):
     result, cls, folder = results[name]
     loaded = (cls or type(result)).load(folder, result.file_name())
@@ -73,7 +91,7 @@ def test_load_refuses_another_kind_and_another_version(results, tmp_path):
         LinearReport.load(folder, "result.json")
 
 
-@pytest.mark.parametrize("name", ["report", "locus", "accuracy", "histories"])
+@pytest.mark.parametrize("name", ["report", "locus", "accuracy", "histories", "root_locus", "delayed_locus", "front"])
 def test_plot_returns_one_figure_on_new_or_given_axes(results, name):
     import matplotlib.pyplot as plt
 

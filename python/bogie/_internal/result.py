@@ -136,6 +136,18 @@ def read_json(path: Path, cls: type) -> dict[str, Any]:
     return data
 
 
+def complex_pairs(values) -> list:
+    """Complex numbers (any nesting of arrays) as [re, im] pairs: JSON has no complex numbers."""
+    array = np.asarray(values)
+    return np.stack([array.real, array.imag], axis=-1).tolist()
+
+
+def from_pairs(pairs) -> np.ndarray:
+    """The complex array of :func:`complex_pairs`."""
+    array = np.asarray(pairs, dtype=float)
+    return array[..., 0] + 1j * array[..., 1]
+
+
 def figure_png(result: Result) -> str:
     """The result's figure as base64 PNG text."""
     import matplotlib.pyplot as plt

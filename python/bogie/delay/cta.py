@@ -17,12 +17,13 @@ Newton's method on ``det(lambda I - A0 - A1 exp(-lambda tau)) = 0``.
 from __future__ import annotations
 
 import dataclasses
-from typing import Sequence
+from typing import Any, Sequence
 
 import numpy as np
 
 from bogie import _core
 from bogie._internal.atomic import write_atomically
+from bogie._internal.result import Result, complex_pairs, from_pairs
 from bogie._internal.convergence import check_nodes_for, warn_unconverged
 from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
 from bogie._internal.inputs import (CTA_FORMS, band_rad_per_s, cta_form, cta_nodes, delays_s, real, speeds_ms,
@@ -37,14 +38,26 @@ FORMS: tuple[str, ...] = tuple(CTA_FORMS)  # ("reduced", "full")
 #: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
 MIN_RESOLVED_DELAY_S: float = _core.delay.MIN_RESOLVED_DELAY
 @dataclasses.dataclass(frozen=True)
-class DelayIndex:
-    """Band-limited stability index of the delayed closed loop (scalars or arrays of cases)."""
+class DelayIndex(Result):
+    """Band-limited stability index of the delayed closed loop (scalars or arrays of cases;
+    ``delay_index.json``)."""
+
+    FILE = "delay_index.json"
 
     zeta_max: float | np.ndarray  #: [-]
     spectral_abscissa: float | np.ndarray  #: largest real part in the band [1/s]
     roots_in_band: int | np.ndarray
     #: |zeta_max(N) - zeta_max(N + 10)|, the CTA's convergence (None when not checked)
     node_spread: float | np.ndarray | None = None
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "DelayIndex":
+        """A list (a batch) becomes an array again, a number stays one."""
+        def value(x):
+            return np.asarray(x) if isinstance(x, list) else x
+
+        return cls(value(data["zeta_max"]), value(data["spectral_abscissa"]), value(data["roots_in_band"]),
+                   value(data.get("node_spread")))
 
 
 def delayed_index(
@@ -113,8 +126,12 @@ def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay
 
 
 @dataclasses.dataclass(frozen=True)
-class DelayedRootLocus:
-    """The CTA roots inside the band at each speed, and the hunting root (see :func:`delayed_root_locus`)."""
+class DelayedRootLocus(Result):
+    """The CTA roots inside the band at each speed, and the hunting root (see :func:`delayed_root_locus`;
+    ``delayed_locus.json``, ``.csv``, ``.png``)."""
+
+    FILE = "delayed_locus.json"
+    FIGURE = "delayed_locus.png"
 
     speeds_kmh: np.ndarray  #: (m,)
     roots: list[np.ndarray]  #: per speed, the roots with |Im| <= band [rad/s]
@@ -131,6 +148,21 @@ class DelayedRootLocus:
         """The paper's Fig. 9 (c)-(f) view; returns the figure."""
         return plot_locus(self.speeds_kmh, self.roots, self.hunting, ax, max_frequency_hz,
                           title if title is not None else self.label)
+
+    def to_dict(self) -> dict[str, Any]:
+        """Every field, JSON-ready (complex roots as [re, im] pairs; a list of roots per speed)."""
+        return {"speeds_kmh": self.speeds_kmh.tolist(), "roots": [complex_pairs(r) for r in self.roots],
+                "hunting": complex_pairs(self.hunting), "delay_s": self.delay_s, "label": self.label}
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "DelayedRootLocus":
+        return cls(np.asarray(data["speeds_kmh"], dtype=float),
+                   [from_pairs(r).reshape(-1) for r in data["roots"]], from_pairs(data["hunting"]).reshape(-1),
+                   float(data["delay_s"]), data["label"])
+
+    def write_files(self, folder) -> None:
+        """``delayed_locus.csv``: every root in the band at every speed."""
+        self.to_csv(folder / "delayed_locus.csv")
 
     def to_csv(self, path) -> None:
         """One row per root: speed, real, imaginary, damping ratio, frequency, hunting flag."""

@@ -17,7 +17,7 @@ import numpy as np
 
 from bogie import _core
 from bogie._internal.atomic import write_atomically
-from bogie._internal.jsonio import dumps
+from bogie._internal.result import Result
 from bogie._internal.convergence import check_nodes_for, warn_unconverged
 from bogie.linear.batch import core_params, is_empty_batch, is_scalar_call
 from bogie._internal.inputs import (band_rad_per_s, check_speed_kmh, cta_nodes, delays_s, integer, real, speeds_ms,
@@ -99,8 +99,10 @@ class Mode:
 
 
 @dataclasses.dataclass(frozen=True)
-class ModalAnalysis:
-    """Modes of the bogie at one speed, sorted by frequency (see :func:`modal_analysis`)."""
+class ModalAnalysis(Result):
+    """Modes of the bogie at one speed, sorted by frequency (see :func:`modal_analysis`; ``modes.json``)."""
+
+    FILE = "modes.json"
 
     speed_kmh: float
     configuration: str
@@ -128,7 +130,7 @@ class ModalAnalysis:
         return "\n".join(lines)
 
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready form."""
+        """Every field, JSON-ready (each eigenvalue as its [re, im] pair)."""
         def mode_dict(mode: Mode) -> dict[str, Any]:
             return {**dataclasses.asdict(mode), "eigenvalue": [mode.eigenvalue.real, mode.eigenvalue.imag]}
 
@@ -137,6 +139,17 @@ class ModalAnalysis:
             "gains": list(self.gains) if self.gains else None, "zeta_max": self.zeta_max,
             "hunting": mode_dict(self.hunting), "modes": [mode_dict(m) for m in self.modes],
         }
+
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "ModalAnalysis":
+        def mode(values: dict[str, Any]) -> Mode:
+            return Mode(**{**values, "eigenvalue": complex(*values["eigenvalue"])})
+
+        return cls(float(data["speed_kmh"]), data["configuration"], tuple(data["gains"]) if data["gains"] else None,
+                   tuple(mode(m) for m in data["modes"]), float(data["zeta_max"]), mode(data["hunting"]))
+
+    def rows(self) -> list[tuple[str, str]]:
+        return [(m.description, f"{m.frequency_hz:.3f} Hz, damping ratio {m.damping_ratio:.4f}") for m in self.modes]
 
 
 def modal_analysis(
@@ -197,8 +210,11 @@ def hunting_mode_shape(
 
 
 @dataclasses.dataclass(frozen=True)
-class CriticalSpeed:
-    """Result of :func:`critical_speed`. ``speed_kmh`` is ``None`` unless ``status == "found"``."""
+class CriticalSpeed(Result):
+    """Result of :func:`critical_speed` (``critical_speed.json``). ``speed_kmh`` is ``None`` unless
+    ``status == "found"``."""
+
+    FILE = "critical_speed.json"
 
     status: str  #: "found", "stable_throughout" or "unstable_at_lowest_speed"
     speed_kmh: float | None
@@ -271,8 +287,12 @@ def critical_speed(
 
 
 @dataclasses.dataclass(frozen=True)
-class RootLocus:
-    """Eigenvalues over a speed sweep, each column one continuous branch (see :func:`root_locus`)."""
+class RootLocus(Result):
+    """Eigenvalues over a speed sweep, each column one continuous branch (see :func:`root_locus`;
+    ``locus.json``, ``locus.csv``, ``locus.png``)."""
+
+    FILE = "locus.json"
+    FIGURE = "locus.png"
 
     speeds_kmh: np.ndarray  #: (m,)
     eigenvalues: np.ndarray  #: (m, s) [rad/s], tracked
@@ -324,9 +344,19 @@ class RootLocus:
             "eigenvalues_real": self.eigenvalues.real.tolist(), "eigenvalues_imag": self.eigenvalues.imag.tolist(),
         }
 
-    def to_json(self, path: str | Path) -> None:
-        """Write :meth:`to_dict` to a JSON file."""
-        write_atomically(path, dumps(self.to_dict()))
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "RootLocus":
+        eigenvalues = np.asarray(data["eigenvalues_real"]) + 1j * np.asarray(data["eigenvalues_imag"])
+        return cls(np.asarray(data["speeds_kmh"], dtype=float), eigenvalues, int(data["hunting_branch"]), data["label"])
+
+    def write_files(self, folder: Path) -> None:
+        """``locus.csv``: every eigenvalue at every speed."""
+        self.to_csv(folder / "locus.csv")
+
+    def rows(self) -> list[tuple[str, str]]:
+        h = self.hunting
+        return [(f"{v:.1f} km/h", f"hunting {lam.imag / (2 * np.pi):.3f} Hz, damping ratio {lam.real / abs(lam):.4f}")
+                for v, lam in zip(self.speeds_kmh, h)]
 
 
 def plot_locus(speeds_kmh: np.ndarray, roots: Sequence[np.ndarray], hunting: np.ndarray, ax=None,
