@@ -54,6 +54,7 @@ def results(tmp_path_factory):
     import bogie
     from bogie.delay import delayed_index, delayed_root_locus
     from bogie.design.optimize import optimize_gains
+    from bogie.nonlinear import SimulationSettings, simulate
 
     low_level = {
         "modes": bogie.modal_analysis(FAULT, 350.0, PAPER_GAINS),
@@ -62,6 +63,7 @@ def results(tmp_path_factory):
         "delayed_locus": delayed_root_locus(FAULT, (300.0, 400.0), PAPER_GAINS, 0.015, label="15 ms"),
         "delay_index": delayed_index(FAULT, np.array([300.0, 400.0]), PAPER_GAINS, 0.015),
         "front": optimize_gains(FAULT, population=8, generations=2),
+        "simulation": simulate(FAULT, 350.0, 0.003, PAPER_GAINS, 0.015, settings=SimulationSettings(duration_s=0.5)),
     }
     for name, result in low_level.items():
         result.save(folder / name)
@@ -69,7 +71,7 @@ def results(tmp_path_factory):
     return made
 
 
-LOW_LEVEL = ["modes", "critical_speed", "root_locus", "delayed_locus", "delay_index", "front"]
+LOW_LEVEL = ["modes", "critical_speed", "root_locus", "delayed_locus", "delay_index", "front", "simulation"]
 
 
 @pytest.mark.parametrize("name", ["critical", "report", "locus", "accuracy", "histories", *LOW_LEVEL])
@@ -91,7 +93,8 @@ def test_load_refuses_another_kind_and_another_version(results, tmp_path):
         LinearReport.load(folder, "result.json")
 
 
-@pytest.mark.parametrize("name", ["report", "locus", "accuracy", "histories", "root_locus", "delayed_locus", "front"])
+@pytest.mark.parametrize("name", ["report", "locus", "accuracy", "histories", "root_locus", "delayed_locus", "front",
+                                  "simulation"])
 def test_plot_returns_one_figure_on_new_or_given_axes(results, name):
     import matplotlib.pyplot as plt
 

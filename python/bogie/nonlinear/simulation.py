@@ -21,6 +21,7 @@ import numpy as np
 
 from bogie import _core
 from bogie._internal.atomic import write_atomically
+from bogie._internal.result import Result, new_axes, read_json
 from bogie.linear.batch import is_empty_batch
 from bogie._internal.inputs import (MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, integer,
                            threads as thread_count)
@@ -170,8 +171,12 @@ class SimulationSettings:
 
 
 @dataclasses.dataclass(frozen=True)
-class Simulation:
-    """One run: kept samples of every state (SI) and how it ended."""
+class Simulation(Result):
+    """One run: kept samples of every state (SI) and how it ended (``simulation.json`` holds the
+    run without its samples, ``simulation.csv`` the samples, ``simulation.png`` y_w1 against time)."""
+
+    FILE = "simulation.json"
+    FIGURE = "simulation.png"
 
     speed_kmh: float
     delay_s: float
@@ -218,6 +223,53 @@ class Simulation:
         text = io.StringIO()
         np.savetxt(text, data, delimiter=",", header=header, comments="")
         write_atomically(path, text.getvalue())
+
+    @staticmethod
+    def read_csv(path: str | Path) -> tuple[np.ndarray, np.ndarray, tuple[str, ...]]:
+        """The times [s], the states (rows: samples) and the state names of :meth:`save_csv`'s file."""
+        names = tuple(Path(path).read_text(encoding="utf-8").split("\n", 1)[0].split(",")[1:])
+        data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2).reshape(-1, len(names) + 1)
+        return data[:, 0], data[:, 1:], names
+
+    def to_dict(self) -> dict:
+        """Every field but the samples (they are in the CSV file), JSON-ready."""
+        data = super().to_dict()
+        del data["times_s"], data["states"]
+        return data
+
+    @classmethod
+    def from_dict(cls, data: dict, times_s: np.ndarray | None = None, states: np.ndarray | None = None) -> "Simulation":
+        """The run of :meth:`to_dict`, with the samples given (none by default)."""
+        count = len(data["state_names"])
+        samples = {"times_s": np.zeros(0) if times_s is None else times_s,
+                   "states": np.zeros((0, count)) if states is None else states}
+        return super().from_dict({**data, **samples})
+
+    def write_files(self, folder: Path) -> None:
+        """``simulation.csv``: the samples."""
+        self.save_csv(folder / "simulation.csv")
+
+    @classmethod
+    def load(cls, folder: str | Path, name: str | None = None) -> "Simulation":
+        """The run saved in ``folder``, its samples read back from its CSV file."""
+        folder = Path(folder)
+        times, states, _ = cls.read_csv(folder / "simulation.csv")
+        return cls.from_dict(read_json(folder / (name or cls.FILE), cls), times, states)
+
+    def plot(self, ax=None):
+        """y_w1 [mm] against time [s]; returns the figure."""
+        figure, axes = new_axes(ax, size=(7, 3))
+        axes[0, 0].plot(self.times_s, self.state("y_w1") * 1e3, lw=0.8)
+        axes[0, 0].set_xlabel("time [s]")
+        axes[0, 0].set_ylabel("y_w1 [mm]")
+        axes[0, 0].set_title(f"{self.speed_kmh:g} km/h: {self.describe_end()}", fontsize=9)
+        figure.tight_layout()
+        return figure
+
+    def rows(self) -> list[tuple[str, str]]:
+        return [("speed", f"{self.speed_kmh:g} km/h"), ("end", self.describe_end()),
+                ("amplitude", f"{self.amplitude_m * 1e3:.3f} mm (window before: {self.previous_amplitude_m * 1e3:.3f} mm)"),
+                ("samples", f"{len(self.times_s)} of {len(self.state_names)} states")]
 
 
 @dataclasses.dataclass(frozen=True)

@@ -106,10 +106,9 @@ class TimeHistories(Result):
 
 def _read_run(path: Path, row: RunEnd, speed_kmh: float) -> Simulation:
     """A run as saved by :meth:`Simulation.save_csv` (its summary from ``row``)."""
-    names = tuple(path.read_text(encoding="utf-8").split("\n", 1)[0].split(",")[1:])
-    data = np.loadtxt(path, delimiter=",", skiprows=1, ndmin=2)
-    return Simulation(speed_kmh, row.delay_s, row.gains, row.status, row.end_time_s, data[:, 0], data[:, 1:],
-                      data[-1, 1:], row.final_amplitude_m or 0.0, 0.0, names, limit=row.limit)
+    times, states, names = Simulation.read_csv(path)
+    return Simulation(speed_kmh, row.delay_s, row.gains, row.status, row.end_time_s, times, states,
+                      states[-1], row.final_amplitude_m or 0.0, 0.0, names, limit=row.limit)
 
 
 def time_histories(
