@@ -143,8 +143,10 @@ def complex_pairs(values) -> list:
 
 
 def from_pairs(pairs) -> np.ndarray:
-    """The complex array of :func:`complex_pairs`."""
+    """The complex array of :func:`complex_pairs` (an empty list: an empty array)."""
     array = np.asarray(pairs, dtype=float)
+    if array.size == 0:
+        return np.zeros(array.shape[:-1] if array.ndim > 1 else (0,), dtype=complex)
     return array[..., 0] + 1j * array[..., 1]
 
 

@@ -33,7 +33,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from bogie._internal.result import Result, new_axes
+from bogie._internal.result import Result, complex_pairs, from_pairs, new_axes
 from bogie.linear.model import LinearModel, state_names
 from bogie.nonlinear.simulation import Simulation, SimulationSettings, history_nodes, simulate_many
 from bogie.nonlinear.cases import NonlinearCase
@@ -290,7 +290,7 @@ class Branch(Result):
         data["folds_kmh"] = list(self.folds_kmh)
         data["cycles"] = [{**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
                            "state": c.state.tolist(), "history": c.history.tolist(),
-                           "multipliers": [[m.real, m.imag] for m in c.multipliers]} for c in self.cycles]
+                           "multipliers": complex_pairs(c.multipliers)} for c in self.cycles]
         return data
 
     @classmethod
@@ -298,7 +298,7 @@ class Branch(Result):
         """The branch written by :meth:`to_dict`."""
         cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
                                 "history": np.asarray(c.get("history", []), dtype=float).reshape(-1, 2),
-                                "multipliers": np.array([complex(*m) for m in c["multipliers"]])})
+                                "multipliers": from_pairs(c["multipliers"])})
                        for c in data["cycles"])
         names = {f.name for f in dataclasses.fields(cls)}
         return cls(**{**{k: v for k, v in data.items() if k in names}, "cycles": cycles,
