@@ -261,7 +261,9 @@ def test_kills_at_random_moments_of_resumes_lose_nothing_and_count_nothing_twice
                 _damage(store, rng)
             before = len(_records(store)) if store.exists() else 0
             assert not forker.run(kill_after=rng.uniform(0.0, 0.04))  # the sweep needs a second at least
-            records = _records(store)
+            # A kill before the sweep made its store (a loaded machine) leaves none: nothing was saved yet.
+            assert store.exists() or before == 0, "a kill removed the store"
+            records = _records(store) if store.exists() else []
             assert len(records) == len(set(records)), "a point was saved twice"
             assert len(records) >= before, "a kill lost saved points"
         assert len(records) < 400  # every kill landed before the sweep's end
