@@ -191,3 +191,26 @@ def test_the_examples_in_the_docstrings_run(module):
 
     result = doctest.testmod(importlib.import_module(module), optionflags=doctest.ELLIPSIS)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_every_study_function_has_numpydoc_sections():
+    # A study is a public function of bogie.studies taking (params, settings, ...): its docstring
+    # says what each argument is (with units), what it returns and what it refuses.
+    import importlib
+    import inspect
+    import pkgutil
+
+    import bogie.studies
+
+    studies = []
+    for info in pkgutil.iter_modules(bogie.studies.__path__):
+        module = importlib.import_module(f"bogie.studies.{info.name}")
+        for name, function in inspect.getmembers(module, inspect.isfunction):
+            if function.__module__ == module.__name__ and not name.startswith("_") and \
+                    list(inspect.signature(function).parameters)[:2] == ["params", "settings"]:
+                studies.append(function)
+    assert len(studies) >= 14
+    for function in studies:
+        doc = inspect.getdoc(function)
+        for section in ("Parameters\n----------", "Returns\n-------", "Raises\n------"):
+            assert section in doc, f"{function.__module__}.{function.__name__}: no {section.split()[0]} section"
