@@ -181,4 +181,5 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
 
     summary = reproduce(tmp_path, level="smoke", only=["linear", "critical-15ms"], runner=broken)
     errors = {s.name: s.error or "" for s in summary.steps}
-    assert "ZeroDivisionError: a bug (a bug in bogie" in errors["linear"] and "critical-15ms" in errors
+    assert "ZeroDivisionError: a bug (a bug in bogie" in errors["linear"]
+    assert errors["critical-15ms"].startswith("reading the results")  # it ran (and wrote nothing) after the bug

@@ -194,7 +194,7 @@ def _restore(hint: Any, value: Any) -> Any:
     if value is None:
         return None
     origin, arguments = typing.get_origin(hint), typing.get_args(hint)
-    if origin in (typing.Union, types.UnionType if hasattr(types, "UnionType") else typing.Union):
+    if origin in (typing.Union, types.UnionType):
         options = [a for a in arguments if a is not type(None)]
         return _restore(options[0], value) if len(options) == 1 else value
     if hint is np.ndarray:

@@ -50,8 +50,9 @@ class DesignMaps(Result):
 
     @classmethod
     def load(cls, folder: str | Path, name: str | None = None) -> "DesignMaps":
+        """Fig. 2 from ``name`` (default ``fig2_design_map.json``) and Fig. 4 from its own file."""
         folder = Path(folder)
-        return cls(DesignMap.load(folder), MassEffect.load(folder))
+        return cls(DesignMap.load(folder, name), MassEffect.load(folder))
 
     def write_files(self, folder: Path) -> None:
         """Fig. 4's JSON file and figure."""

@@ -64,9 +64,10 @@ class ParetoFronts(Result):
 
     @classmethod
     def load(cls, folder: str | Path, name: str | None = None, zeta_limit: float = PAPER_ZETA_LIMIT) -> "ParetoFronts":
-        """Every front saved in ``folder``, by increasing mass."""
+        """Every front saved in ``folder`` whose file matches ``name`` (a pattern; default every
+        ``pareto_front_m*kg.json``), by increasing mass."""
         found = []
-        for path in Path(folder).glob("pareto_front_m*kg.json"):
+        for path in Path(folder).glob(name or "pareto_front_m*kg.json"):
             match = re.fullmatch(r"pareto_front_m(.+)kg\.json", path.name)
             found.append((float(match.group(1)), ParetoFront.load(folder, path.name)))
         if not found:
