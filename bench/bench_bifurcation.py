@@ -36,8 +36,8 @@ def main() -> None:
     params = case.params(base)
     start = time.perf_counter()
     for speed in DEFAULT_SPEEDS_KMH:
-        for state in mode_states(params, speed, None, DEFAULT_AMPLITUDES_M):
-            simulate(params, speed, state, settings=DEFAULT_SETTINGS)
+        for state in mode_states(params, speed, None, DEFAULT_AMPLITUDES_M, case.configuration):
+            simulate(params, speed, state, settings=DEFAULT_SETTINGS, configuration=case.configuration)
     loop = time.perf_counter() - start
     runs = len(DEFAULT_SPEEDS_KMH) * len(DEFAULT_AMPLITUDES_M)
     print(f"Fig. 11 (b): {runs} runs of {DEFAULT_SETTINGS.duration_s:g} s at h = {DEFAULT_SETTINGS.step_s * 1e3:g} ms "

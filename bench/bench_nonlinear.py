@@ -22,7 +22,8 @@ import numpy as np
 from _timing import best_time
 from scipy.integrate import solve_ivp
 
-from bogie import BogieParameters
+from bogie import PAPER_GAINS, BogieParameters
+from bogie.linear.control import Control
 from bogie.nonlinear import SimulationSettings, simulate, simulate_many
 from bogie.linear.numpy_reference import NonlinearNumpyModel
 
@@ -83,19 +84,21 @@ def _rel(x: np.ndarray, reference: np.ndarray) -> float:
     return float(np.max(np.abs(x - reference)) / np.max(np.abs(reference)))
 
 
-def bench_case(name, params, gains, repeat, quick, rk4) -> None:
+def bench_case(name, params, control: Control, repeat, quick, rk4) -> None:
     settings = SimulationSettings(step_s=STEP, duration_s=DURATION, decimation=0)
-    run = simulate(params, SPEED, Y0, gains=gains, settings=settings)
-    t_cpp = best_time(lambda: simulate(params, SPEED, Y0, gains=gains, settings=settings), repeat)
-    model = NonlinearNumpyModel.of(params, SPEED, gains)
+    gains, configuration = control.gains, control.configuration
+    run = simulate(params, SPEED, Y0, gains=gains, settings=settings, configuration=configuration)
+    t_cpp = best_time(lambda: simulate(params, SPEED, Y0, gains=gains, settings=settings, configuration=configuration),
+                      repeat)
+    model = NonlinearNumpyModel.of(params, SPEED, gains, configuration)
     x0 = np.zeros(run.final_state.size)
     x0[0] = Y0
     rows = [("bogie C++ RK4, h 1e-4 (best of %d)" % repeat, t_cpp, 4 * round(DURATION / STEP), 0.0)]
 
     span = 1.0 if quick else DURATION  # solve_ivp at max_step 1e-4 is the slow one
     reference = run.final_state if not quick else simulate(
-        params, SPEED, Y0, gains=gains, settings=SimulationSettings(step_s=STEP, duration_s=span, decimation=0)
-    ).final_state
+        params, SPEED, Y0, gains=gains, settings=SimulationSettings(step_s=STEP, duration_s=span, decimation=0),
+        configuration=configuration).final_state
     start = time.perf_counter()
     sol = solve_ivp(model.rhs, (0.0, span), x0, method="RK45", max_step=STEP)
     t_fixed = (time.perf_counter() - start) * DURATION / span
@@ -113,7 +116,8 @@ def bench_case(name, params, gains, repeat, quick, rk4) -> None:
         rows.append(("numba @njit RK4, h 1e-4 (best of %d)" % repeat, t_numba, 4 * round(DURATION / STEP),
                      _rel(rk4(*args), run.final_state)))
 
-    half = simulate(params, SPEED, Y0, gains=gains, settings=dataclasses.replace(settings, step_s=STEP / 2))
+    half = simulate(params, SPEED, Y0, gains=gains, settings=dataclasses.replace(settings, step_s=STEP / 2),
+                    configuration=configuration)
     print(f"\n{name}: {run.final_state.size} states, {run.status}, amplitude {run.amplitude_m * 1e3:.3g} mm")
     print(f"{'method':<46}{'time [s]':>10}{'/ C++':>9}{'RHS evals':>11}{'rel diff':>10}")
     for label, t, nfev, diff in rows:
@@ -139,19 +143,21 @@ def main() -> None:
         print("numba is not installed: the Numba RK4 is skipped (pip install numba to include it)")
     else:
         rk4 = njit(_rk4)
-        model = NonlinearNumpyModel.of(params, SPEED)
+        model = NonlinearNumpyModel.of(params, SPEED, configuration="passive")
         start = time.perf_counter()
         rk4(*_numba_args(model, np.zeros(12), 1))  # one signature serves both cases
         print(f"numba compile (first call, one step): {time.perf_counter() - start:.2f} s")
-    bench_case("passive, yaw-damper fault", params, None, args.repeat, args.quick, rk4)
-    bench_case("controlled (1858, 40630, 1858, 40630), undelayed, fault", params, (1858., 40630., 1858., 40630.),
+    bench_case("passive, yaw-damper fault", params, Control.passive(), args.repeat, args.quick, rk4)
+    bench_case("controlled (1858, 40630, 1858, 40630), undelayed, fault", params, Control.feedback(PAPER_GAINS),
                args.repeat, args.quick, rk4)
 
     settings = SimulationSettings(step_s=STEP, duration_s=DURATION, decimation=0)
     initials = np.zeros((8, 12))
     initials[:, 0] = np.linspace(0.001, 0.008, 8)
-    t_seq = best_time(lambda: [simulate(params, SPEED, x, settings=settings) for x in initials], args.repeat)
-    t_batch = best_time(lambda: simulate_many(params, SPEED, initials, settings=settings, threads=2), args.repeat)
+    t_seq = best_time(lambda: [simulate(params, SPEED, x, settings=settings, configuration="passive")
+                               for x in initials], args.repeat)
+    t_batch = best_time(lambda: simulate_many(params, SPEED, initials, settings=settings, threads=2,
+                                              configuration="passive"), args.repeat)
     print("\nC++ batch, 8 passive runs of 10 s")
     print(f"{'8 sequential simulate calls':<46}{t_seq:>10.4f}")
     print(f"{'simulate_many, threads=2':<46}{t_batch:>10.4f}{t_seq / t_batch:>8.2f}x speed-up")

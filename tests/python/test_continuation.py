@@ -52,7 +52,7 @@ def test_cycles_integrated_forward_repeat_themselves(branch):
     stable = next(c for c in branch.cycles if c.stable and c.speed_kmh < 300)
     unstable = next(c for c in branch.cycles if not c.stable and c.amplitude_m > 0.004)
     for cycle, periods, tolerance in ((stable, 20, 1e-5), (unstable, 1, 1e-6)):
-        run = simulate(CASE.params(BASE), cycle.speed_kmh, cycle.state,
+        run = simulate(CASE.params(BASE), cycle.speed_kmh, cycle.state, configuration=CASE.configuration,
                        settings=SimulationSettings(step_s=cycle.period_s / 1000, duration_s=periods * cycle.period_s,
                                                    decimation=0, flange_margin_m=np.inf))
         assert np.max(np.abs(run.final_state - cycle.state)) <= tolerance * np.max(np.abs(cycle.state))
@@ -128,7 +128,7 @@ def test_delayed_cycles_integrated_forward_with_their_history_repeat_themselves(
         run = simulate_many(problem.params, cycle.speed_kmh, cycle.state, problem.gains, problem.delay_s,
                             settings=SimulationSettings(step_s=cycle.period_s / 1000, duration_s=periods * cycle.period_s,
                                                         decimation=0, flange_margin_m=np.inf),
-                            initial_histories=cycle.history)[0]
+                            initial_histories=cycle.history, configuration=problem.configuration)[0]
         assert np.max(np.abs(run.final_state - cycle.state)) <= tolerance * np.max(np.abs(cycle.state))
         assert np.max(np.abs(run.final_history - cycle.history)) <= tolerance * np.max(np.abs(cycle.history))
 

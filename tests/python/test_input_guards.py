@@ -93,22 +93,27 @@ def test_json_is_never_written_with_nan():
 
 def test_a_diverged_or_flange_exceeded_run_says_when_and_which_state():
     # The probe: a diverged run was described as "final amplitude 0.000 mm, growth died out".
-    run = simulate(FAULT, 350.0, 0.003, settings=SimulationSettings(duration_s=3.0, divergence_limit=0.005))
+    run = simulate(FAULT, 350.0, 0.003, configuration="passive",
+                   settings=SimulationSettings(duration_s=3.0, divergence_limit=0.005))
     assert run.status == "diverged" and not run.completed
     assert run.limit.limit == 0.005 and abs(run.limit.value) > 0.005
     assert run.limit.state in run.state_names and 0 < run.end_time_s < 3.0
     assert f"diverged at t = {run.end_time_s:.4g} s: {run.limit.state}" in run.describe_end()
-    flange = simulate(FAULT, 350.0, 0.003, settings=SimulationSettings(duration_s=3.0, flange_margin_m=0.0))
+    flange = simulate(FAULT, 350.0, 0.003, configuration="passive",
+                      settings=SimulationSettings(duration_s=3.0, flange_margin_m=0.0))
     assert flange.status == "flange_exceeded" and flange.limit.state in ("y_w1", "y_w2")
     assert abs(flange.limit.value) > FAULT.flange_clearance
-    assert simulate(FAULT, 350.0, 0.003, settings=SimulationSettings(duration_s=1.0)).limit is None
+    short = SimulationSettings(duration_s=1.0)
+    assert simulate(FAULT, 350.0, 0.003, configuration="passive", settings=short).limit is None
 
 
 def test_a_step_too_large_for_the_fastest_mode_is_refused_before_the_run():
     with pytest.raises(ValueError, match=r"step_s = 0.5 s is too large .* largest stable step is 0.0\d+ s"):
-        simulate(FAULT, 350.0, 0.003, settings=SimulationSettings(duration_s=1.0, step_s=0.5))
+        simulate(FAULT, 350.0, 0.003, configuration="passive",
+                 settings=SimulationSettings(duration_s=1.0, step_s=0.5))
     with pytest.raises(ValueError, match=r"step = 2 is outside the allowed range \(0, duration\] s"):
-        simulate(FAULT, 350.0, 0.003, settings=SimulationSettings(duration_s=1.0, step_s=2.0))
+        simulate(FAULT, 350.0, 0.003, configuration="passive",
+                 settings=SimulationSettings(duration_s=1.0, step_s=2.0))
     # The probe's gains of 1e12 are refused by their range; at 1e9, the top of it, the closed loop's
     # fastest mode (|lambda| = 8.3e3 1/s) needs a step below 0.34 ms.
     with pytest.raises(ValueError, match="too large for this model"):
@@ -120,7 +125,7 @@ def test_a_step_too_large_for_the_fastest_mode_is_refused_before_the_run():
 def test_a_run_too_large_to_keep_is_refused_with_its_size():
     settings = SimulationSettings(duration_s=1e5, step_s=5e-4, decimation=1)
     with pytest.raises(ValueError, match=r"would take \d+\.\d GiB \(limit 4 GiB\).*raise decimation"):
-        simulate(FAULT, 350.0, 0.003, settings=settings)
+        simulate(FAULT, 350.0, 0.003, configuration="passive", settings=settings)
 
 
 def test_empty_batches_give_empty_results():
@@ -132,8 +137,8 @@ def test_empty_batches_give_empty_results():
     assert eigenvalues(FAULT, 350.0, none).shape == (0, 16)
     assert delayed_index(FAULT, 350.0, none, 0.015).zeta_max.shape == (0,)
     assert delayed_index(FAULT, 350.0, PAPER_GAINS, []).zeta_max.shape == (0,)
-    assert simulate_many(FAULT, [], np.zeros(12)) == []
-    assert simulate_many(FAULT, 350.0, np.zeros((0, 12))) == []
+    assert simulate_many(FAULT, [], np.zeros(12), configuration="passive") == []
+    assert simulate_many(FAULT, 350.0, np.zeros((0, 12)), configuration="passive") == []
     assert zeta_max(FAULT, 350.0, None) == zeta_max(FAULT, 350.0)  # None stays the open loop
 
 
@@ -167,7 +172,8 @@ def test_counts_are_integers_not_rounded():
     with pytest.raises(ValueError, match=r"decimation = 2.5 must be an integer"):
         SimulationSettings(decimation=2.5).core()
     with pytest.raises(ValueError, match=r"threads = 1.5 must be an integer"):  # was a raw pybind11 TypeError
-        simulate_many(FAULT, 350.0, np.zeros(12), settings=SimulationSettings(duration_s=0.1), threads=1.5)
+        simulate_many(FAULT, 350.0, np.zeros(12), configuration="passive",
+                      settings=SimulationSettings(duration_s=0.1), threads=1.5)
     assert delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=np.int64(20)).zeta_max == \
         delayed_index(FAULT, 350.0, PAPER_GAINS, 0.015, nodes=20.0).zeta_max
 

@@ -8,7 +8,8 @@ import pytest
 
 from bogie import PAPER_GAINS, BogieParameters
 from bogie.nonlinear.bifurcation import mode_states
-from bogie.linear.model import configuration_for
+from bogie.linear.control import Control
+from bogie.linear.model import state_names
 from bogie.delay import delayed_eigenvalues
 from bogie.nonlinear import ContactGeometry, Disturbance, SimulationSettings, simulate, simulate_many, wheel_rail_rhs
 from bogie.linear.numpy_reference import NonlinearNumpyModel
@@ -19,17 +20,18 @@ FAULT = BogieParameters().with_yaw_damper_fault()
 LINEAR_LIMIT = FAULT.replace(friction_coefficient=1e3, conicity_quadratic=0.0, flange_stiffness=0.0)
 
 
-@pytest.mark.parametrize("gains", [None, PAPER_GAINS])
-def test_right_hand_side_matches_an_independent_numpy_model(gains):
+@pytest.mark.parametrize("control", [Control.passive(), Control.open_loop(), Control.feedback(PAPER_GAINS)])
+def test_right_hand_side_matches_an_independent_numpy_model(control):
     # States from small (linear creep) to large (saturated creep, flange contact): the C++ model and
     # the NumPy one, written separately from the same equations, agree to rounding.
     rng = np.random.default_rng(7)
-    n = 12 if gains is None else 16
-    reference = NonlinearNumpyModel.of(FAULT, 350.0, gains)
+    gains, configuration = control.gains, control.configuration
+    reference = NonlinearNumpyModel.of(FAULT, 350.0, gains, configuration)
     for scale in (1e-5, 1e-3, 1.2e-2):
-        x = rng.normal(size=n) * scale
+        x = rng.normal(size=len(state_names(configuration))) * scale
         expected = reference.rhs(0.0, x)
-        assert np.max(np.abs(wheel_rail_rhs(FAULT, 350.0, x, gains) - expected)) <= 1e-12 * np.max(np.abs(expected))
+        rhs = wheel_rail_rhs(FAULT, 350.0, x, gains, configuration=configuration)
+        assert np.max(np.abs(rhs - expected)) <= 1e-12 * np.max(np.abs(expected))
 
 
 def _envelope(times, y, start_s):
@@ -46,11 +48,12 @@ def _envelope(times, y, start_s):
     return rate, 2 * np.pi / np.mean(np.diff(peak_t))
 
 
-@pytest.mark.parametrize("speed_kmh, gains, delay_s", [
-    (300.0, None, 0.0), (360.0, None, 0.0), (450.0, PAPER_GAINS, 0.0), (560.0, PAPER_GAINS, 0.0),
-    (350.0, PAPER_GAINS, 0.015), (450.0, PAPER_GAINS, 0.015),
+@pytest.mark.parametrize("speed_kmh, control", [
+    (300.0, Control.passive()), (360.0, Control.passive()), (450.0, Control.feedback(PAPER_GAINS)),
+    (560.0, Control.feedback(PAPER_GAINS)), (350.0, Control.feedback(PAPER_GAINS, 0.015)),
+    (450.0, Control.feedback(PAPER_GAINS, 0.015)),
 ])
-def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, gains, delay_s):
+def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, control):
     # In the linear limit a small motion started along the hunting mode settles on the rightmost
     # root: its envelope's rate and its frequency must be those of the eigen-analysis (the CTA's
     # rightmost root with delay). Measured: both agree to 1e-10 .. 2e-9 (RK4 at 2.5e-4 s, peak
@@ -58,15 +61,16 @@ def test_small_motions_grow_or_decay_as_the_linear_analysis_predicts(speed_kmh, 
     # 1e-10 m so that the fastest-growing motion (rate 1.96 1/s at 560 km/h: e^11.8 = 1.3e5 in 6 s)
     # stays where friction at the top of its range (1e3) saturates nothing: at 1e-6 m and the
     # faster rate the test failed (rate off by 7e-4), at 1e-10 m it passes by the margin above.
+    gains, delay_s, configuration = control.gains, control.delay_s, control.configuration
     if delay_s:
         values = delayed_eigenvalues(LINEAR_LIMIT, speed_kmh, gains, delay_s)
         values = values[np.abs(values.imag) < 2 * np.pi * 60]
     else:
-        values = eigenvalues(LINEAR_LIMIT, speed_kmh, gains, configuration_for(gains))
+        values = eigenvalues(LINEAR_LIMIT, speed_kmh, gains, configuration)
     values = values[values.imag > 1.0]
     root = values[np.argmax(values.real)]
-    x0 = mode_states(LINEAR_LIMIT, speed_kmh, gains, [1e-10])[0]
-    run = simulate(LINEAR_LIMIT, speed_kmh, x0, gains, delay_s,
+    x0 = mode_states(LINEAR_LIMIT, speed_kmh, gains, [1e-10], configuration)[0]
+    run = simulate(LINEAR_LIMIT, speed_kmh, x0, gains, delay_s, configuration=configuration,
                    settings=SimulationSettings(step_s=2.5e-4, duration_s=6.0, decimation=1, flange_margin_m=math.inf))
     assert run.status == "completed"
     rate, omega = _envelope(run.times_s, run.state("y_w1"), 2.0)
@@ -104,11 +108,12 @@ def test_limit_cycle_amplitude_and_period_converge_at_fourth_order(conicity_quad
     # 4 s; errors against h = 1.25e-4 s must fall about 16 times per halving (measured 14-20; a
     # step across the kink would lower the order).
     params = FAULT.replace(conicity_quadratic=conicity_quadratic)
-    settle = simulate(params, 350.0, 0.003, settings=SimulationSettings(step_s=2.5e-4, duration_s=60.0, decimation=0))
+    settle = simulate(params, 350.0, 0.003, configuration="passive",
+                      settings=SimulationSettings(step_s=2.5e-4, duration_s=60.0, decimation=0))
     assert settle.status == "completed" and abs(settle.amplitude_m / settle.previous_amplitude_m - 1) < 1e-6
 
     def measures(h):
-        run = simulate(params, 350.0, settle.final_state,
+        run = simulate(params, 350.0, settle.final_state, configuration="passive",
                        settings=SimulationSettings(step_s=h, duration_s=4.0, decimation=1, window_s=1.0))
         return np.array(_cycle_measures(run))
 
@@ -132,7 +137,7 @@ def test_a_contact_table_reproduces_the_polynomial_it_samples():
     table = ContactGeometry.table(y, 2 * (0.15 + 1000 * y**2) * y)
     assert table.conicity_at_centre == pytest.approx(0.15, rel=1e-6)
     # The table (a spline) against the default geometry (the parameters' polynomial).
-    runs = [simulate(FAULT, 350.0, 0.004, geometry=g, settings=SimulationSettings(duration_s=3.0))
+    runs = [simulate(FAULT, 350.0, 0.004, geometry=g, settings=SimulationSettings(duration_s=3.0), configuration="passive")
             for g in (None, table)]
     assert np.max(np.abs(runs[1].states - runs[0].states)) <= 1e-9 * np.max(np.abs(runs[0].states))
     # Any polynomial, odd terms included: rho(y) = (c0 + c1 y + c2 y^2) y.
@@ -154,8 +159,9 @@ def test_a_geometry_file_is_read(tmp_path):
 def test_a_track_disturbance_excites_the_bogie_at_rest():
     rest = np.zeros(12)
     pulse = Disturbance.impulse(0.002, 0.02, start_s=0.1)
-    quiet = simulate(FAULT, 300.0, rest, settings=SimulationSettings(duration_s=1.0))
-    kicked = simulate(FAULT, 300.0, rest, disturbance=pulse, settings=SimulationSettings(duration_s=1.0))
+    quiet = simulate(FAULT, 300.0, rest, settings=SimulationSettings(duration_s=1.0), configuration="passive")
+    kicked = simulate(FAULT, 300.0, rest, disturbance=pulse, settings=SimulationSettings(duration_s=1.0),
+                      configuration="passive")
     assert np.max(np.abs(quiet.states)) == 0.0
     assert np.max(np.abs(kicked.state("y_w1")[kicked.times_s < 0.1])) == 0.0
     assert np.max(np.abs(kicked.state("y_w1"))) > 1e-4
@@ -167,7 +173,7 @@ def test_a_track_disturbance_excites_the_bogie_at_rest():
 
 def test_outcomes_are_reported_with_their_time():
     no_flange = FAULT.replace(flange_stiffness=0.0)
-    run = simulate(no_flange, 400.0, 0.002, settings=SimulationSettings(duration_s=20.0))
+    run = simulate(no_flange, 400.0, 0.002, settings=SimulationSettings(duration_s=20.0), configuration="passive")
     assert run.status == "flange_exceeded" and run.end_time_s < 20.0
     assert np.all(np.isfinite(run.states)) and run.times_s[-1] == run.end_time_s
     unstable = simulate(FAULT, 200.0, 0.001, gains=(-2e5, -2e5, -2e5, -2e5),
@@ -180,7 +186,8 @@ def test_outcomes_are_reported_with_their_time():
     (lambda: simulate(FAULT, 350.0, settings=SimulationSettings(step_s=0.0)), "step"),
     (lambda: simulate(FAULT, 350.0, settings=SimulationSettings(step_s=-1e-4)), "step"),
     (lambda: simulate(FAULT.replace(friction_coefficient=0.0), 350.0), "friction_coefficient"),
-    (lambda: simulate(FAULT, 350.0, np.zeros(16)), "initial state has 16 entries"),
+    (lambda: simulate(FAULT, 350.0, np.zeros(16), configuration="passive"), "initial state has 16 entries"),
+    (lambda: simulate(FAULT, 350.0, gains=PAPER_GAINS, configuration="passive"), "passive"),
     (lambda: simulate(FAULT, 350.0, delay_s=0.01), "delay"),
     (lambda: simulate(FAULT, 350.0, gains=PAPER_GAINS, delay_s=-0.01), "delay"),
     (lambda: simulate(FAULT, -5.0), "speed"),

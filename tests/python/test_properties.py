@@ -20,6 +20,7 @@ from bogie import BogieParameters
 from bogie.cli import main
 from bogie.delay import delayed_index
 from bogie.nonlinear import SimulationSettings, simulate
+from bogie.linear.control import Control
 from bogie.linear.stability import eigenvalues, modal_analysis, zeta_max
 
 SPECS = {spec["name"]: spec for spec in bogie.PARAMETER_SPECS}
@@ -102,9 +103,10 @@ def test_the_delayed_index_is_finite(params, speed, gains, delay):
 @settings(max_examples=20, deadline=None, derandomize=True)
 @given(params=parameter_sets, speed=speeds, controlled=st.booleans())
 def test_a_short_nonlinear_run_is_finite_or_refused_before_it_starts(params, speed, controlled):
-    gains = bogie.PAPER_GAINS if controlled else None
+    control = Control.feedback(bogie.PAPER_GAINS) if controlled else Control.passive()
     try:
-        run = simulate(params, speed, 0.003, gains, settings=SimulationSettings(duration_s=0.1, decimation=10))
+        run = simulate(params, speed, 0.003, control.gains, configuration=control.configuration,
+                       settings=SimulationSettings(duration_s=0.1, decimation=10))
     except ValueError as error:
         assert "step_s" in str(error)  # the only refusal for in-range input: a step too large
         return

@@ -52,9 +52,16 @@ def results(tmp_path_factory):
                       TimeHistories, folder / "e"),
     }
     import bogie
-    from bogie.delay import delayed_index, delayed_root_locus
+    from bogie.delay import delay_system, delayed_eigenvalues, delayed_index, delayed_root_locus, refine_roots
     from bogie.design.optimize import optimize_gains
     from bogie.nonlinear import SimulationSettings, simulate
+    from bogie.nonlinear.continuation import Cycle
+
+    front = optimize_gains(FAULT, population=8, generations=2)
+    cta_roots = delayed_eigenvalues(FAULT, 350.0, PAPER_GAINS, 0.015)
+    # A cycle of a delayed case: complex multipliers and a history of forces, as continuation makes them.
+    cycle = Cycle(400.0, 0.21, np.linspace(-1e-3, 1e-3, 16), 0.011, np.array([1.0 + 0j, 0.4 + 0.3j, 0.4 - 0.3j]),
+                  2e-12, 4, True, np.arange(18.0).reshape(9, 2))
 
     low_level = {
         "modes": bogie.modal_analysis(FAULT, 350.0, PAPER_GAINS),
@@ -62,7 +69,11 @@ def results(tmp_path_factory):
         "root_locus": bogie.root_locus(FAULT, (100.0, 300.0, 500.0), PAPER_GAINS, label="paper's gains"),
         "delayed_locus": delayed_root_locus(FAULT, (300.0, 400.0), PAPER_GAINS, 0.015, label="15 ms"),
         "delay_index": delayed_index(FAULT, np.array([300.0, 400.0]), PAPER_GAINS, 0.015),
-        "front": optimize_gains(FAULT, population=8, generations=2),
+        "front": front,
+        "selected_design": front.select(),
+        "refined_roots": refine_roots(*delay_system(FAULT, 350.0, PAPER_GAINS), 0.015,
+                                      cta_roots[np.argsort(-cta_roots.real)][:4]),
+        "cycle": cycle,
         "simulation": simulate(FAULT, 350.0, 0.003, PAPER_GAINS, 0.015, settings=SimulationSettings(duration_s=0.5)),
     }
     for name, result in low_level.items():
@@ -71,7 +82,8 @@ def results(tmp_path_factory):
     return made
 
 
-LOW_LEVEL = ["modes", "critical_speed", "root_locus", "delayed_locus", "delay_index", "front", "simulation"]
+LOW_LEVEL = ["modes", "critical_speed", "root_locus", "delayed_locus", "delay_index", "front", "selected_design",
+             "refined_roots", "cycle", "simulation"]
 
 
 @pytest.mark.parametrize("name", ["critical", "report", "locus", "accuracy", "histories", *LOW_LEVEL])
@@ -94,7 +106,7 @@ def test_load_refuses_another_kind_and_another_version(results, tmp_path):
 
 
 @pytest.mark.parametrize("name", ["report", "locus", "accuracy", "histories", "root_locus", "delayed_locus", "front",
-                                  "simulation"])
+                                  "refined_roots", "cycle", "simulation"])
 def test_plot_returns_one_figure_on_new_or_given_axes(results, name):
     import matplotlib.pyplot as plt
 

@@ -170,7 +170,7 @@ def test_a_last_line_without_newline_is_dropped_only_if_it_is_cut(tmp_path, tail
     _sweep(store)
     store.write_bytes(store.read_bytes() + tail)
     if refused:
-        with pytest.raises(ValueError, match=rf"line 14: not a record"):
+        with pytest.raises(ValueError, match=r"line 14: not a record"):
             _sweep(store)
     else:
         assert _sweep(store).computed == 0 and not store.read_bytes().endswith(tail)

@@ -49,17 +49,21 @@ class Result:
     FIGURE_DPI: ClassVar[int] = 110
     #: The layout of the JSON file; bump it when a field changes meaning or shape.
     SCHEMA_VERSION: ClassVar[int] = 1
+    #: Fields of complex numbers (arrays): saved as [re, im] pairs (:func:`complex_pairs`).
+    COMPLEX: ClassVar[tuple[str, ...]] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """Every saved field, JSON-ready (nested results by their own ``to_dict``). A field declared
         with :func:`unsaved` is left out (data kept in other files, such as the CSV tables)."""
-        return {f.name: _plain(getattr(self, f.name)) for f in dataclasses.fields(self) if f.metadata.get("saved", True)}
+        return {f.name: complex_pairs(getattr(self, f.name)) if f.name in self.COMPLEX else _plain(getattr(self, f.name))
+                for f in dataclasses.fields(self) if f.metadata.get("saved", True)}
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]):
         """The result of :meth:`to_dict` (keys that are not fields, such as the schema, are ignored)."""
         hints = typing.get_type_hints(cls)
         names = {f.name for f in dataclasses.fields(cls)}
+        data = {**data, **{name: from_pairs(data[name]) for name in cls.COMPLEX if name in data}}
         return cls(**{name: _restore(hints[name], value) for name, value in data.items() if name in names})
 
     def to_json(self) -> str:

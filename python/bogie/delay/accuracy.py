@@ -26,13 +26,31 @@ def delay_system(params: BogieParameters | None, speed_kmh: float, gains: Sequen
 
 
 @dataclasses.dataclass(frozen=True)
-class RefinedRoots:
-    """Roots of the characteristic equation refined by Newton's method."""
+class RefinedRoots(Result):
+    """Roots of the characteristic equation refined by Newton's method (``refined_roots.json``:
+    the complex roots as [re, im] pairs)."""
+
+    FILE = "refined_roots.json"
+    COMPLEX = ("roots",)
 
     roots: np.ndarray  #: [rad/s]
     residuals: np.ndarray  #: smallest singular value of M(lambda) relative to |M(lambda)|
     iterations: np.ndarray
     converged: np.ndarray
+
+    def plot(self, ax=None):
+        """The roots in the complex plane, the unconverged ones marked; returns the figure."""
+        figure, axes = new_axes(ax, size=(5, 4))
+        ax = axes[0, 0]
+        done = self.converged.astype(bool)
+        ax.plot(self.roots.real[done], self.roots.imag[done] / (2 * np.pi), "o", label="converged")
+        if not done.all():
+            ax.plot(self.roots.real[~done], self.roots.imag[~done] / (2 * np.pi), "x", color="tab:red",
+                    label="not converged")
+        ax.set_xlabel("Re(lambda) [1/s]")
+        ax.set_ylabel("Im(lambda) / 2 pi [Hz]")
+        ax.legend(fontsize=8)
+        return figure
 
 
 def refine_roots(A0: np.ndarray, A1: np.ndarray, tau: float, guesses: Sequence[complex],
@@ -102,7 +120,8 @@ class NodeConvergence(Result):
         return figure
 
 
-def node_convergence(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015,
+def node_convergence(params: BogieParameters | None = None, speed_kmh: float = 350.0,
+                     gains: Sequence[float] | None = None, delay_s: float = 0.015,
                      nodes: Sequence[int] = (5, 10, 15, 20, 30, 40), band_hz: float = DEFAULT_BAND_HZ,
                      form: str = "reduced") -> NodeConvergence:
     """The band-limited index and the unrestricted zeta_max against the number of nodes N."""
@@ -124,20 +143,12 @@ class CtaAccuracy(Result):
     FILE = "cta_accuracy.json"
     FIGURE = "cta_accuracy.png"
     FIGURE_DPI = 120
+    COMPLEX = ("reference",)
 
     nodes: np.ndarray  #: (k,)
     reference: np.ndarray  #: the refined roots (upper conjugates) [rad/s]
     residuals: np.ndarray  #: their residuals sigma_min(M) / |M|
     errors: dict[str, np.ndarray]  #: form -> (k,) largest relative error over the reference roots
-
-    def to_dict(self) -> dict:
-        """Every field, the complex roots as [re, im] pairs."""
-        return {**super().to_dict(), "reference": [[r.real, r.imag] for r in self.reference]}
-
-    @classmethod
-    def from_dict(cls, data: dict) -> "CtaAccuracy":
-        roots = np.array([complex(*pair) for pair in data["reference"]])
-        return super().from_dict({**data, "reference": roots})
 
     def write_files(self, folder) -> None:
         """``cta_accuracy.csv``: the errors by N."""

@@ -37,6 +37,16 @@ DEFAULT_BAND_HZ: float = round(_core.delay.DEFAULT_BAND / (2 * np.pi), 9)  # 60 
 FORMS: tuple[str, ...] = tuple(CTA_FORMS)  # ("reduced", "full")
 #: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
 MIN_RESOLVED_DELAY_S: float = _core.delay.MIN_RESOLVED_DELAY
+#: The gains of no feedback (the CTA always builds the feedback loop).
+NO_FEEDBACK: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
+
+
+def feedback_rows(gains: Sequence[float] | np.ndarray | None) -> np.ndarray:
+    """Gains as ``(n, 4)`` rows; ``None`` (no feedback, see :mod:`bogie.linear.control`) is the zero
+    row: the delay then acts on nothing, and the loop is the open one."""
+    return gains_array(NO_FEEDBACK if gains is None else gains)
+
+
 @dataclasses.dataclass(frozen=True)
 class DelayIndex(Result):
     """Band-limited stability index of the delayed closed loop (scalars or arrays of cases;
@@ -63,7 +73,7 @@ class DelayIndex(Result):
 def delayed_index(
     params: BogieParameters | Sequence[BogieParameters] | None = None,
     speed_kmh: float | np.ndarray = 350.0,
-    gains: Sequence[float] | np.ndarray = (0.0, 0.0, 0.0, 0.0),
+    gains: Sequence[float] | np.ndarray | None = None,
     delay_s: float | np.ndarray = 0.015,
     nodes: int = DEFAULT_NODES,
     band_hz: float = DEFAULT_BAND_HZ,
@@ -86,13 +96,13 @@ def delayed_index(
     neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
     if is_empty_batch(params, speed_kmh, gains, delay_s):
         return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
-    table = _core.delay.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+    table = _core.delay.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), feedback_rows(gains),
                                             delays_s(delay_s), nodes, band, core_form, neutral_tolerance, threads,
                                             check_nodes_for(nodes) if check else 0)
     spread = table[:, 3] if check else None
     if check:
         warn_unconverged(spread, nodes, "delayed_index")
-    if is_scalar_call(params, speed_kmh, gains) and gains is not None and np.ndim(delay_s) == 0:
+    if is_scalar_call(params, speed_kmh, gains) and np.ndim(delay_s) == 0:
         return DelayIndex(float(table[0, 0]), float(table[0, 1]), int(table[0, 2]),
                           float(spread[0]) if check else None)
     return DelayIndex(table[:, 0], table[:, 1], table[:, 2].astype(int), spread)
@@ -106,7 +116,7 @@ def delayed_zeta_max(*args, **kwargs) -> float | np.ndarray:
 def delayed_eigenvalues(
     params: BogieParameters | None = None,
     speed_kmh: float = 350.0,
-    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    gains: Sequence[float] | None = None,
     delay_s: float = 0.015,
     nodes: int = DEFAULT_NODES,
     form: str = "reduced",
@@ -116,11 +126,11 @@ def delayed_eigenvalues(
     return _core.linear.eigenvalues(matrix)
 
 
-def delay_matrix(params=None, speed_kmh=350.0, gains=(0.0, 0.0, 0.0, 0.0), delay_s=0.015, nodes=DEFAULT_NODES,
-                 form="reduced") -> np.ndarray:
+def delay_matrix(params: BogieParameters | None = None, speed_kmh: float = 350.0, gains: Sequence[float] | None = None,
+                 delay_s: float = 0.015, nodes: int = DEFAULT_NODES, form: str = "reduced") -> np.ndarray:
     """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
     core_form = cta_form(form)
-    return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
+    return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), feedback_rows(gains),
                                              delays_s(delay_s), 0, cta_nodes(nodes), _core.delay.DEFAULT_BAND,
                                              core_form)
 
@@ -178,7 +188,7 @@ class DelayedRootLocus(Result):
 def delayed_root_locus(
     params: BogieParameters | None = None,
     speeds_kmh: Sequence[float] = np.linspace(20.0, 600.0, 30),
-    gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0),
+    gains: Sequence[float] | None = None,
     delay_s: float = 0.015,
     nodes: int = DEFAULT_NODES,
     band_hz: float = DEFAULT_BAND_HZ,
@@ -200,7 +210,7 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
     """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
     root's index (the rule of the undelayed analysis), from one C++ batch."""
     band = band_rad_per_s(band_hz)
-    cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains),
+    cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), feedback_rows(gains),
                                             delays_s(delay_s), cta_nodes(nodes), band, _core.delay.CtaForm.reduced, 0)
     for speed, modes in zip(speeds, cases):
         inside = (np.abs(modes.values.imag) <= band) & (np.abs(modes.values) > DEFAULT_NEUTRAL_TOLERANCE)
@@ -209,7 +219,7 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
 
 
 def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float = 350.0,
-                         gains: Sequence[float] = (0.0, 0.0, 0.0, 0.0), delay_s: float = 0.015,
+                         gains: Sequence[float] | None = None, delay_s: float = 0.015,
                          nodes: int = DEFAULT_NODES, band_hz: float = DEFAULT_BAND_HZ) -> tuple[complex, np.ndarray]:
     """The hunting root of the delayed loop (upper conjugate) [rad/s] and the state part of its
     eigenvector, scaled so that its ``y_w1`` entry is 1: ``Re(A v e^(lambda t))`` is the linear

@@ -106,18 +106,17 @@ class GainDesignProblem(Problem):
 
 
 @dataclasses.dataclass(frozen=True)
-class SelectedDesign:
-    """The design of Eq. 13 taken from a Pareto set."""
+class SelectedDesign(Result):
+    """The design of Eq. 13 taken from a Pareto set (``selected_design.json``; no figure: the
+    front's shows it)."""
+
+    FILE = "selected_design.json"
 
     gains: tuple[float, float, float, float]  #: [k1, k2, k3, k4] [N/m, N s/m, N/m, N s/m]
     zeta_max: float  #: [-]
     effort: float  #: k1^2 + ... + k4^2
     zeta_set: float  #: max(min zeta_max of the front, zeta_limit)
     zeta_limit: float
-
-    def to_dict(self) -> dict[str, Any]:
-        """Gains, zeta_max, effort, zeta_set and zeta_limit, JSON-ready."""
-        return dataclasses.asdict(self)
 
 
 def select_design(gains: np.ndarray, zeta: np.ndarray, effort: np.ndarray,

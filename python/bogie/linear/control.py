@@ -1,12 +1,23 @@
 """What acts on the bogie besides its suspension: the oscillators and their feedback.
 
-One value object says it, so that "no control" has one meaning everywhere:
+"No control" has one meaning everywhere. Every entry point of the library that takes gains
+follows one rule:
+
+- ``gains``: the feedback gains ``[k1, k2, k3, k4]`` (or a batch of them); ``None`` is no
+  feedback, the same loop as zero gains;
+- ``configuration``: whether the two oscillators are attached: ``"with_oscillators"`` (the
+  default everywhere, linear and nonlinear) or ``"passive"``, the bogie of 6 DOF without them,
+  which takes no gains (``ValueError``);
+- ``delay_s``: the feedback's delay [s], which needs gains.
+
+Nothing infers the configuration from the gains: the passive bogie is always asked for by name.
+:class:`Control` bundles the three for one case, checks them together and derives the
+configuration (:attr:`Control.configuration`); the studies hold a ``Control`` and pass its
+``gains``, ``configuration`` and ``delay_s`` to the entry points:
 
 - :meth:`Control.passive`: the bogie without the oscillators (the model of 6 DOF);
 - :meth:`Control.open_loop`: the oscillators attached, no feedback (8 DOF, ``K_c = 0``);
 - :meth:`Control.feedback`: the oscillators with the gains ``[k1, k2, k3, k4]`` and a delay.
-
-The model's configuration is derived here and nowhere else (:attr:`Control.configuration`).
 """
 
 from __future__ import annotations

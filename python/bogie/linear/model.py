@@ -40,12 +40,6 @@ def state_names(configuration: str) -> tuple[str, ...]:
     return dofs + tuple(f"d{name}/dt" for name in dofs)
 
 
-def configuration_for(gains) -> str:
-    """The model that gains act on: ``"passive"`` (no oscillators) without gains, else
-    ``"with_oscillators"`` (the nonlinear studies attach the oscillators only to control them)."""
-    return "passive" if gains is None or np.size(gains) == 0 else "with_oscillators"
-
-
 def gains_array(gains: Sequence[float] | np.ndarray | None) -> np.ndarray:
     """Gains as an ``(n, 4)`` float array (``(0, 4)`` for none); ``ValueError`` for other shapes."""
     if gains is None:

@@ -10,7 +10,7 @@ import numpy as np
 from pymoo.core.problem import Problem
 
 from bogie._internal.units import kmh_to_ms
-from bogie.linear.model import LinearModel, configuration_for
+from bogie.linear.model import Configuration, LinearModel
 from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE
 
 
@@ -89,9 +89,10 @@ class NonlinearNumpyModel:
     flange: tuple[float, float]    # clearance [m], stiffness [N/m]
 
     @classmethod
-    def of(cls, params, speed_kmh: float, gains=None) -> "NonlinearNumpyModel":
-        """The NumPy nonlinear model of ``params`` at ``speed_kmh`` with ``gains`` (``None``: passive)."""
-        configuration = configuration_for(gains)
+    def of(cls, params, speed_kmh: float, gains=None,
+           configuration: Configuration = "with_oscillators") -> "NonlinearNumpyModel":
+        """The NumPy nonlinear model of ``params`` at ``speed_kmh`` with ``gains`` (``None``: no
+        feedback) on ``configuration``."""
         model = LinearModel(params, speed_kmh, configuration)
         n = model.M.shape[0]
         inverse_mass = 1.0 / np.diag(model.M)

@@ -48,7 +48,8 @@ def zeta_max(
 
     Any of ``params`` (a sequence), ``speed_kmh`` (an array) and ``gains`` (shape ``(n, 4)``) may
     hold n cases; size-1 inputs broadcast. One C++ call, all cores (``threads=0``), GIL released.
-    ``gains=None`` is the open loop (oscillators attached, no control). Returns a float for a single
+    ``gains=None`` is no feedback; ``configuration`` says whether the oscillators are attached (the
+    rule of :mod:`bogie.linear.control`). Returns a float for a single
     case, else an array of shape ``(n,)`` (empty when any batch input is empty).
     """
     if is_empty_batch(params, speed_kmh, gains):

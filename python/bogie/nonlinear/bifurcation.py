@@ -29,9 +29,9 @@ from typing import Any, Mapping, Sequence
 import numpy as np
 
 from bogie._internal.result import Result, new_axes
-from bogie.linear.model import configuration_for
 from bogie.nonlinear.simulation import ContactGeometry, SimulationSettings, initial_state, simulate_many
 from bogie.nonlinear.cases import NonlinearCase, require_gains
+from bogie.linear.model import Configuration
 from bogie.linear.parameters import BogieParameters
 from bogie.linear.stability import hunting_mode_shape
 from bogie.sweep import Grid, Progress, run_sweep
@@ -76,9 +76,10 @@ def classify(status: str, amplitude_m: float, previous_m: float) -> int:
     return CYCLE
 
 
-def mode_states(params: BogieParameters, speed_kmh: float, gains, amplitudes_m: Sequence[float]) -> np.ndarray:
-    """Initial states ``A Re(v)`` along the hunting mode, one row per amplitude ``A`` of ``y_w1`` [m]."""
-    configuration = configuration_for(gains)
+def mode_states(params: BogieParameters, speed_kmh: float, gains, amplitudes_m: Sequence[float],
+                configuration: Configuration = "with_oscillators") -> np.ndarray:
+    """Initial states ``A Re(v)`` along the hunting mode, one row per amplitude ``A`` of ``y_w1`` [m]
+    (``gains=None``: no feedback; ``configuration`` as in :mod:`bogie.linear.control`)."""
     shape = hunting_mode_shape(params, speed_kmh, gains, configuration).real
     return np.outer(np.asarray(amplitudes_m, dtype=float), shape)
 
@@ -90,11 +91,12 @@ def _geometry(settings: Mapping[str, Any]) -> ContactGeometry | None:
 def _runs(case: Mapping[str, Any], speed_kmh: float, settings: Mapping[str, Any]) -> list:
     params = BogieParameters.from_dict(case["params"])
     if settings["initial"] == "mode":
-        states = mode_states(params, speed_kmh, case["gains"], settings["amplitudes_m"])
+        states = mode_states(params, speed_kmh, case["gains"], settings["amplitudes_m"], case["configuration"])
     else:  # "offset": the front wheelset displaced, everything else at rest
-        states = np.array([initial_state(configuration_for(case["gains"]), a) for a in settings["amplitudes_m"]])
+        states = np.array([initial_state(case["configuration"], a) for a in settings["amplitudes_m"]])
     return simulate_many(params, speed_kmh, states, case["gains"], case["delay_s"], geometry=_geometry(settings),
-                         settings=SimulationSettings(**settings["simulation"]), threads=1)
+                         settings=SimulationSettings(**settings["simulation"]), threads=1,
+                         configuration=case["configuration"])
 
 
 def _outcome(run) -> int:
@@ -122,10 +124,10 @@ def _follow_branch(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dic
 
     def run(speed: float, state: np.ndarray):
         r = simulate_many(params, speed, state, case["gains"], case["delay_s"], geometry=_geometry(settings),
-                          settings=simulation, threads=1)[0]
+                          settings=simulation, threads=1, configuration=case["configuration"])[0]
         return _outcome(r), r
 
-    start = mode_states(params, speeds[0], case["gains"], [max(settings["amplitudes_m"])])[0]
+    start = mode_states(params, speeds[0], case["gains"], [max(settings["amplitudes_m"])], case["configuration"])[0]
     outcome, r = run(speeds[0], start)
     if outcome in (DECAYS, FLANGE_EXCEEDED, DIVERGED):  # the brute-force run found a cycle here
         raise RuntimeError(f"case {point['case']}: the cycle at {speeds[0]} km/h was not reproduced ({OUTCOMES[outcome]})")
@@ -244,8 +246,9 @@ class BifurcationDiagram(Result):
 
 
 def _case_settings(case: NonlinearCase, base: BogieParameters) -> dict[str, Any]:
-    return {"params": case.params(base).to_dict(), "gains": list(case.gains) if case.gains is not None else None,
-            "delay_s": case.delay_s}
+    control = case.control
+    return {"params": case.params(base).to_dict(), "configuration": control.configuration,
+            "gains": list(control.gains) if control.gains is not None else None, "delay_s": control.delay_s}
 
 
 def bifurcation_diagrams(
@@ -391,10 +394,12 @@ def ramp_test(
         raise ValueError(f"speeds must satisfy 0 < end_speed_kmh < start_speed_kmh, got {end_speed_kmh}, {start_speed_kmh}")
     if not (np.isfinite(threshold_m) and threshold_m > 0):
         raise ValueError(f"threshold_m = {threshold_m} is outside the allowed range (0, inf)")
-    params = case.params(base)
-    settle = simulate_many(params, start_speed_kmh, initial_state(case.configuration, initial_amplitude_m), case.gains,
-                           case.delay_s, geometry=geometry, settings=SimulationSettings(step_s=step_s, duration_s=settle_s, decimation=0,
-                                                                     window_s=min(2.0, settle_s / 2)))[0]
+    params, control = case.params(base), case.control
+    settle = simulate_many(params, start_speed_kmh, initial_state(control.configuration, initial_amplitude_m),
+                           control.gains, control.delay_s, geometry=geometry,
+                           settings=SimulationSettings(step_s=step_s, duration_s=settle_s, decimation=0,
+                                                       window_s=min(2.0, settle_s / 2)),
+                           configuration=control.configuration)[0]
     empty = np.zeros(0)
     if settle.status != "completed":
         return RampTest(case.name, start_speed_kmh, end_speed_kmh, rate_kmh_per_s, threshold_m, None, settle.status, empty,
@@ -404,9 +409,10 @@ def ramp_test(
                         "not_hunting_at_start", empty, empty, empty)
     # The settled state carries over; the delay history restarts constant (a small kick only).
     duration = (end_speed_kmh - start_speed_kmh) / rate_kmh_per_s
-    run = simulate_many(params, start_speed_kmh, settle.final_state, case.gains, case.delay_s, geometry=geometry,
+    run = simulate_many(params, start_speed_kmh, settle.final_state, control.gains, control.delay_s, geometry=geometry,
                         settings=SimulationSettings(step_s=step_s, duration_s=duration, decimation=4,
-                                                    speed_rate_kmh_per_s=rate_kmh_per_s, window_s=1.0))[0]
+                                                    speed_rate_kmh_per_s=rate_kmh_per_s, window_s=1.0),
+                        configuration=control.configuration)[0]
     y = run.state("y_w1")
     speeds = run.speeds_kmh
     above = np.flatnonzero(np.abs(y) >= threshold_m)

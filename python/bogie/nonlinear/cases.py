@@ -12,7 +12,8 @@ from __future__ import annotations
 import dataclasses
 from typing import Sequence
 
-from bogie.linear.model import PAPER_GAINS, configuration_for
+from bogie.linear.control import Control
+from bogie.linear.model import PAPER_GAINS, Configuration
 from bogie.linear.parameters import BogieParameters
 
 #: The paper's nonlinear critical speeds [km/h] (section 6, Fig. 11), by case family.
@@ -29,7 +30,10 @@ DESIGN_SPEED_KMH = 350.0
 
 @dataclasses.dataclass(frozen=True)
 class NonlinearCase:
-    """One condition: the bogie (fault state, oscillator), the gains (``None``: passive) and delay."""
+    """One condition: the bogie (fault state, oscillator or none), the feedback gains and delay.
+
+    A case without an oscillator is the passive bogie; a case with one is controlled, and gets its
+    gains from :func:`with_gains` (its :attr:`control` needs them)."""
 
     name: str
     title: str
@@ -39,9 +43,18 @@ class NonlinearCase:
     gains: tuple[float, float, float, float] | None = None
 
     @property
-    def configuration(self) -> str:
-        """The model: ``"passive"`` without gains, else ``"with_oscillators"``."""
-        return configuration_for(self.gains)
+    def control(self) -> Control:
+        """What acts on the bogie: :meth:`Control.passive` without an oscillator, else the feedback
+        with the case's gains and delay (``ValueError`` for a case without its gains yet)."""
+        if self.oscillator is None:
+            return Control.passive()
+        require_gains([self])
+        return Control.feedback(self.gains, self.delay_s)
+
+    @property
+    def configuration(self) -> Configuration:
+        """The model of :attr:`control`: ``"passive"`` or ``"with_oscillators"``."""
+        return self.control.configuration
 
     def params(self, base: BogieParameters) -> BogieParameters:
         """The case's parameters: ``base`` with its fault state and oscillator suspension."""
@@ -50,18 +63,14 @@ class NonlinearCase:
             params = params.replace(oscillator_frequency=self.oscillator[0], oscillator_damping_ratio=self.oscillator[1])
         return params
 
-    @property
-    def control_delay_s(self) -> float:
-        """The delay in the control [s]: the case's delay when it has gains, else 0."""
-        return self.delay_s if self.gains is not None else 0.0
-
     def linear_critical_speed(self, base: BogieParameters, speed_range_kmh: tuple[float, float] = (20.0, 1000.0)):
         """The case's linear critical speed (:class:`bogie.linear.stability.CriticalSpeed`; by the CTA
         with its delay)."""
         from bogie.linear.stability import critical_speed
 
-        return critical_speed(self.params(base), self.gains, self.configuration, speed_range_kmh=speed_range_kmh,
-                              delay_s=self.control_delay_s or None)
+        control = self.control
+        return critical_speed(self.params(base), control.gains, control.configuration, speed_range_kmh=speed_range_kmh,
+                              delay_s=control.delay_s or None)
 
     @property
     def paper_nonlinear_critical_kmh(self) -> float | None:

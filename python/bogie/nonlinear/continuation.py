@@ -33,7 +33,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
-from bogie._internal.result import Result, complex_pairs, from_pairs, new_axes
+from bogie._internal.result import Result, new_axes
 from bogie.linear.model import LinearModel, state_names
 from bogie.nonlinear.simulation import Simulation, SimulationSettings, history_nodes, simulate_many
 from bogie.nonlinear.cases import NonlinearCase
@@ -44,8 +44,12 @@ SPEED_SCALE_KMH = 100.0
 
 
 @dataclasses.dataclass(frozen=True)
-class Cycle:
-    """A converged (or failed) periodic orbit at one speed."""
+class Cycle(Result):
+    """A converged (or failed) periodic orbit at one speed (``cycle.json``; its figure: the Floquet
+    multipliers against the unit circle)."""
+
+    FILE = "cycle.json"
+    COMPLEX = ("multipliers",)
 
     speed_kmh: float
     period_s: float
@@ -74,6 +78,31 @@ class Cycle:
         others = np.delete(self.multipliers, np.argmin(np.abs(self.multipliers - 1.0)))
         return bool(np.all(np.abs(others) < 1.0))
 
+    @classmethod
+    def from_dict(cls, data: dict[str, Any]) -> "Cycle":
+        """The cycle of :meth:`to_dict` (the history as rows of u1, u2 even when empty)."""
+        cycle = super().from_dict(data)
+        return dataclasses.replace(cycle, history=np.asarray(cycle.history, dtype=float).reshape(-1, 2))
+
+    def plot(self, ax=None):
+        """The Floquet multipliers in the complex plane with the unit circle; returns the figure."""
+        figure, axes = new_axes(ax, size=(4.5, 4.5))
+        ax = axes[0, 0]
+        angle = np.linspace(0.0, 2 * np.pi, 361)
+        ax.plot(np.cos(angle), np.sin(angle), color="grey", lw=0.8)
+        ax.plot(self.multipliers.real, self.multipliers.imag, "o", color="black" if self.stable else "tab:red")
+        ax.set_aspect("equal")
+        ax.set_xlabel("Re(mu)")
+        ax.set_ylabel("Im(mu)")
+        ax.set_title(f"{'stable' if self.stable else 'unstable'} cycle at {self.speed_kmh:.1f} km/h, "
+                     f"{self.amplitude_m * 1e3:.2f} mm", fontsize=9)
+        return figure
+
+    def rows(self) -> list[tuple[str, str]]:
+        return [("speed", f"{self.speed_kmh:.2f} km/h"), ("period", f"{self.period_s:.5f} s"),
+                ("amplitude", f"{self.amplitude_m * 1e3:.3f} mm"), ("stable", str(self.stable)),
+                ("converged", f"{self.converged} ({self.iterations} iterations, residual {self.residual_m:.1e} m)")]
+
 
 class ShootingProblem:
     """The flow of one case's nonlinear model over one period, and its derivatives.
@@ -89,10 +118,10 @@ class ShootingProblem:
         if history_intervals < 2:
             raise ValueError(f"history_intervals = {history_intervals} is outside the allowed range [2, inf)")
         self.case, self.params, self.steps = case, case.params(base), int(steps_per_period)
-        self.gains = case.gains
-        self.delay_s = case.control_delay_s
+        control = case.control
+        self.configuration, self.gains, self.delay_s = control.configuration, control.gains, control.delay_s
         self.delayed = self.delay_s > 0
-        self.state_count = len(state_names(case.configuration))
+        self.state_count = len(state_names(self.configuration))
         self.history_count = history_intervals + 1 if self.delayed else 0
         self.size = self.state_count + 2 * self.history_count
         self.rate_index = self.state_count // 2  # dy_w1/dt
@@ -123,7 +152,7 @@ class ShootingProblem:
                                                   window_s=duration_s)
         settings = dataclasses.replace(settings, step_s=step_s, duration_s=duration_s)
         return simulate_many(self.params, speeds_kmh, states, self.gains, self.delay_s, settings=settings,
-                             initial_histories=histories)
+                             initial_histories=histories, configuration=self.configuration)
 
     def flow(self, point: np.ndarray, period_s: float, speed_kmh: float):
         """``Phi``, ``M = dPhi/dp``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its amplitude)."""
@@ -284,25 +313,8 @@ class Branch(Result):
                 "max_residual_m": max((c.residual_m for c in self.cycles), default=None)}
 
     def to_dict(self) -> dict[str, Any]:
-        """The summary and every field, JSON-ready (complex multipliers as [re, im] pairs)."""
-        data = {"summary": self.summary(), **{f.name: getattr(self, f.name) for f in dataclasses.fields(self)
-                                               if f.name != "cycles"}}
-        data["folds_kmh"] = list(self.folds_kmh)
-        data["cycles"] = [{**{f.name: getattr(c, f.name) for f in dataclasses.fields(c)},
-                           "state": c.state.tolist(), "history": c.history.tolist(),
-                           "multipliers": complex_pairs(c.multipliers)} for c in self.cycles]
-        return data
-
-    @classmethod
-    def from_dict(cls, data: dict[str, Any]) -> "Branch":
-        """The branch written by :meth:`to_dict`."""
-        cycles = tuple(Cycle(**{**c, "state": np.asarray(c["state"]),
-                                "history": np.asarray(c.get("history", []), dtype=float).reshape(-1, 2),
-                                "multipliers": from_pairs(c["multipliers"])})
-                       for c in data["cycles"])
-        names = {f.name for f in dataclasses.fields(cls)}
-        return cls(**{**{k: v for k, v in data.items() if k in names}, "cycles": cycles,
-                      "folds_kmh": tuple(data["folds_kmh"])})
+        """The summary, then every field (each cycle by :meth:`Cycle.to_dict`), JSON-ready."""
+        return {"summary": self.summary(), **super().to_dict()}
 
     def file_name(self) -> str:
         return f"branch_{self.case}.json"
@@ -357,7 +369,8 @@ def continue_branch(
     if from_hopf:
         first, linear_critical_kmh = _cycle_near_hopf(problem, 4 * min_amplitude_m)
     else:
-        state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m])[0]
+        state0 = mode_states(problem.params, start_speed_kmh, problem.gains, [start_amplitude_m],
+                             problem.configuration)[0]
         guess, period = cycle_from_integration(problem, start_speed_kmh, state0)
         first = periodic_orbit(problem, start_speed_kmh, guess, period)
     if not first.converged:
@@ -463,7 +476,7 @@ def _cycle_near_hopf(problem: ShootingProblem, amplitude_m: float) -> tuple[Cycl
     from bogie.delay.cta import delayed_hunting_mode
     from bogie.linear.stability import critical_speed, hunting_mode_shape, modal_analysis
 
-    params, gains, configuration = problem.params, problem.gains, problem.case.configuration
+    params, gains, configuration = problem.params, problem.gains, problem.configuration
     linear = critical_speed(params, gains, configuration, delay_s=problem.delay_s or None)
     if linear.speed_kmh is None:
         raise ValueError(f"case {problem.case.name}: no linear critical speed ({linear}), so no Hopf point")

@@ -26,7 +26,7 @@ from bogie.linear.batch import is_empty_batch
 from bogie._internal.inputs import (MAX_SPEED_KMH, MIN_SPEED_KMH, SPEED_RANGE_TEXT, check_speed_kmh, integer,
                            threads as thread_count)
 from bogie._internal.units import kmh_to_ms
-from bogie.linear.model import configuration_for, core_configuration, gains_array, state_names
+from bogie.linear.model import Configuration, core_configuration, gains_array, state_names
 from bogie.linear.parameters import BogieParameters
 
 Status = Literal["completed", "diverged", "flange_exceeded"]
@@ -321,7 +321,7 @@ def _rk4_unstable(step_s: float, eigenvalues: np.ndarray) -> bool:
 
 
 def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_rows: np.ndarray,
-               settings: SimulationSettings) -> None:
+               settings: SimulationSettings, configuration: Configuration = "with_oscillators") -> None:
     """``ValueError`` before any run when the RK4 step is too large for the model's fastest mode.
 
     The inputs broadcast as in :func:`simulate_many`. The estimate is the linear model's spectrum
@@ -342,8 +342,8 @@ def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_r
     end = start + settings.speed_rate_kmh_per_s * settings.duration_s
     case_params = [params[p] for p, _, _ in rows] * 2
     case_gains = np.array([gain_rows[g] for _, _, g in rows] * 2) if gain_rows.shape[0] else None
-    spectrum = np.ravel(eigenvalues(case_params, np.concatenate([start, end]), case_gains,
-                                    configuration_for(gain_rows), threads=1))  # a few cases: no thread start-up
+    spectrum = np.ravel(eigenvalues(case_params, np.concatenate([start, end]), case_gains, configuration,
+                                    threads=1))  # a few cases: no thread start-up
     flange = [1j * math.sqrt((p.primary_lateral_stiffness + p.flange_stiffness) / p.wheelset_mass) for p in params]
     spectrum = np.concatenate([spectrum, np.array(flange) - 1e-12])
     if not _rk4_unstable(settings.step_s, spectrum):
@@ -402,12 +402,14 @@ def simulate_many(
     settings: SimulationSettings | None = None,
     threads: int = 0,
     initial_histories: np.ndarray | None = None,
+    configuration: Configuration = "with_oscillators",
 ) -> list[Simulation]:
     """Many runs in one C++ call over all cores (GIL released).
 
-    ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: the passive bogie
-    without oscillators), ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n,
-    n_states)``) broadcast against each other. The delayed control's history before ``t = 0`` is
+    ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: no feedback),
+    ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n, n_states)``) broadcast against
+    each other; ``configuration`` says whether the oscillators are attached (``"passive"``: the
+    bogie without them, which takes no gains; see :mod:`bogie.linear.control`). The delayed control's history before ``t = 0`` is
     the force of the initial state, or ``initial_histories``: the actuator forces ``u1, u2`` [N] at
     :func:`history_nodes` (``(nodes, 2)`` or ``(n, nodes, 2)``); each run then returns its
     ``final_history`` at the same nodes. Bad input raises ``ValueError`` naming it.
@@ -415,7 +417,6 @@ def simulate_many(
     param_list = [params] if isinstance(params, BogieParameters) else list(params)
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
     gain_rows = gains_array(gains)
-    configuration = configuration_for(gain_rows)
     delays = np.atleast_1d(np.asarray(delays_s, dtype=float))
     states = np.atleast_2d(np.asarray(initial_states, dtype=float))
     settings = settings or SimulationSettings()
@@ -430,7 +431,7 @@ def simulate_many(
         return []
     for speed in speeds:
         _check_ramp(check_speed_kmh(speed), settings)
-    check_step(param_list, speeds, gain_rows, settings)
+    check_step(param_list, speeds, gain_rows, settings, configuration)
     check_memory(max(len(param_list), speeds.size, gain_rows.shape[0], delays.size, states.shape[0]),
                  len(state_names(configuration)), settings)
     raw = _core.nonlinear.simulate_batch(
@@ -471,22 +472,25 @@ def simulate(
     geometry: ContactGeometry | None = None,
     disturbance: Disturbance | None = None,
     settings: SimulationSettings | None = None,
+    configuration: Configuration = "with_oscillators",
 ) -> Simulation:
     """One run of the nonlinear bogie at ``speed_kmh`` [km/h].
 
     ``initial``: a full state vector, or a front-wheelset lateral displacement [m] (the rest at
-    rest). ``gains=None`` is the passive bogie (no oscillators); with gains the control acts with
-    delay ``delay_s`` [s] (the history before t = 0 is the initial state).
+    rest). ``gains=None`` is no feedback; with gains the control acts with delay ``delay_s`` [s]
+    (the history before t = 0 is the initial state). ``configuration="passive"`` is the bogie
+    without the oscillators (see :mod:`bogie.linear.control`).
     """
-    configuration = configuration_for(gains)
     x0 = initial_state(configuration, float(initial)) if np.ndim(initial) == 0 else np.asarray(initial, dtype=float)
-    return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings)[0]
+    return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings,
+                         configuration=configuration)[0]
 
 
 def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
-                   geometry: ContactGeometry | None = None) -> np.ndarray:
+                   geometry: ContactGeometry | None = None,
+                   configuration: Configuration = "with_oscillators") -> np.ndarray:
     """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
-    configuration = core_configuration(configuration_for(gains))
+    configuration = core_configuration(configuration)
     core_geometry = (geometry.core() if geometry is not None
                      else _core.nonlinear.ContactGeometry.from_parameters(params._core))
     g = np.zeros(0) if gains is None else gains_array(gains)[0]

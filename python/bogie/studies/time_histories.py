@@ -125,7 +125,9 @@ def time_histories(
     runs = []
     require_gains(cases)
     for case in cases:
-        runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(case.configuration, initial_m), case.gains,
-                                  case.delay_s, geometry=geometry, disturbance=disturbance, settings=settings))
+        control = case.control
+        runs.extend(simulate_many(case.params(base), speed_kmh, initial_state(control.configuration, initial_m),
+                                  control.gains, control.delay_s, geometry=geometry, disturbance=disturbance,
+                                  settings=settings, configuration=control.configuration))
     rows = tuple(_run_end(case, run, settings.window_s) for case, run in zip(cases, runs))
     return TimeHistories(float(speed_kmh), float(initial_m), rows, tuple(runs))
