@@ -189,6 +189,51 @@ def run_sweep(
     process pool of ``max_workers`` processes, all cores, which end if this process dies).
     The store is locked (``<store>.lock``) while the sweep runs: a second sweep on it raises
     :class:`bogie._internal.lock.FolderInUseError`.
+
+    Parameters
+    ----------
+    task : callable
+        Takes a point (a dict: axis name -> value) and returns a JSON-serialisable mapping.
+    grid : Grid
+        The points (the grid is part of the store's header).
+    store : str or Path
+        The JSON-lines store: points already in it are not computed again.
+    header : mapping, optional
+        What identifies the sweep (default: the task's module and name).
+    executor : concurrent.futures.Executor, optional
+        Runs the points (default: a process pool).
+    max_workers : int, optional
+        The default pool's processes (default: all cores).
+    progress : callable, optional
+        Called as ``progress(points done, points in the grid)``.
+
+    Returns
+    -------
+    SweepResult
+        Every point's result in grid order, and how many were computed by this call.
+
+    Raises
+    ------
+    ValueError
+        A store of another sweep (another header or grid), or a damaged one; a store or lock file that
+        is a symbolic link; :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a
+        store in use.
+    SweepInterrupted
+        Ctrl-C (the running points are finished and saved first) or a worker process that died.
+    Exception
+        Whatever a task raises (the points saved before it stay in the store).
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> def square(point):
+    ...     return {"y": point["x"] ** 2}
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(2) as pool:
+    ...     first = run_sweep(square, Grid({"x": [1, 2, 3]}), f"{folder}/store.jsonl", executor=pool)
+    ...     again = run_sweep(square, Grid({"x": [1, 2, 3]}), f"{folder}/store.jsonl", executor=pool)
+    >>> first.array("y"), first.computed, again.computed
+    (array([1., 4., 9.]), 3, 0)
     """
     if header is None:
         function = getattr(task, "func", task)  # functools.partial: name the function it wraps

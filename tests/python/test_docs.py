@@ -184,7 +184,13 @@ def test_the_compiled_modules_stub_names_every_public_name():
 
 
 @pytest.mark.parametrize("module", ["bogie.studies.linear_report", "bogie.studies.critical_speeds",
-                                    "bogie.linear.control", "bogie.studies.settings"])
+                                    "bogie.linear.control", "bogie.studies.settings",
+                                    "bogie.linear.stability", "bogie.linear.parameters", "bogie.linear.model",
+                                    "bogie.delay.cta", "bogie.delay.accuracy",
+                                    "bogie.design.eq13", "bogie.design.optimize", "bogie.design.maps",
+                                    "bogie.nonlinear.simulation", "bogie.nonlinear.cases",
+                                    "bogie.nonlinear.bifurcation", "bogie.nonlinear.continuation",
+                                    "bogie.nonlinear.branches", "bogie.sweep"])
 def test_the_examples_in_the_docstrings_run(module):
     import doctest
     import importlib
@@ -214,3 +220,40 @@ def test_every_study_function_has_numpydoc_sections():
         doc = inspect.getdoc(function)
         for section in ("Parameters\n----------", "Returns\n-------", "Raises\n------"):
             assert section in doc, f"{function.__module__}.{function.__name__}: no {section.split()[0]} section"
+
+
+def _documented_parameters(doc: str) -> set[str]:
+    """The names a numpydoc ``Parameters`` section documents: its unindented lines, ``name : type``
+    (or ``a, b : type``, ``*args, **kwargs``), up to the next section heading."""
+    import re
+
+    section = doc.split("Parameters\n----------\n", 1)[1]
+    section = re.split(r"^\S.*\n-{3,}$", section, maxsplit=1, flags=re.M)[0]
+    return {name.strip().lstrip("*") for line in section.splitlines() if line and not line[0].isspace()
+            for name in line.split(" : ")[0].split(",")}
+
+
+def test_every_lower_level_function_has_numpydoc_sections():
+    # The public functions of bogie.linear, bogie.delay, bogie.design and bogie.nonlinear (their
+    # __all__): a Parameters section naming every argument of the signature, and a Returns section.
+    import importlib
+    import inspect
+
+    functions = []
+    for package in ("bogie.linear", "bogie.delay", "bogie.design", "bogie.nonlinear"):
+        module = importlib.import_module(package)
+        functions += [(package, name, getattr(module, name)) for name in module.__all__
+                      if inspect.isfunction(getattr(module, name))]
+    assert len(functions) >= 33
+    problems = []
+    for package, name, function in functions:
+        doc = inspect.getdoc(function) or ""
+        parameters = [p for p in inspect.signature(function).parameters.values() if p.name not in ("self", "cls")]
+        named = {p.name for p in parameters if p.kind not in (p.VAR_POSITIONAL, p.VAR_KEYWORD)}
+        if parameters and "Parameters\n----------" not in doc:
+            problems.append(f"{package}.{name}: no Parameters section")
+        elif parameters and named - _documented_parameters(doc):
+            problems.append(f"{package}.{name}: Parameters does not name {sorted(named - _documented_parameters(doc))}")
+        if "Returns\n-------" not in doc:
+            problems.append(f"{package}.{name}: no Returns section")
+    assert not problems, "\n".join(problems)

@@ -19,7 +19,36 @@ from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE
 
 
 def delay_system(params: BogieParameters | None, speed_kmh: float, gains: Sequence[float]) -> tuple[np.ndarray, np.ndarray]:
-    """``(A0, A1)`` of ``x' = A0 x(t) + A1 x(t - tau)`` for the bogie with delayed feedback."""
+    """``(A0, A1)`` of ``x' = A0 x(t) + A1 x(t - tau)`` for the bogie with delayed feedback.
+
+    Parameters
+    ----------
+    params : BogieParameters or None
+        The bogie (``None``: the built-in one, design state), with its oscillators.
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity (required: ``A1`` is the delayed feedback ``-B K_c D T_1``).
+
+    Returns
+    -------
+    tuple of 2 ndarray
+        ``A0`` (the open loop's state matrix) and ``A1``, each ``(16, 16)`` [SI units].
+
+    Raises
+    ------
+    ValueError
+        A speed outside [1, 1500] km/h; gains that are not one finite vector of 4 within +-1e9
+        (``None`` included).
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS
+    >>> A0, A1 = delay_system(None, 350.0, PAPER_GAINS)
+    >>> A0.shape, A1.shape
+    ((16, 16), (16, 16))
+    """
     model = LinearModel(params, speed_kmh)
     A1 = model.closed_loop(gains) - model.A  # -B K_c D T_1
     return model.A, A1
@@ -59,6 +88,38 @@ def refine_roots(A0: np.ndarray, A1: np.ndarray, tau: float, guesses: Sequence[c
 
     Each guess (e.g. a CTA root) starts from the singular vector of ``M`` at the guess. The residual
     is ``sigma_min(M(lambda)) / |M(lambda)|_2``: near machine precision at a true root.
+
+    Parameters
+    ----------
+    A0, A1 : ndarray
+        The square matrices of ``x' = A0 x(t) + A1 x(t - tau)`` (see :func:`delay_system`).
+    tau : float
+        The delay [s].
+    guesses : sequence of complex
+        Starting roots [rad/s], one per root to refine.
+    tolerance : float
+        Newton stops when its step in lambda is at most ``tolerance * max(1, |lambda|)``.
+    max_iterations : int
+        The most Newton steps per root.
+
+    Returns
+    -------
+    RefinedRoots
+        Per guess: the root [rad/s], its residual [-], the iterations and whether it converged.
+
+    Raises
+    ------
+    numpy.linalg.LinAlgError
+        A singular Newton system (the inputs are not validated). A guess that does not converge is
+        no error: it comes back with ``converged = False``.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> A0, A1 = delay_system(BogieParameters().with_yaw_damper_fault(), 350.0, PAPER_GAINS)
+    >>> refined = refine_roots(A0, A1, 0.015, [-2.0 + 42.0j])
+    >>> refined.converged, refined.roots.round(3)
+    (array([ True]), array([-2.599+42.762j]))
     """
     n = A0.shape[0]
     identity = np.eye(n)
@@ -92,8 +153,29 @@ def refine_roots(A0: np.ndarray, A1: np.ndarray, tau: float, guesses: Sequence[c
 
 
 def scalar_delay_roots(a: float, b: float, tau: float, branches: Sequence[int] = range(-5, 6)) -> np.ndarray:
-    """Exact roots of ``x' = a x(t) + b x(t - tau)``: ``lambda = a + W_k(b tau e^{-a tau}) / tau``
-    on the Lambert W branches ``k`` (the closed-form reference for the CTA tests)."""
+    """Exact roots of ``x' = a x(t) + b x(t - tau)`` (the closed-form reference for the CTA tests).
+
+    ``lambda = a + W_k(b tau e^{-a tau}) / tau`` on the Lambert W branches ``k``.
+
+    Parameters
+    ----------
+    a, b : float
+        The coefficients of the undelayed and the delayed term [1/s].
+    tau : float
+        The delay [s], > 0 (not checked: 0 gives NaN).
+    branches : sequence of int
+        The Lambert W branches ``k`` (default -5 to 5).
+
+    Returns
+    -------
+    ndarray of complex
+        One root [rad/s] per branch.
+
+    Examples
+    --------
+    >>> scalar_delay_roots(-1.0, -2.0, 1.0, branches=[0]).round(4)
+    array([-0.0925+1.9973j])
+    """
     from scipy.special import lambertw
 
     return np.array([a + lambertw(b * tau * np.exp(-a * tau), k) / tau for k in branches])
@@ -124,7 +206,44 @@ def node_convergence(params: BogieParameters | None = None, speed_kmh: float = 3
                      gains: Sequence[float] | None = None, delay_s: float = 0.015,
                      nodes: Sequence[int] = (5, 10, 15, 20, 30, 40), band_hz: float = DEFAULT_BAND_HZ,
                      form: str = "reduced") -> NodeConvergence:
-    """The band-limited index and the unrestricted zeta_max against the number of nodes N."""
+    """The band-limited index and the unrestricted zeta_max against the number of nodes N.
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
+        always has the oscillators (see :mod:`bogie.linear.control`).
+    delay_s : float
+        The feedback's delay [s], >= 0.
+    nodes : sequence of int
+        The node counts N, each in [2, 400].
+    band_hz : float
+        The band [Hz] of the band-limited index, > 0.
+    form : {"reduced", "full"}
+        The CTA's form.
+
+    Returns
+    -------
+    NodeConvergence
+        Per N: the band-limited and the unrestricted zeta_max [-].
+
+    Raises
+    ------
+    ValueError
+        As :func:`delay_matrix`, for any N; ``band_hz`` not > 0.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> fault = BogieParameters().with_yaw_damper_fault()
+    >>> node_convergence(fault, 350.0, PAPER_GAINS, 0.015, nodes=(5, 10, 20)).band_limited.round(4)
+    array([-0.0607, -0.0607, -0.0607])
+    """
     # One eigen-solve per N; the two indices are two filters of the same roots.
     limited, unrestricted = [], []
     for n in nodes:
@@ -185,8 +304,47 @@ def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0
                  gains: Sequence[float] = (1858.0, 40630.0, 1858.0, 40630.0), delay_s: float = 0.015,
                  nodes: Sequence[int] = (2, 4, 6, 8, 10, 14, 20, 30, 40), roots: int = 6,
                  band_hz: float = DEFAULT_BAND_HZ) -> CtaAccuracy:
-    """The CTA's convergence in N: the ``roots`` least-damped roots in the band are refined by
-    Newton's method from the N = 60 approximation, then each form's largest error is measured."""
+    """The CTA's convergence in N: each form's largest root error against Newton-refined roots.
+
+    The ``roots`` least-damped roots in the band are refined by Newton's method from the N = 60
+    approximation, then each form's largest error is measured.
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one with the yaw-damper fault, unlike the other functions).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity (default: the paper's; required, ``None`` is refused).
+    delay_s : float
+        The feedback's delay [s], > 0.
+    nodes : sequence of int
+        The node counts N compared, each in [2, 400].
+    roots : int
+        How many least-damped roots in the band (upper conjugates) are the reference.
+    band_hz : float
+        The band [Hz] the reference roots are taken from, > 0.
+
+    Returns
+    -------
+    CtaAccuracy
+        The node counts, the refined reference roots [rad/s] with their residuals, and per form the
+        largest relative root error [-] at each N.
+
+    Raises
+    ------
+    ValueError
+        ``delay_s`` not > 0; ``band_hz`` not > 0; a speed outside [1, 1500] km/h; gains that are not
+        one vector of 4 (``None`` included); ``nodes`` outside [2, 400].
+
+    Examples
+    --------
+    >>> accuracy = cta_accuracy(nodes=(4, 8, 14))
+    >>> accuracy.reference.shape, bool(accuracy.errors["reduced"][-1] < 1e-12)
+    ((6,), True)
+    """
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     if not delay_s > 0:
         raise ValueError(f"delay_s = {delay_s} must be > 0 s for an accuracy study")

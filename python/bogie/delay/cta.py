@@ -90,6 +90,65 @@ def delayed_index(
     :class:`CtaConvergenceWarning` names the cases above ``CTA_SPREAD_TOLERANCE``. Optimisers that
     evaluate thousands of candidates pass ``check=False`` and check the design they report.
     One C++ call, all cores; an empty batch gives empty arrays.
+
+    Parameters
+    ----------
+    params : BogieParameters or sequence of BogieParameters, optional
+        The bogie, or one per case (default: the built-in one, design state).
+    speed_kmh : float or ndarray
+        Vehicle speed [km/h], or a 1-D array of them; in [1, 1500] km/h.
+    gains : sequence of 4 float or ndarray, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity; ``(n, 4)`` for one row per case. ``None`` (default): no feedback, the same
+        loop as zero gains (the delay then acts on nothing). The CTA always has the oscillators: no
+        ``configuration`` (see :mod:`bogie.linear.control`).
+    delay_s : float or ndarray
+        The feedback's delay [s], or a 1-D array of them; >= 0.
+    nodes : int
+        Chebyshev nodes N of the CTA, in [2, 400].
+    band_hz : float
+        The band [Hz] of the roots the index is taken over (``|Im(lambda)| <= 2 pi band_hz``), > 0;
+        ``inf``: every root.
+    form : {"reduced", "full"}
+        The CTA's form: ``"reduced"`` (default, size ``16 + 2 N``) or the paper's ``"full"``
+        (``16 (N + 1)``).
+    neutral_tolerance : float
+        Roots with ``|lambda|`` at or below this [rad/s] are neutral and left out.
+    threads : int
+        Threads of the C++ batch; 0 (default): all cores.
+    check : bool
+        Solve every case again with another node count and report ``node_spread``.
+
+    Returns
+    -------
+    DelayIndex
+        ``zeta_max`` [-], ``spectral_abscissa`` [1/s] (the largest real part in the band),
+        ``roots_in_band`` and ``node_spread`` [-] (``None`` without ``check``): scalars for a single
+        case, else arrays ``(n,)``.
+
+    Raises
+    ------
+    ValueError
+        ``params`` that are not ``BogieParameters``; a speed outside [1, 1500] km/h; bad gains (not
+        ``(4,)`` or ``(n, 4)``, not finite within +-1e9); a negative or non-finite delay; batch sizes
+        that do not broadcast; ``nodes`` not an integer in [2, 400]; ``band_hz`` not > 0; an unknown
+        ``form``; a negative or non-finite ``neutral_tolerance``; a band or tolerance that leaves no
+        root; ``threads`` outside [0, 4096].
+
+    Warns
+    -----
+    CtaConvergenceWarning
+        With ``check``: a case whose index moves by more than ``CTA_SPREAD_TOLERANCE`` with the nodes.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> fault = BogieParameters().with_yaw_damper_fault()
+    >>> index = delayed_index(fault, 350.0, PAPER_GAINS, 0.015)
+    >>> round(index.zeta_max, 4), round(index.spectral_abscissa, 2), index.roots_in_band
+    (-0.0607, -2.6, 20)
+    >>> delayed_index(fault, 350.0, PAPER_GAINS, [0.0, 0.015, 0.03]).zeta_max.round(4)
+    array([-0.1577, -0.0607,  0.0322])
     """
     core_form = cta_form(form)
     nodes, band, threads = cta_nodes(nodes), band_rad_per_s(band_hz), thread_count(threads)
@@ -109,7 +168,30 @@ def delayed_index(
 
 
 def delayed_zeta_max(*args, **kwargs) -> float | np.ndarray:
-    """``delayed_index(...).zeta_max``."""
+    """``delayed_index(...).zeta_max``.
+
+    Parameters
+    ----------
+    *args, **kwargs
+        The arguments of :func:`delayed_index` (params, speed [km/h], gains ``[k1, k2, k3, k4]``
+        [N/m, N s/m], delay [s], nodes, band [Hz], ...).
+
+    Returns
+    -------
+    float or ndarray
+        The band-limited ``zeta_max`` [-]: a float for a single case, else ``(n,)``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`delayed_index`.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> round(delayed_zeta_max(BogieParameters().with_yaw_damper_fault(), 350.0, PAPER_GAINS, 0.015), 4)
+    -0.0607
+    """
     return delayed_index(*args, **kwargs).zeta_max
 
 
@@ -121,14 +203,87 @@ def delayed_eigenvalues(
     nodes: int = DEFAULT_NODES,
     form: str = "reduced",
 ) -> np.ndarray:
-    """Every eigenvalue [rad/s] of the CTA matrix of one case (only the rightmost approximate roots)."""
+    """Every eigenvalue [rad/s] of the CTA matrix of one case (only the rightmost approximate roots).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
+        always has the oscillators (see :mod:`bogie.linear.control`).
+    delay_s : float
+        The feedback's delay [s], >= 0; below 1 us: the undelayed closed loop.
+    nodes : int
+        Chebyshev nodes N of the CTA, in [2, 400].
+    form : {"reduced", "full"}
+        The CTA's form: ``"reduced"`` (default) or the paper's ``"full"``.
+
+    Returns
+    -------
+    ndarray of complex
+        The eigenvalues [rad/s]: ``16 + 2 N`` of them (reduced form), ``16 (N + 1)`` (full form), 16
+        without delay.
+
+    Raises
+    ------
+    ValueError
+        As :func:`delay_matrix`.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS
+    >>> delayed_eigenvalues(None, 350.0, PAPER_GAINS, 0.015).shape
+    (56,)
+    >>> delayed_eigenvalues(None, 350.0, PAPER_GAINS, 0.015, nodes=10, form="full").shape
+    (176,)
+    """
     matrix = delay_matrix(params, speed_kmh, gains, delay_s, nodes, form)
     return _core.linear.eigenvalues(matrix)
 
 
 def delay_matrix(params: BogieParameters | None = None, speed_kmh: float = 350.0, gains: Sequence[float] | None = None,
                  delay_s: float = 0.015, nodes: int = DEFAULT_NODES, form: str = "reduced") -> np.ndarray:
-    """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``)."""
+    """The CTA matrix of one case (the undelayed closed loop for ``delay_s = 0``).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
+        always has the oscillators (see :mod:`bogie.linear.control`).
+    delay_s : float
+        The feedback's delay [s], >= 0; below 1 us: the undelayed closed loop.
+    nodes : int
+        Chebyshev nodes N of the CTA, in [2, 400].
+    form : {"reduced", "full"}
+        The CTA's form: ``"reduced"`` (default, size ``16 + 2 N``) or the paper's ``"full"``
+        (``16 (N + 1)``).
+
+    Returns
+    -------
+    ndarray
+        The square CTA matrix (its eigenvalues in [rad/s]); ``(16, 16)`` without delay.
+
+    Raises
+    ------
+    ValueError
+        ``params`` that are not ``BogieParameters``; a speed outside [1, 1500] km/h; bad gains; a
+        negative or non-finite delay; ``nodes`` not an integer in [2, 400]; an unknown ``form``.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS
+    >>> delay_matrix(None, 350.0, PAPER_GAINS, 0.015).shape, delay_matrix(None, 350.0, PAPER_GAINS, 0.0).shape
+    ((56, 56), (16, 16))
+    """
     core_form = cta_form(form)
     return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), feedback_rows(gains),
                                              delays_s(delay_s), 0, cta_nodes(nodes), _core.delay.DEFAULT_BAND,
@@ -194,9 +349,49 @@ def delayed_root_locus(
     band_hz: float = DEFAULT_BAND_HZ,
     label: str = "",
 ) -> DelayedRootLocus:
-    """Roots of the delayed closed loop inside the band over a speed sweep (one C++ batch). The
-    hunting root at each speed follows the rule of the undelayed analysis, applied to the state part
-    of the CTA eigenvectors. Branches are not tracked (the number of roots in the band changes)."""
+    """Roots of the delayed closed loop inside the band over a speed sweep (one C++ batch).
+
+    The hunting root at each speed follows the rule of the undelayed analysis, applied to the state
+    part of the CTA eigenvectors. Branches are not tracked (the number of roots in the band changes).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speeds_kmh : sequence of float
+        Speeds [km/h] (at least one; sorted here), each in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
+        always has the oscillators (see :mod:`bogie.linear.control`).
+    delay_s : float
+        The feedback's delay [s], >= 0.
+    nodes : int
+        Chebyshev nodes N of the CTA (reduced form), in [2, 400].
+    band_hz : float
+        The band [Hz]: the roots with ``|Im(lambda)| <= 2 pi band_hz``, > 0.
+    label : str
+        The locus's name (its figure's title).
+
+    Returns
+    -------
+    DelayedRootLocus
+        The sorted speeds [km/h], per speed the roots in the band [rad/s], and the hunting root
+        (upper conjugate) [rad/s] at each speed.
+
+    Raises
+    ------
+    ValueError
+        No speed, or a speed outside [1, 1500] km/h; bad gains; a negative or non-finite delay;
+        ``nodes`` not an integer in [2, 400]; ``band_hz`` not > 0.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> locus = delayed_root_locus(BogieParameters().with_yaw_damper_fault(), [200.0, 350.0, 500.0], PAPER_GAINS)
+    >>> locus.zeta_max.round(4)
+    array([-0.1708, -0.0607,  0.0782])
+    """
     params = params or BogieParameters()
     speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
     roots, hunting = [], []
@@ -221,9 +416,47 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
 def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float = 350.0,
                          gains: Sequence[float] | None = None, delay_s: float = 0.015,
                          nodes: int = DEFAULT_NODES, band_hz: float = DEFAULT_BAND_HZ) -> tuple[complex, np.ndarray]:
-    """The hunting root of the delayed loop (upper conjugate) [rad/s] and the state part of its
-    eigenvector, scaled so that its ``y_w1`` entry is 1: ``Re(A v e^(lambda t))`` is the linear
-    hunting motion with ``y_w1`` amplitude ``A`` (the state at ``t``; before 0, the history)."""
+    """The hunting root of the delayed loop (upper conjugate) [rad/s] and the state part of its eigenvector.
+
+    The eigenvector is scaled so that its ``y_w1`` entry is 1: ``Re(A v e^(lambda t))`` is the linear
+    hunting motion with ``y_w1`` amplitude ``A`` (the state at ``t``; before 0, the history).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
+        always has the oscillators (see :mod:`bogie.linear.control`).
+    delay_s : float
+        The feedback's delay [s], >= 0.
+    nodes : int
+        Chebyshev nodes N of the CTA (reduced form), in [2, 400].
+    band_hz : float
+        The band [Hz] the hunting root is looked for in, > 0.
+
+    Returns
+    -------
+    tuple of (complex, ndarray)
+        The hunting root [rad/s] and its eigenvector's 16 state entries (``y_w1`` entry 1).
+
+    Raises
+    ------
+    ValueError
+        A speed outside [1, 1500] km/h; bad gains; a negative or non-finite delay; ``nodes`` not an
+        integer in [2, 400]; ``band_hz`` not > 0.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> root, shape = delayed_hunting_mode(BogieParameters().with_yaw_damper_fault(), 350.0, PAPER_GAINS, 0.015)
+    >>> round(root.real, 3), round(root.imag / (2 * np.pi), 3), shape.shape
+    (-2.599, 6.806, (16,))
+    """
     params = params or BogieParameters()
     values, vectors, index = next(_modes_in_band(params, np.array([float(speed_kmh)]), gains, delay_s, nodes, band_hz))
     lam, vector = values[index], vectors[:, index]

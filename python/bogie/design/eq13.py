@@ -68,7 +68,51 @@ def minimum_zeta_max(
     multiple of the 4 gains). ``delays_s`` as in :func:`bogie.design.optimize.optimize_gains`.
     ``warm_start`` (DE only): gains of a neighbouring condition; the initial population is then
     spread around them (see :func:`warm_population`) instead of over the whole box.
-    Returns a :class:`MinimumZeta`.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie, with its oscillators.
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    bounds : tuple of 2 float or of 2 sequences of 4 float
+        The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
+        k2, k4 [N s/m].
+    method : {"de", "nsga2"}
+        Differential evolution on zeta_max alone (default), or the minimum of an NSGA-II front.
+    seed : int
+        The optimiser's seed, in [0, 2**32 - 1]; a run is reproducible.
+    population : int
+        The population (NSGA-II: at least 4).
+    generations : int
+        The generations (NSGA-II: at least 1).
+    threads : int
+        Threads of the batch calls; 0 (default): all cores.
+    delays_s : float or sequence of float, optional
+        Design delays [s], each >= 0: zeta_max is then the band-limited index of the delayed loop,
+        worst case over them; ``None`` (default): no delay.
+    warm_start : sequence of 4 float, optional
+        Gains ``[k1, k2, k3, k4]`` [N/m, N s/m, N/m, N s/m] to start the DE population around.
+
+    Returns
+    -------
+    MinimumZeta
+        The least zeta_max [-] found, its gains ``[k1, k2, k3, k4]`` [N/m, N s/m, N/m, N s/m], the
+        method and the number of eigen-analyses.
+
+    Raises
+    ------
+    ValueError
+        An unknown method; gain bounds that are not finite or not lower < upper; a negative or
+        non-finite delay; a seed outside [0, 2**32 - 1]; with ``"nsga2"``, the checks of
+        :func:`bogie.design.optimize.optimize_gains`.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> best = minimum_zeta_max(BogieParameters().with_yaw_damper_fault(), 350.0, population=8, generations=5)
+    >>> best.method, best.evaluations, best.zeta_max < -0.1
+    ('de', 48, True)
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -110,9 +154,44 @@ def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, popula
 
 def warm_population(center: Sequence[float], low: np.ndarray, high: np.ndarray, population: int,
                     seed: int, spread: float = 0.1) -> np.ndarray:
-    """An initial DE population: half around ``center`` (the centre itself, then Gaussian steps of
-    ``spread`` times the box width, clipped to the box), half uniform over the box, so that a
-    minimum that moved away from the neighbour's is still found (at least 5 members, as DE needs)."""
+    """An initial DE population: half around ``center``, half uniform over the box.
+
+    Around ``center``: the centre itself, then Gaussian steps of ``spread`` times the box width,
+    clipped to the box; the uniform half means that a minimum that moved away from the neighbour's is
+    still found (at least 5 members, as DE needs).
+
+    Parameters
+    ----------
+    center : sequence of 4 float
+        Gains ``[k1, k2, k3, k4]`` [N/m, N s/m, N/m, N s/m] of a neighbouring condition.
+    low, high : ndarray
+        The gain box's lower and upper bounds ``(4,)`` [N/m, N s/m, N/m, N s/m].
+    population : int
+        Members wanted (at least 5 are made).
+    seed : int
+        Seed of the random generator, >= 0.
+    spread : float
+        The Gaussian steps' standard deviation, as a fraction of the box width [-].
+
+    Returns
+    -------
+    ndarray
+        The population ``(max(5, population), 4)``; row 0 is ``center``.
+
+    Raises
+    ------
+    ValueError
+        A ``center`` of other than 4 entries, or a negative seed (NumPy's messages: nothing is checked
+        here).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bogie import PAPER_GAINS
+    >>> points = warm_population(PAPER_GAINS, np.full(4, -1e5), np.full(4, 1e5), 8, seed=1)
+    >>> points.shape, points[0].tolist()
+    ((8, 4), [1858.0, 40630.0, 1858.0, 40630.0])
+    """
     rng = np.random.default_rng(seed)
     size = max(5, population)
     near = size // 2
@@ -143,7 +222,54 @@ def select_gains(
     design may exceed zeta_set by at most 1e-6). Validated
     against the Eq. 13 choice from the NSGA-II front in the tests. ``warm_start``: the result at a
     neighbouring condition; both solves then start around its designs (a smaller budget suffices).
-    Returns a :class:`GainDesign`.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie, with its oscillators.
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    bounds : tuple of 2 float or of 2 sequences of 4 float
+        The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
+        k2, k4 [N s/m].
+    zeta_limit : float
+        The zeta_max asked for [-] (the paper's -0.15), unless the least reachable one is higher.
+    seed : int
+        The optimiser's seed, in [0, 2**32 - 1].
+    population : int
+        DE's population per solve.
+    generations : int
+        DE's generations per solve.
+    threads : int
+        Threads of the batch calls; 0 (default): all cores.
+    delays_s : float or sequence of float, optional
+        Design delays [s], each >= 0 (worst case over them); ``None`` (default): no delay.
+    warm_start : GainDesign, optional
+        The design at a neighbouring condition.
+
+    Returns
+    -------
+    GainDesign
+        The gains ``[k1, k2, k3, k4]`` [N/m, N s/m, N/m, N s/m], their zeta_max [-] and effort,
+        ``zeta_set`` [-], the least reachable zeta_max [-] with its gains, the eigen-analyses spent.
+
+    Raises
+    ------
+    ValueError
+        Gain bounds that are not finite or not lower < upper; a negative or non-finite delay; a seed
+        outside [0, 2**32 - 1].
+
+    Warns
+    -----
+    CtaConvergenceWarning
+        With delays: the reported design's index is not converged in the CTA's nodes.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> design = select_gains(BogieParameters().with_yaw_damper_fault(), 350.0, population=8, generations=5)
+    >>> design.zeta_set, design.zeta_max <= design.zeta_set + 1e-6
+    (-0.15, True)
     """
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)

@@ -50,8 +50,62 @@ def design_sweep(
     executor=None,
     progress: Progress | None = None,
 ):
-    """The minimum zeta_max at every point of ``grid`` (axes: parameter names or ``speed_kmh``),
-    on the sweep engine: parallel, saved to ``store`` as it goes, resumable."""
+    """The minimum zeta_max at every point of ``grid``, on the sweep engine (parallel, saved as it goes, resumable).
+
+    The axes are parameter names or ``speed_kmh``; each finished point is saved to ``store``. Each
+    point is one :func:`bogie.design.eq13.minimum_zeta_max` with one thread.
+
+    Parameters
+    ----------
+    grid : Grid
+        The points: axes named after :class:`BogieParameters` fields (SI units) or ``speed_kmh`` [km/h].
+    store : str or Path
+        The sweep's JSON-lines store.
+    params : BogieParameters, optional
+        The bogie the points change (default: the built-in one with the yaw-damper fault).
+    speed_kmh : float
+        The speed [km/h] where the grid has no ``speed_kmh`` axis.
+    method : {"de", "nsga2"}
+        The optimiser of each point.
+    bounds : tuple of 2 float or of 2 sequences of 4 float
+        The gain box: k1, k3 [N/m], k2, k4 [N s/m].
+    seed : int
+        The optimiser's seed, in [0, 2**32 - 1].
+    population : int
+        The optimiser's population.
+    generations : int
+        The optimiser's generations.
+    executor : concurrent.futures.Executor, optional
+        Runs the points (default: a process pool on all cores).
+    progress : callable, optional
+        Called as ``progress(points done, points in the grid)``.
+
+    Returns
+    -------
+    SweepResult
+        Every point's :class:`MinimumZeta` as a dict, in grid order (``result.array("zeta_max")``).
+
+    Raises
+    ------
+    ValueError
+        An axis that is not a parameter or ``speed_kmh``; an unknown method; gain bounds that are not
+        finite or not lower < upper; a grid point with a parameter out of its range, or with a
+        ``speed_kmh`` outside [1, 1500] km/h; a store of another sweep, or damaged;
+        :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a store in use.
+    bogie.sweep.SweepInterrupted
+        Ctrl-C or a worker that died: the finished points are in the store.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> from bogie.sweep import Grid
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(1) as pool:
+    ...     result = design_sweep(Grid({"oscillator_mass": [10.0, 100.0]}), f"{folder}/store.jsonl",
+    ...                           population=8, generations=2, executor=pool)
+    >>> result.array("zeta_max").shape, result.computed
+    ((2,), 2)
+    """
     grid.validate_names(field_names() + ("speed_kmh",))
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
@@ -134,12 +188,82 @@ class MassEffect(OscillatorStudy):
 def design_map(store: str | Path, masses_kg: Sequence[float] = PAPER_MASSES_KG,
                frequencies_hz: Sequence[float] = PAPER_FREQUENCIES_HZ,
                damping_ratios: Sequence[float] = PAPER_DAMPING_RATIOS, **options: Any) -> DesignMap:
-    """Fig. 2 on the sweep engine (options as :func:`design_sweep`)."""
+    """Fig. 2 on the sweep engine (options as :func:`design_sweep`).
+
+    Parameters
+    ----------
+    store : str or Path
+        The sweep's JSON-lines store.
+    masses_kg : sequence of float
+        Oscillator masses [kg] (the paper's 10 and 850 kg).
+    frequencies_hz : sequence of float
+        Oscillator frequencies f_o [Hz] (the paper's 0-10 Hz).
+    damping_ratios : sequence of float
+        Oscillator damping ratios xi_o [-] (the paper's 0-1).
+    **options
+        The other arguments of :func:`design_sweep` (params, speed [km/h], method, bounds, seed,
+        population, generations, executor, progress).
+
+    Returns
+    -------
+    DesignMap
+        The minimum zeta_max [-] of shape (masses, frequencies, damping ratios).
+
+    Raises
+    ------
+    ValueError
+        An axis without values, and as :func:`design_sweep`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(1) as pool:
+    ...     fig2 = design_map(f"{folder}/fig2.jsonl", masses_kg=(10.0,), frequencies_hz=(3.0, 5.0),
+    ...                       damping_ratios=(0.5,), population=8, generations=2, executor=pool)
+    >>> fig2.zeta_max.shape
+    (1, 2, 1)
+    """
     return DesignMap.run(store, masses_kg, frequencies_hz, damping_ratios, **options)
 
 
 def mass_effect(store: str | Path, masses_kg: Sequence[float] = MASS_EFFECT_MASSES_KG,
                 frequencies_hz: Sequence[float] = MASS_EFFECT_FREQUENCIES_HZ,
                 damping_ratios: Sequence[float] = MASS_EFFECT_DAMPING_RATIOS, **options: Any) -> MassEffect:
-    """Fig. 4 on the sweep engine (options as :func:`design_sweep`)."""
+    """Fig. 4 on the sweep engine (options as :func:`design_sweep`).
+
+    Parameters
+    ----------
+    store : str or Path
+        The sweep's JSON-lines store.
+    masses_kg : sequence of float
+        Oscillator masses [kg] (default: 10 to 850 kg).
+    frequencies_hz : sequence of float
+        Oscillator frequencies f_o [Hz] (default: 3, 5, 7, 9 Hz).
+    damping_ratios : sequence of float
+        Oscillator damping ratios xi_o [-] (default: 0.5).
+    **options
+        The other arguments of :func:`design_sweep` (params, speed [km/h], method, bounds, seed,
+        population, generations, executor, progress).
+
+    Returns
+    -------
+    MassEffect
+        The minimum zeta_max [-] of shape (masses, frequencies, damping ratios).
+
+    Raises
+    ------
+    ValueError
+        An axis without values, and as :func:`design_sweep`.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(1) as pool:
+    ...     fig4 = mass_effect(f"{folder}/fig4.jsonl", masses_kg=(10.0, 100.0), frequencies_hz=(5.0,),
+    ...                        population=8, generations=2, executor=pool)
+    >>> fig4.zeta_max.shape
+    (2, 1, 1)
+    """
     return MassEffect.run(store, masses_kg, frequencies_hz, damping_ratios, **options)

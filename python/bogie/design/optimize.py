@@ -121,7 +121,36 @@ class SelectedDesign(Result):
 
 def select_design(gains: np.ndarray, zeta: np.ndarray, effort: np.ndarray,
                   zeta_limit: float = PAPER_ZETA_LIMIT) -> SelectedDesign:
-    """Eq. 13: ``zeta_set = max(min zeta, zeta_limit)``, then the least effort with ``zeta <= zeta_set``."""
+    """Eq. 13: ``zeta_set = max(min zeta, zeta_limit)``, then the least effort with ``zeta <= zeta_set``.
+
+    Parameters
+    ----------
+    gains : ndarray
+        The designs' gains ``(n, 4)``: k1, k3 [N/m], k2, k4 [N s/m].
+    zeta : ndarray
+        Their zeta_max ``(n,)`` [-].
+    effort : ndarray
+        Their effort ``k1^2 + ... + k4^2`` ``(n,)``.
+    zeta_limit : float
+        The zeta_max asked for [-] (the paper's -0.15).
+
+    Returns
+    -------
+    SelectedDesign
+        The chosen gains, their zeta_max [-] and effort, ``zeta_set`` [-] and ``zeta_limit`` [-].
+
+    Raises
+    ------
+    ValueError
+        An empty set; a ``zeta_limit`` that is not a finite number.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> design = select_design(np.array([[1.0, 2, 3, 4], [5, 6, 7, 8]]), [-0.2, -0.16], [30.0, 174.0])
+    >>> design.gains, design.zeta_set
+    ((1.0, 2.0, 3.0, 4.0), -0.15)
+    """
     zeta, effort = np.asarray(zeta, dtype=float), np.asarray(effort, dtype=float)
     zeta_limit = real(zeta_limit, "zeta_limit")  # NaN would select nothing and say nothing
     if zeta.size == 0:
@@ -228,6 +257,57 @@ def optimize_gains(
     same front as an uninterrupted one. A checkpoint that cannot be read, or of other settings, is
     refused (``ValueError``). The checkpoint is locked while the run lasts (a second run on it
     raises :class:`bogie._internal.lock.FolderInUseError`) and removed when the run ends.
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie, with its oscillators (default: the built-in one with the yaw-damper fault).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    bounds : tuple of 2 float or of 2 sequences of 4 float
+        The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
+        k2, k4 [N s/m].
+    population : int
+        NSGA-II's population, at least 4 (the paper's 500).
+    generations : int
+        NSGA-II's generations, at least 1 (the paper's 1000).
+    seed : int
+        The seed, in [0, 2**32 - 1].
+    progress : callable, optional
+        Called as ``progress(generation, generations, best zeta_max so far)``.
+    checkpoint : str or Path, optional
+        The checkpoint file (NPZ).
+    checkpoint_every : int
+        Generations between checkpoints, at least 1.
+    threads : int
+        Threads of the batch calls; 0 (default): all cores.
+    driver : {"pymoo", "pygmo"}
+        The NSGA-II implementation.
+    delays_s : float or sequence of float, optional
+        Design delays [s], each >= 0 (worst case over them); ``None`` (default): no delay.
+
+    Returns
+    -------
+    ParetoFront
+        The non-dominated gains ``(n, 4)`` [N/m, N s/m, N/m, N s/m], their zeta_max ``(n,)`` [-] and
+        effort ``(n,)``, sorted by zeta_max, and the run's settings (with its timing and evaluations).
+
+    Raises
+    ------
+    ValueError
+        A speed outside [1, 1500] km/h; a population below 4 (or, with pygmo, not a multiple of 4);
+        ``generations`` or ``checkpoint_every`` below 1; a seed outside [0, 2**32 - 1]; an unknown
+        driver; gain bounds that are not finite or not lower < upper; a negative or non-finite delay;
+        a checkpoint that cannot be read or was written for other settings;
+        :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a checkpoint in use.
+    ImportError
+        ``driver="pygmo"`` without pygmo installed.
+
+    Examples
+    --------
+    >>> front = optimize_gains(population=8, generations=3)
+    >>> front.gains.shape[1], bool((front.zeta_max[1:] >= front.zeta_max[:-1]).all())
+    (4, True)
     """
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     check_speed_kmh(speed_kmh)

@@ -34,7 +34,29 @@ def core_configuration(configuration: str) -> "_core.linear.Configuration":
 
 
 def state_names(configuration: str) -> tuple[str, ...]:
-    """Names of the states ``x = [y; dy/dt]`` (Eq. 3) of a configuration."""
+    """Names of the states ``x = [y; dy/dt]`` (Eq. 3) of a configuration.
+
+    Parameters
+    ----------
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"``: the 8 DOF of ``DOF_NAMES``; ``"passive"``: the first 6 (no oscillators).
+
+    Returns
+    -------
+    tuple of str
+        The DOF names, then their rates (``"dy_w1/dt"``, ...): 16 names, or 12 for ``"passive"``.
+
+    Raises
+    ------
+    ValueError
+        An unknown configuration.
+
+    Examples
+    --------
+    >>> names = state_names("passive")
+    >>> len(names), names[0], names[6]
+    (12, 'y_w1', 'dy_w1/dt')
+    """
     core_configuration(configuration)  # validates the name
     dofs = DOF_NAMES[:6] if configuration == "passive" else DOF_NAMES
     return dofs + tuple(f"d{name}/dt" for name in dofs)

@@ -228,7 +228,31 @@ SCENARIOS = {
 
 
 def scenario(name: str, base: BogieParameters | None = None) -> BogieParameters:
-    """The parameters of a named scenario (see :data:`SCENARIOS`) over ``base``."""
+    """The parameters of a named scenario (see :data:`SCENARIOS`) over ``base``.
+
+    Parameters
+    ----------
+    name : str
+        ``"design"`` (yaw dampers at their design value) or ``"yaw-damper-fault"`` (the paper's
+        faulty state).
+    base : BogieParameters, optional
+        The bogie the scenario starts from (default: the built-in one).
+
+    Returns
+    -------
+    BogieParameters
+        ``base`` with the scenario's yaw-damper state.
+
+    Raises
+    ------
+    ValueError
+        An unknown scenario name.
+
+    Examples
+    --------
+    >>> scenario("yaw-damper-fault").yaw_damper_fault
+    True
+    """
     base = base or BogieParameters()
     if name not in SCENARIOS:
         raise ValueError(f"unknown scenario {name!r}; known: {', '.join(SCENARIOS)}")

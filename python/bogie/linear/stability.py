@@ -49,8 +49,48 @@ def zeta_max(
     Any of ``params`` (a sequence), ``speed_kmh`` (an array) and ``gains`` (shape ``(n, 4)``) may
     hold n cases; size-1 inputs broadcast. One C++ call, all cores (``threads=0``), GIL released.
     ``gains=None`` is no feedback; ``configuration`` says whether the oscillators are attached (the
-    rule of :mod:`bogie.linear.control`). Returns a float for a single
-    case, else an array of shape ``(n,)`` (empty when any batch input is empty).
+    rule of :mod:`bogie.linear.control`).
+
+    Parameters
+    ----------
+    params : BogieParameters or sequence of BogieParameters, optional
+        The bogie, or one per case (default: the built-in one, design state).
+    speed_kmh : float or ndarray
+        Vehicle speed [km/h], or a 1-D array of them; in [1, 1500] km/h.
+    gains : sequence of 4 float or ndarray, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity; ``(n, 4)`` for one row per case. ``None`` (default): no feedback, the same
+        loop as zero gains.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+    neutral_tolerance : float
+        Eigenvalues with ``|lambda|`` at or below this [rad/s] are neutral and left out.
+    threads : int
+        Threads of the C++ batch; 0 (default): all cores.
+
+    Returns
+    -------
+    float or ndarray
+        ``zeta_max`` [-] (negative: stable): a float for a single case, else an array of shape
+        ``(n,)`` (empty when any batch input is empty).
+
+    Raises
+    ------
+    ValueError
+        ``params`` that are not ``BogieParameters``; a speed outside [1, 1500] km/h or not a scalar or
+        1-D array; gains not of shape ``(4,)`` or ``(n, 4)``, beyond +-1e9 or not finite; batch sizes
+        that do not broadcast; an unknown configuration, or gains with ``"passive"``; a negative or NaN
+        ``neutral_tolerance``; ``threads`` outside [0, 4096].
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> fault = BogieParameters().with_yaw_damper_fault()
+    >>> round(zeta_max(fault, 350.0), 4), round(zeta_max(fault, 350.0, PAPER_GAINS), 4)
+    (0.0157, -0.1577)
+    >>> zeta_max(fault, [200.0, 350.0, 500.0], PAPER_GAINS).round(4)
+    array([-0.2057, -0.1577, -0.0113])
     """
     if is_empty_batch(params, speed_kmh, gains):
         return np.empty(0)
@@ -66,7 +106,42 @@ def eigenvalues(
     configuration: Configuration = "with_oscillators",
     threads: int = 0,
 ) -> np.ndarray:
-    """Eigenvalues [rad/s] of one case ``(s,)`` or of a batch ``(n, s)`` (broadcast as :func:`zeta_max`)."""
+    """Eigenvalues [rad/s] of one case ``(s,)`` or of a batch ``(n, s)`` (broadcast as :func:`zeta_max`).
+
+    Parameters
+    ----------
+    params : BogieParameters or sequence of BogieParameters, optional
+        The bogie, or one per case (default: the built-in one, design state).
+    speed_kmh : float or ndarray
+        Vehicle speed [km/h], or a 1-D array of them; in [1, 1500] km/h.
+    gains : sequence of 4 float or ndarray, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity; ``(n, 4)`` for one row per case. ``None`` (default): no feedback, the same
+        loop as zero gains.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached, 16 eigenvalues; ``"passive"``:
+        the bogie of 6 DOF without them (12 eigenvalues), which takes no gains. The rule of
+        :mod:`bogie.linear.control`.
+    threads : int
+        Threads of the C++ batch; 0 (default): all cores.
+
+    Returns
+    -------
+    ndarray of complex
+        The eigenvalues [rad/s]: ``(s,)`` for a single case, else ``(n, s)`` (``(0, s)`` when any
+        batch input is empty); ``s`` is 16, or 12 for ``"passive"``.
+
+    Raises
+    ------
+    ValueError
+        As :func:`zeta_max`: bad ``params``, a speed outside [1, 1500] km/h, bad gains, batch sizes
+        that do not broadcast, an unknown configuration or gains with ``"passive"``, bad ``threads``.
+
+    Examples
+    --------
+    >>> eigenvalues(None, 350.0).shape, eigenvalues(None, [200.0, 350.0], configuration="passive").shape
+    ((16,), (2, 12))
+    """
     if is_empty_batch(params, speed_kmh, gains):
         return np.empty((0, 2 * (6 if configuration == "passive" else 8)), dtype=complex)
     result = _core.linear.eigenvalues_batch(*_batch_args(params, speed_kmh, gains, configuration),
@@ -164,6 +239,41 @@ def modal_analysis(
 
     The hunting mode is the least-damped oscillation dominated by the wheelsets at a kinematic
     frequency (see :func:`bogie.linear.tracking.find_hunting`).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+    neutral_tolerance : float
+        Modes with ``|lambda|`` at or below this [rad/s] are neutral (damping ratio 0) and left out of
+        ``zeta_max``.
+
+    Returns
+    -------
+    ModalAnalysis
+        One :class:`Mode` per complex-conjugate pair (eigenvalue [rad/s], frequency [Hz], damping
+        ratio [-], DOF shares), sorted by frequency; ``zeta_max`` [-] and the hunting mode.
+
+    Raises
+    ------
+    ValueError
+        A speed outside [1, 1500] km/h, bad gains, an unknown configuration or gains with
+        ``"passive"``, a ``neutral_tolerance`` that leaves no eigenvalue.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> modes = modal_analysis(BogieParameters().with_yaw_damper_fault(), 350.0, PAPER_GAINS)
+    >>> round(modes.zeta_max, 4), round(modes.hunting.frequency_hz, 2), modes.stable
+    (-0.1577, 6.46, True)
     """
     params = params or BogieParameters()
     values, vectors = _core.linear.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
@@ -252,6 +362,63 @@ def critical_speed(
     spacing (10 km/h by default) is far below the width of any stability window of this model.
     With ``delay_s`` [s] (needs gains), the index is the band-limited one of the delayed loop's CTA
     (``nodes``, ``band_hz``; see :mod:`bogie.delay`).
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+    speed_range_kmh : tuple of 2 float
+        The lowest and highest speed searched [km/h], each in [1, 1500] km/h.
+    grid_points : int
+        Speeds of the first grid, in [2, 100000].
+    tolerance_kmh : float
+        Width of the final bracket [km/h], > 0.
+    neutral_tolerance : float
+        Eigenvalues with ``|lambda|`` at or below this [rad/s] are neutral and left out (undelayed
+        loop only).
+    delay_s : float, optional
+        The feedback's delay [s], which needs gains (and the oscillators); ``None`` (default): no delay.
+    nodes : int
+        Chebyshev nodes N of the CTA, in [2, 400] (with ``delay_s`` only).
+    band_hz : float
+        The band of the delayed index [Hz], > 0 (with ``delay_s`` only).
+
+    Returns
+    -------
+    CriticalSpeed
+        ``status`` ("found", "stable_throughout" or "unstable_at_lowest_speed"), the speed [km/h] when
+        found, the last bracket [km/h], the number of evaluations; with a delay the CTA's
+        ``node_spread`` [-].
+
+    Raises
+    ------
+    ValueError
+        A speed range outside [1, 1500] km/h or not increasing; ``tolerance_kmh`` not > 0;
+        ``grid_points`` outside [2, 100000]; more than one gain vector or bad gains; an unknown
+        configuration or gains with ``"passive"``; a negative or NaN ``neutral_tolerance`` (no delay); a
+        ``delay_s`` without gains, with ``"passive"``, not one number, negative or not finite;
+        ``nodes`` outside [2, 400]; ``band_hz`` not > 0.
+
+    Warns
+    -----
+    CtaConvergenceWarning
+        With ``delay_s``: the delayed index at the answer changes by more than
+        ``CTA_SPREAD_TOLERANCE`` between N and N + 10 nodes.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> fault = BogieParameters().with_yaw_damper_fault()
+    >>> str(critical_speed(fault, configuration="passive")), str(critical_speed(fault, PAPER_GAINS))
+    ('333.2 km/h', '517.0 km/h')
+    >>> str(critical_speed(fault, PAPER_GAINS, delay_s=0.015))
+    '401.5 km/h'
     """
     lo, hi = (check_speed_kmh(v, "speed_range_kmh") for v in speed_range_kmh)
     if not lo < hi:
@@ -399,13 +566,47 @@ def root_locus(
     configuration: Configuration = "with_oscillators",
     label: str = "",
 ) -> RootLocus:
-    """Eigenvalues over ``speeds_kmh`` (default: the paper's 30 speeds, 20-600 km/h), each column a
-    branch followed by eigenvector continuity.
+    """Eigenvalues over ``speeds_kmh``, each column a branch followed by eigenvector continuity.
 
     The hunting branch is the branch of the hunting mode at the highest speed (the mode that sets the
     critical speed), followed back by continuity. Without control it starts as the kinematic mode; with
     control it may start as an oscillator mode, because the kinematic and oscillator modes veer where
     their frequencies meet.
+
+    Parameters
+    ----------
+    params : BogieParameters, optional
+        The bogie (default: the built-in one, design state).
+    speeds_kmh : sequence of float or ndarray
+        At least two speeds [km/h], each in [1, 1500] km/h (sorted here); default: the paper's 30
+        speeds, 20-600 km/h.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+    label : str
+        The locus's name (its figure's title).
+
+    Returns
+    -------
+    RootLocus
+        The sorted speeds [km/h], the tracked eigenvalues ``(m, s)`` [rad/s] and the hunting branch's
+        column.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two speeds or not a 1-D sequence; a speed outside [1, 1500] km/h; bad gains; an
+        unknown configuration or gains with ``"passive"``.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> locus = root_locus(BogieParameters().with_yaw_damper_fault(), [100.0, 300.0, 500.0], PAPER_GAINS)
+    >>> locus.eigenvalues.shape, locus.damping_ratio.max(axis=1).round(3)
+    ((3, 16), array([-0.188, -0.176, -0.011]))
     """
     speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
     if speeds.ndim != 1 or speeds.size < 2:

@@ -64,7 +64,31 @@ def linear_critical_kmh(case: NonlinearCase, base: BogieParameters, highest_kmh:
 
 
 def classify(status: str, amplitude_m: float, previous_m: float) -> int:
-    """The outcome code of one run from its status and last two window amplitudes."""
+    """The outcome code of one run from its status and last two window amplitudes.
+
+    A run that grew by more than ``SETTLED_TOLERANCE`` between the windows is still growing; one
+    below ``CYCLE_FLOOR_M`` or shrinking by more than that decays; else it settled on a cycle.
+
+    Parameters
+    ----------
+    status : str
+        The run's status: ``"completed"``, ``"diverged"`` or ``"flange_exceeded"``.
+    amplitude_m : float
+        max ``|y_w1|`` over the last window [m].
+    previous_m : float
+        max ``|y_w1|`` over the window before it [m].
+
+    Returns
+    -------
+    int
+        A key of :data:`OUTCOMES`: ``DECAYS``, ``CYCLE``, ``GROWING``, ``FLANGE_EXCEEDED`` or
+        ``DIVERGED``.
+
+    Examples
+    --------
+    >>> OUTCOMES[classify("completed", 0.012, 0.012)], OUTCOMES[classify("completed", 2e-4, 6e-4)]
+    ('limit cycle', 'decays')
+    """
     if status == "diverged":
         return DIVERGED
     if status == "flange_exceeded":
@@ -270,6 +294,65 @@ def bifurcation_diagrams(
     offset of the front wheelset alone (``"offset"``, which reaches fewer cycles near the fold).
     ``store``: the brute-force runs' sweep store; the followed branches go to ``store`` with the
     suffix ``.branches.jsonl``. ``progress(done, total)`` counts both sweeps' points.
+
+    Parameters
+    ----------
+    cases : sequence of NonlinearCase
+        The cases, each controlled one with its gains.
+    store : str or Path
+        The brute-force runs' JSON-lines store.
+    base : BogieParameters, optional
+        The bogie the cases change (default: the built-in one).
+    speeds_kmh : sequence of float
+        At least two speeds [km/h] (sorted here), > 0 and finite.
+    amplitudes_m : sequence of float
+        The initial amplitudes of ``y_w1`` [m], > 0.
+    settings : SimulationSettings
+        The runs' integration (step [s], duration [s], windows [s], stop limits).
+    refine_tolerance_kmh : float
+        The width [km/h] to which the followed branch's fold is bisected, > 0.
+    geometry : ContactGeometry, optional
+        The contact geometry (default: the parameters' conicity polynomial).
+    initial : {"mode", "offset"}
+        Where the brute-force runs start.
+    executor : concurrent.futures.Executor, optional
+        Runs the sweeps' points (default: a process pool on all cores).
+    progress : callable, optional
+        Called as ``progress(points done, points in both sweeps)``.
+
+    Returns
+    -------
+    list of BifurcationDiagram
+        Per case: the outcome and amplitude [m] of every run, the followed branch, the linear and the
+        nonlinear critical speed [km/h] (a fold or the Hopf point), the paper's.
+
+    Raises
+    ------
+    ValueError
+        Fewer than two speeds, or one not > 0 or not finite; no amplitude, or one not > 0;
+        ``refine_tolerance_kmh`` not > 0; a case without its gains; settings out of their range; an
+        unknown ``initial``; a store of another sweep, or damaged;
+        :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a store in use; and the
+        checks of :func:`bogie.nonlinear.simulation.simulate_many` in the runs.
+    bogie.sweep.SweepInterrupted
+        Ctrl-C or a worker that died: the finished points are in the stores.
+    RuntimeError
+        A followed branch that does not reproduce the brute-force cycle at its top speed.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> from bogie.nonlinear.cases import figure_10_cases, select_cases
+    >>> from bogie.nonlinear.simulation import SimulationSettings
+    >>> cases = select_cases(figure_10_cases(), ["passive-fault"])
+    >>> settings = SimulationSettings(duration_s=5.0, decimation=0, window_s=1.0)
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(1) as pool:
+    ...     [diagram] = bifurcation_diagrams(cases, f"{folder}/fig11.jsonl", speeds_kmh=(200.0, 300.0, 400.0),
+    ...                                      amplitudes_m=(0.001, 0.012), settings=settings,
+    ...                                      refine_tolerance_kmh=5.0, executor=pool)
+    >>> diagram.outcome.tolist(), diagram.branch_status, diagram.fold_bracket_kmh
+    ([[0, 0], [0, 1], [1, 1]], 'found', (243.75, 246.875))
     """
     base = base if base is not None else BogieParameters()
     speeds = sorted(float(v) for v in speeds_kmh)
@@ -381,10 +464,57 @@ def ramp_test(
     step_s: float = 5e-4,
     geometry: ContactGeometry | None = None,
 ) -> RampTest:
-    """Settle on the hunting cycle at ``start_speed_kmh`` (default: ``HUNTING_START_FACTOR`` times the
-    linear critical speed)
-    from ``initial_amplitude_m``, then let the speed fall at ``rate_kmh_per_s`` (< 0) to
-    ``end_speed_kmh``. Hunting stops at the speed after which ``|y_w1|`` stays below ``threshold_m``."""
+    """Settle on the hunting cycle at ``start_speed_kmh``, then let the speed fall to ``end_speed_kmh``.
+
+    The start (default: ``HUNTING_START_FACTOR`` times the linear critical speed) is reached from
+    ``initial_amplitude_m``; the speed then falls at ``rate_kmh_per_s`` (< 0). Hunting stops at the
+    speed after which ``|y_w1|`` stays below ``threshold_m``.
+
+    Parameters
+    ----------
+    case : NonlinearCase
+        The case (a controlled one with its gains).
+    base : BogieParameters, optional
+        The bogie the case changes (default: the built-in one).
+    start_speed_kmh : float, optional
+        The speed [km/h] the run settles at, in [1, 1500] km/h.
+    end_speed_kmh : float
+        The speed [km/h] the ramp ends at, with 0 < ``end_speed_kmh`` < ``start_speed_kmh``.
+    rate_kmh_per_s : float
+        The ramp's rate [km/h per s], < 0.
+    initial_amplitude_m : float
+        The front wheelset's initial lateral displacement [m].
+    settle_s : float
+        The settling run's duration [s], > 0.
+    threshold_m : float
+        The amplitude of ``y_w1`` [m] below which the bogie has stopped hunting, > 0.
+    step_s : float
+        The RK4 step [s].
+    geometry : ContactGeometry, optional
+        The contact geometry (default: the parameters' conicity polynomial).
+
+    Returns
+    -------
+    RampTest
+        The speed [km/h] where hunting stopped (``None`` unless ``status == "found"``), the status
+        ("found", "still_hunting", "not_hunting_at_start" or the run's), and ``y_w1`` [m] against time
+        [s] and speed [km/h].
+
+    Raises
+    ------
+    ValueError
+        No linear critical speed up to 1000 km/h when ``start_speed_kmh`` is not given; a rate not
+        < 0; speeds not 0 < end < start, or outside [1, 1500] km/h; ``threshold_m`` not > 0; a case
+        without its gains; a step or duration out of range (the checks of
+        :func:`bogie.nonlinear.simulation.simulate_many`).
+
+    Examples
+    --------
+    >>> from bogie.nonlinear.cases import figure_10_cases, select_cases
+    >>> test = ramp_test(select_cases(figure_10_cases(), ["passive-fault"])[0])
+    >>> test.status, round(test.start_speed_kmh, 1), round(test.stop_speed_kmh, 1)
+    ('found', 366.5, 241.1)
+    """
     base = base if base is not None else BogieParameters()
     if start_speed_kmh is None:
         start_speed_kmh = HUNTING_START_FACTOR * linear_critical_kmh(case, base)

@@ -51,8 +51,54 @@ def continuation_study(
     executor=None,
     progress: Progress | None = None,
 ) -> tuple[Branch | NoBranch, ...]:
-    """Each case's branch (a :class:`Branch`), or why there is none (a :class:`NoBranch`), in the
-    order of ``cases``."""
+    """Each case's branch (a :class:`Branch`), or why there is none (a :class:`NoBranch`), in the order of ``cases``.
+
+    One sweep task per case: :func:`bogie.nonlinear.continuation.continue_branch` from
+    ``HUNTING_START_FACTOR`` times the case's linear critical speed. A task's ``ValueError`` (no
+    linear critical speed in the range, no cycle to start from, a case without its gains) becomes a
+    :class:`NoBranch` with its message.
+
+    Parameters
+    ----------
+    cases : sequence of NonlinearCase
+        The cases, each controlled one with its gains.
+    store : str or Path
+        The sweep's JSON-lines store.
+    base : BogieParameters, optional
+        The bogie the cases change (default: the built-in one).
+    speed_range_kmh : tuple of 2 float
+        The continuation's speed range [km/h]; the linear critical speed is looked for up to its top.
+    steps_per_period : int
+        RK4 steps per period, at least 50.
+    executor : concurrent.futures.Executor, optional
+        Runs the cases (default: a process pool on all cores).
+    progress : callable, optional
+        Called as ``progress(cases done, cases)``.
+
+    Returns
+    -------
+    tuple of Branch or NoBranch
+        One per case, in the order of ``cases``.
+
+    Raises
+    ------
+    ValueError
+        A store of another sweep, or damaged; :class:`bogie._internal.lock.FolderInUseError` (a
+        ``ValueError``) for a store in use.
+    bogie.sweep.SweepInterrupted
+        Ctrl-C or a worker that died: the finished cases are in the store.
+
+    Examples
+    --------
+    >>> import tempfile
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> from bogie.nonlinear.cases import figure_10_cases
+    >>> with tempfile.TemporaryDirectory() as folder, ThreadPoolExecutor(1) as pool:
+    ...     [result] = continuation_study(figure_10_cases()[:1], f"{folder}/branches.jsonl",
+    ...                                   speed_range_kmh=(100.0, 500.0), executor=pool)
+    >>> result.reason
+    'case passive-nofault: no linear critical speed up to 500 km/h (stable up to 500 km/h); give a start speed'
+    """
     base = base if base is not None else BogieParameters()
     settings = {"cases": {c.name: dataclasses.asdict(c) for c in cases}, "base": base.to_dict(),
                 "speed_range_kmh": [float(v) for v in speed_range_kmh], "steps_per_period": int(steps_per_period)}

@@ -96,8 +96,18 @@ def _controlled(frequency_hz: float, damping_ratio: float, delay_s: float, title
 
 
 def figure_10_cases() -> list[NonlinearCase]:
-    """Fig. 10 at 350 km/h: (a) passive without and with fault; (b) 5 Hz / 0.5 at 0 and 15 ms;
-    (c) 9 Hz / 0.9 at 15 ms."""
+    """Fig. 10 at 350 km/h: (a) passive without and with fault; (b) 5 Hz / 0.5 at 0 and 15 ms; (c) 9 Hz / 0.9 at 15 ms.
+
+    Returns
+    -------
+    list of NonlinearCase
+        The five cases; the controlled ones have no gains yet (see :func:`with_gains`).
+
+    Examples
+    --------
+    >>> [case.name for case in figure_10_cases()]
+    ['passive-nofault', 'passive-fault', '5hz-0.5-0ms', '5hz-0.5-15ms', '9hz-0.9-15ms']
+    """
     return [
         NonlinearCase("passive-nofault", "(a) uncontrolled, without fault", False, None),
         NonlinearCase("passive-fault", "(a) uncontrolled, with fault", True, None),
@@ -108,9 +118,27 @@ def figure_10_cases() -> list[NonlinearCase]:
 
 
 def figure_11_cases(harder_hz: Sequence[float] = (7.0, 9.0)) -> list[NonlinearCase]:
-    """Fig. 11: (a, b) passive without and with fault; (c, d) 5 Hz / 0.5 at 0 and 15 ms; (e, f) a
-    harder oscillator / 0.5 at 0 and 15 ms, for each frequency of ``harder_hz`` (the paper's
-    caption says 7 Hz, its text 9 Hz)."""
+    """Fig. 11: (a, b) passive without and with fault; (c, d) 5 Hz / 0.5 at 0 and 15 ms; (e, f) a harder oscillator.
+
+    The harder oscillator / 0.5 at 0 and 15 ms, for each frequency of ``harder_hz`` (the paper's
+    caption says 7 Hz, its text 9 Hz).
+
+    Parameters
+    ----------
+    harder_hz : sequence of float
+        The harder oscillators' frequencies f_o [Hz].
+
+    Returns
+    -------
+    list of NonlinearCase
+        Four cases and two per harder frequency; the controlled ones have no gains yet (see
+        :func:`with_gains`).
+
+    Examples
+    --------
+    >>> [case.name for case in figure_11_cases(harder_hz=(9.0,))]
+    ['passive-nofault', 'passive-fault', '5hz-0.5-0ms', '5hz-0.5-15ms', '9hz-0.5-0ms', '9hz-0.5-15ms']
+    """
     cases = [
         NonlinearCase("passive-nofault", "(a) uncontrolled, without fault", False, None),
         NonlinearCase("passive-fault", "(b) uncontrolled, with fault", True, None),
@@ -124,8 +152,39 @@ def figure_11_cases(harder_hz: Sequence[float] = (7.0, 9.0)) -> list[NonlinearCa
 
 
 def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: int = 0) -> list[NonlinearCase]:
-    """The cases with their gains: the paper's at 5 Hz / 0.5 (faulty bogie), else the Eq. 13 design
-    at 350 km/h without delay (one design per fault state and oscillator, shared by its delayed case)."""
+    """The cases with their gains: the paper's at 5 Hz / 0.5 (faulty bogie), else the Eq. 13 design.
+
+    The design is :func:`bogie.design.select_gains` at 350 km/h without delay, one per fault state
+    and oscillator, shared by its delayed case. Passive cases and cases with gains are kept as they
+    are.
+
+    Parameters
+    ----------
+    cases : sequence of NonlinearCase
+        The cases.
+    base : BogieParameters
+        The bogie the cases change (fault state, oscillator suspension).
+    threads : int
+        Threads of the design's batch calls; 0 (default): all cores.
+
+    Returns
+    -------
+    list of NonlinearCase
+        The cases in their order, each controlled one with gains ``[k1, k2, k3, k4]`` (k1, k3 [N/m],
+        k2, k4 [N s/m]).
+
+    Raises
+    ------
+    ValueError
+        An oscillator suspension out of its parameter range.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> cases = select_cases(figure_10_cases(), ["passive-fault", "5hz-0.5-15ms"])
+    >>> [case.gains for case in with_gains(cases, BogieParameters())]
+    [None, (1858.0, 40630.0, 1858.0, 40630.0)]
+    """
     from bogie.design.eq13 import select_gains
 
     # By (fault, oscillator): the design depends on both; the paper's gains are for the faulty bogie.
@@ -144,14 +203,60 @@ def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: i
 
 
 def require_gains(cases: Sequence[NonlinearCase]) -> None:
-    """``ValueError`` for a case with an oscillator but no gains (see :func:`with_gains`)."""
+    """``ValueError`` for a case with an oscillator but no gains (see :func:`with_gains`).
+
+    Parameters
+    ----------
+    cases : sequence of NonlinearCase
+        The cases to check.
+
+    Returns
+    -------
+    None
+        When every case with an oscillator has gains.
+
+    Raises
+    ------
+    ValueError
+        The first case with an oscillator but no gains.
+
+    Examples
+    --------
+    >>> require_gains(figure_10_cases())
+    Traceback (most recent call last):
+    ...
+    ValueError: case 5hz-0.5-0ms has an oscillator but no gains: use nonlinear_cases.with_gains
+    """
     for case in cases:
         if case.oscillator is not None and case.gains is None:
             raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
 
 
 def select_cases(cases: Sequence[NonlinearCase], names: Sequence[str] | None) -> list[NonlinearCase]:
-    """The cases named (all when ``names`` is empty); ``ValueError`` for an unknown name."""
+    """The cases named (all when ``names`` is empty); ``ValueError`` for an unknown name.
+
+    Parameters
+    ----------
+    cases : sequence of NonlinearCase
+        The cases to choose from.
+    names : sequence of str or None
+        The names wanted, in the order wanted; ``None`` or empty: every case.
+
+    Returns
+    -------
+    list of NonlinearCase
+        The cases named.
+
+    Raises
+    ------
+    ValueError
+        An unknown name (the message lists the known ones).
+
+    Examples
+    --------
+    >>> [case.title for case in select_cases(figure_10_cases(), ["passive-fault"])]
+    ['(a) uncontrolled, with fault']
+    """
     if not names:
         return list(cases)
     known = {c.name: c for c in cases}

@@ -197,13 +197,55 @@ def _cycle(problem: ShootingProblem, point, period, speed, monodromy, orbit, res
 def periodic_orbit(problem: ShootingProblem, speed_kmh: float, point: np.ndarray, period_s: float,
                    tolerance_m: float = 1e-10, max_iterations: int = 30,
                    section_rate_m_per_s: float | None = None) -> Cycle:
-    """Newton on ``(p, T)`` at a fixed speed from a guess ``point`` (the state near the section
-    ``y_w1 = 0``, then the history when delayed: see :class:`ShootingProblem`); with
-    ``section_rate_m_per_s``, on ``(p, T, v)`` with ``dy_w1/dt`` on the section fixed instead (a
-    cycle of given size, the speed free: the start next to a Hopf point). The tolerance applies to
-    the state's residual (m, rad, m/s, rad/s), and to the history's in newtons scaled as the state.
-    A cycle that does not converge comes back with ``converged = False``, its residual and
-    iterations."""
+    """Newton on ``(p, T)`` at a fixed speed from a guess ``point``, or on ``(p, T, v)`` with a fixed section rate.
+
+    The guess is the state near the section ``y_w1 = 0``, then the history when delayed (see
+    :class:`ShootingProblem`). With ``section_rate_m_per_s``, Newton runs on ``(p, T, v)`` with
+    ``dy_w1/dt`` on the section fixed instead (a cycle of given size, the speed free: the start next
+    to a Hopf point). The tolerance applies to the state's residual (m, rad, m/s, rad/s), and to the
+    history's in newtons scaled as the state. A cycle that does not converge comes back with
+    ``converged = False``, its residual and iterations.
+
+    Parameters
+    ----------
+    problem : ShootingProblem
+        The case's flow over one period.
+    speed_kmh : float
+        Vehicle speed [km/h] (the start value when the speed is free), in [1, 1500] km/h.
+    point : ndarray
+        The guessed shooting point: the state (SI), then the history's forces [N] when delayed.
+    period_s : float
+        The guessed period [s], > 0.
+    tolerance_m : float
+        The largest residual ``|Phi(p, T) - p|`` accepted [m, in the state's units].
+    max_iterations : int
+        The most Newton steps.
+    section_rate_m_per_s : float, optional
+        ``dy_w1/dt`` on the section [m/s]; given, the speed is an unknown.
+
+    Returns
+    -------
+    Cycle
+        The speed [km/h], period [s], state on the section, amplitude [m], Floquet multipliers [-],
+        residual [m], iterations and whether it converged.
+
+    Raises
+    ------
+    ValueError
+        A point of another size than the problem's unknowns; a period not > 0; and the checks of
+        :func:`bogie.nonlinear.simulation.simulate_many` in the runs.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> from bogie.nonlinear.cases import figure_10_cases, select_cases
+    >>> from bogie.nonlinear.simulation import initial_state
+    >>> problem = ShootingProblem(select_cases(figure_10_cases(), ["passive-fault"])[0], BogieParameters())
+    >>> guess, period = cycle_from_integration(problem, 400.0, initial_state("passive", 0.012))
+    >>> cycle = periodic_orbit(problem, 400.0, guess, period)
+    >>> cycle.converged, round(cycle.period_s, 4), round(cycle.amplitude_m * 1e3, 2), cycle.stable
+    (True, 0.1864, 13.44, True)
+    """
     x, T, v = np.array(point, dtype=float), float(period_s), float(speed_kmh)
     if x.size != problem.size:
         raise ValueError(f"point has {x.size} entries; case {problem.case.name} has {problem.size} unknowns "
@@ -251,9 +293,44 @@ def _residual(problem: ShootingProblem, difference: np.ndarray, point: np.ndarra
 
 def cycle_from_integration(problem: ShootingProblem, speed_kmh: float, state: np.ndarray,
                            settle_s: float = 10.0) -> tuple[np.ndarray, float]:
-    """A guess for Newton: integrate from ``state`` (with a delay, from a zero force history), then
-    integrate again up to the last upward crossing of ``y_w1 = 0``, whose end is the guess (the
-    shooting point), and take the time between the last two crossings as the period."""
+    """A guess for Newton: integrate from ``state``, then again up to the last upward crossing of ``y_w1 = 0``.
+
+    With a delay the run starts from a zero force history. The end of the second run is the guess
+    (the shooting point), and the time between the last two crossings the period.
+
+    Parameters
+    ----------
+    problem : ShootingProblem
+        The case's flow.
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h (above the nonlinear critical speed).
+    state : ndarray
+        The initial state (SI, see :func:`bogie.linear.model.state_names`).
+    settle_s : float
+        The first run's duration [s].
+
+    Returns
+    -------
+    tuple of (ndarray, float)
+        The shooting point (the state, then the history's forces [N] when delayed) and the period [s].
+
+    Raises
+    ------
+    ValueError
+        A run that did not complete (diverged or left the flange clearance); no hunting cycle (fewer
+        than three upward crossings, or an amplitude below 0.1 mm); and the checks of
+        :func:`bogie.nonlinear.simulation.simulate_many`.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> from bogie.nonlinear.cases import figure_10_cases, select_cases
+    >>> from bogie.nonlinear.simulation import initial_state
+    >>> problem = ShootingProblem(select_cases(figure_10_cases(), ["passive-fault"])[0], BogieParameters())
+    >>> guess, period = cycle_from_integration(problem, 400.0, initial_state("passive", 0.012))
+    >>> guess.shape, round(period, 4)
+    ((12,), 0.1864)
+    """
     point = np.concatenate([state, np.zeros(2 * problem.history_count)])
     settings = SimulationSettings(decimation=1, window_s=min(2.0, settle_s / 2))
     run = problem.runs(point[None], speed_kmh, settle_s, 5e-4, settings)[0]
@@ -352,12 +429,60 @@ def continue_branch(
     steps_per_period: int = 400,
     linear_critical_kmh: float | None = None,
 ) -> Branch:
-    """Follow the hunting branch of ``case`` from a stable cycle at ``start_speed_kmh`` (found by
-    direct integration from ``start_amplitude_m``), first towards lower speeds, through its folds,
-    until the amplitude falls below ``min_amplitude_m`` (the Hopf point) or the speed leaves
-    ``speed_range_kmh``. ``start_speed_kmh="hopf"``: start instead at the Hopf point of the linear
-    analysis with a small cycle along the hunting mode (``min_amplitude_m`` x 4) and follow the
-    branch away from it until it leaves the speed range. ``step``: initial arclength step (scaled).
+    """Follow the hunting branch of ``case`` from a stable cycle at ``start_speed_kmh``, through its folds.
+
+    The start is found by direct integration from ``start_amplitude_m``; the branch is followed first
+    towards lower speeds, through its folds, until the amplitude falls below ``min_amplitude_m`` (the
+    Hopf point) or the speed leaves ``speed_range_kmh``. ``start_speed_kmh="hopf"``: start instead at
+    the Hopf point of the linear analysis with a small cycle along the hunting mode
+    (``min_amplitude_m`` x 4) and follow the branch away from it until it leaves the speed range.
+    ``step``: initial arclength step (scaled).
+
+    Parameters
+    ----------
+    case : NonlinearCase
+        The case (a controlled one with its gains).
+    base : BogieParameters, optional
+        The bogie the case changes (default: the built-in one).
+    start_speed_kmh : float or "hopf"
+        A speed [km/h] with a stable hunting cycle, or ``"hopf"``; required.
+    start_amplitude_m : float
+        The initial amplitude of ``y_w1`` [m] of the integration to the start.
+    speed_range_kmh : tuple of 2 float
+        The continuation stops outside this range [km/h].
+    step : float
+        The initial arclength step (in scaled unknowns).
+    max_step : float
+        The largest arclength step (scaled).
+    max_points : int
+        The most cycles on the branch.
+    min_amplitude_m : float
+        The amplitude [m] below which the Hopf point is reached.
+    steps_per_period : int
+        RK4 steps per period, at least 50.
+    linear_critical_kmh : float, optional
+        The linear critical speed [km/h] recorded with the branch (found here with ``"hopf"``).
+
+    Returns
+    -------
+    Branch
+        The cycles in continuation order, the folds [km/h], the Hopf point [km/h] extrapolated to
+        zero amplitude, and why the continuation stopped (``status``).
+
+    Raises
+    ------
+    ValueError
+        No ``start_speed_kmh``; ``steps_per_period`` below 50; a case without its gains; no hunting
+        cycle to start from (see :func:`cycle_from_integration`); with ``"hopf"``, no linear critical
+        speed; and the checks of :func:`bogie.nonlinear.simulation.simulate_many`.
+
+    Examples
+    --------
+    >>> from bogie.nonlinear.cases import figure_10_cases, select_cases
+    >>> case = select_cases(figure_10_cases(), ["passive-fault"])[0]
+    >>> branch = continue_branch(case, start_speed_kmh=400.0, max_points=3)
+    >>> branch.status, len(branch.cycles)
+    ('max_points reached', 3)
     """
     from bogie.nonlinear.bifurcation import mode_states
 

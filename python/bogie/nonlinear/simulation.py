@@ -329,6 +329,41 @@ def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_r
     undelayed, plus the flange spring as an undamped oscillator of the wheelset: saturation only
     softens the contact, so a refused step would make decaying motion grow. The message gives the
     largest stable step.
+
+    Parameters
+    ----------
+    params : sequence of BogieParameters
+        The bogie of each run (one, or one per run).
+    speeds_kmh : ndarray
+        The runs' start speeds [km/h], 1-D (one, or one per run).
+    gain_rows : ndarray
+        Gains ``(n, 4)``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the absolute
+        velocity; ``(0, 4)``: no feedback.
+    settings : SimulationSettings
+        The step [s], and the duration [s] and speed rate [km/h per s] that give the last speed.
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+
+    Returns
+    -------
+    None
+        When the step is stable for every run.
+
+    Raises
+    ------
+    ValueError
+        ``settings.step_s`` too large (the message gives the largest stable step [s]); and the checks
+        of :func:`bogie.linear.stability.eigenvalues` on the inputs.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from bogie import BogieParameters
+    >>> check_step([BogieParameters()], np.array([350.0]), np.zeros((0, 4)), SimulationSettings(step_s=0.05))
+    Traceback (most recent call last):
+    ...
+    ValueError: step_s = 0.05 s is too large for this model: ... the largest stable step is 0.0083 s ...
     """
     from bogie.linear.stability import eigenvalues
 
@@ -367,7 +402,35 @@ def _check_ramp(speed_kmh: float, settings: SimulationSettings) -> None:
 
 
 def check_memory(runs: int, state_count: int, settings: SimulationSettings) -> None:
-    """``ValueError`` naming the size when the kept samples of ``runs`` runs exceed ``MAX_KEPT_BYTES``."""
+    """``ValueError`` naming the size when the kept samples of ``runs`` runs exceed ``MAX_KEPT_BYTES``.
+
+    Parameters
+    ----------
+    runs : int
+        The number of runs of one call.
+    state_count : int
+        States per run (16, or 12 for the passive bogie).
+    settings : SimulationSettings
+        The step [s], duration [s] and decimation that give the kept samples (none with decimation 0).
+
+    Returns
+    -------
+    None
+        When the samples fit in ``MAX_KEPT_BYTES`` (4 GiB).
+
+    Raises
+    ------
+    ValueError
+        The samples would exceed ``MAX_KEPT_BYTES``; the message gives their size [GiB].
+
+    Examples
+    --------
+    >>> check_memory(100, 16, SimulationSettings())
+    >>> check_memory(100000, 16, SimulationSettings(duration_s=100.0))
+    Traceback (most recent call last):
+    ...
+    ValueError: the kept samples of 100000 run(s) would take 253.3 GiB (limit 4 GiB): ...
+    """
     if settings.decimation == 0:
         return
     samples = int(round(settings.duration_s / settings.step_s)) // settings.decimation + 2
@@ -379,8 +442,34 @@ def check_memory(runs: int, state_count: int, settings: SimulationSettings) -> N
 
 
 def initial_state(configuration: str, wheelset_lateral_m: float = 0.0, **values: float) -> np.ndarray:
-    """A state vector at rest with the front wheelset displaced by ``wheelset_lateral_m`` [m]; other
-    states by name (``initial_state("passive", 0.004, y_f=0.001)``)."""
+    """A state vector at rest with the front wheelset displaced by ``wheelset_lateral_m`` [m].
+
+    Other states by name (``initial_state("passive", 0.004, y_f=0.001)``).
+
+    Parameters
+    ----------
+    configuration : {"with_oscillators", "passive"}
+        The model: 16 states with the oscillators, 12 without.
+    wheelset_lateral_m : float
+        ``y_w1``, the front wheelset's lateral displacement [m].
+    **values : float
+        Other states by name (see :func:`state_names`), in SI units (m, rad, m/s, rad/s).
+
+    Returns
+    -------
+    ndarray
+        The state ``x = [y; dy/dt]``, ``(16,)`` or ``(12,)``.
+
+    Raises
+    ------
+    ValueError
+        An unknown configuration or state name.
+
+    Examples
+    --------
+    >>> initial_state("passive", 0.004, y_f=0.001).tolist()
+    [0.004, 0.0, 0.0, 0.0, 0.001, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0]
+    """
     names = state_names(configuration)
     x = np.zeros(len(names))
     x[0] = wheelset_lateral_m
@@ -409,10 +498,62 @@ def simulate_many(
     ``params``, ``speeds_kmh``, ``gains`` (``(4,)`` or ``(n, 4)``; ``None``: no feedback),
     ``delays_s`` and ``initial_states`` (``(n_states,)`` or ``(n, n_states)``) broadcast against
     each other; ``configuration`` says whether the oscillators are attached (``"passive"``: the
-    bogie without them, which takes no gains; see :mod:`bogie.linear.control`). The delayed control's history before ``t = 0`` is
-    the force of the initial state, or ``initial_histories``: the actuator forces ``u1, u2`` [N] at
-    :func:`history_nodes` (``(nodes, 2)`` or ``(n, nodes, 2)``); each run then returns its
-    ``final_history`` at the same nodes. Bad input raises ``ValueError`` naming it.
+    bogie without them, which takes no gains; see :mod:`bogie.linear.control`). The delayed control's
+    history before ``t = 0`` is the force of the initial state, or ``initial_histories``: the actuator
+    forces ``u1, u2`` [N] at :func:`history_nodes` (``(nodes, 2)`` or ``(n, nodes, 2)``); each run then
+    returns its ``final_history`` at the same nodes. Bad input raises ``ValueError`` naming it.
+
+    Parameters
+    ----------
+    params : BogieParameters or sequence of BogieParameters
+        The bogie, or one per run.
+    speeds_kmh : float or sequence of float
+        Start speeds [km/h], one or one per run; in [1, 1500] km/h, also at the end of a ramp.
+    initial_states : ndarray
+        Initial states ``x = [y; dy/dt]`` (SI, see :func:`state_names`), one or one row per run.
+    gains : sequence of 4 float or ndarray, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity; ``(n, 4)`` for one row per run. ``None`` (default): no feedback, the same
+        loop as zero gains.
+    delays_s : float or sequence of float
+        The feedback's delay [s], one or one per run; >= 0, and a delay needs gains.
+    geometry : ContactGeometry, optional
+        The contact geometry (default: the parameters' conicity polynomial).
+    disturbance : Disturbance, optional
+        The track's lateral displacement ``d(t)`` [m] (default: none).
+    settings : SimulationSettings, optional
+        Step [s], duration [s], decimation, speed ramp [km/h per s], stop limits, windows [s].
+    threads : int
+        Threads of the C++ batch; 0 (default): all cores.
+    initial_histories : ndarray, optional
+        The actuator forces ``u1, u2`` [N] before ``t = 0`` at :func:`history_nodes` (delayed runs).
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+
+    Returns
+    -------
+    list of Simulation
+        One run per case (empty when a batch input is empty): kept samples [SI], status, end time
+        [s], the amplitudes max ``|y_w1|`` [m] of the last two windows.
+
+    Raises
+    ------
+    ValueError
+        ``params`` that are not ``BogieParameters``; a speed, or a ramp's end speed, outside
+        [1, 1500] km/h; bad gains; a negative or non-finite delay, or a delay without gains; initial
+        states of the wrong size or not finite; batch sizes that do not broadcast; histories of the
+        wrong shape, or without a delay; a setting, geometry or disturbance out of its range; an RK4
+        step too large (:func:`check_step`); kept samples above 4 GiB (:func:`check_memory`); an
+        unknown configuration or gains with ``"passive"``; ``threads`` outside [0, 4096].
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> runs = simulate_many(BogieParameters(), [300.0, 400.0], initial_state("with_oscillators", 0.003),
+    ...                      PAPER_GAINS, [0.0, 0.015], settings=SimulationSettings(duration_s=1.0))
+    >>> [(run.speed_kmh, run.delay_s, run.describe_end()) for run in runs]
+    [(300.0, 0.0, 'completed 1 s'), (400.0, 0.015, 'completed 1 s')]
     """
     param_list = [params] if isinstance(params, BogieParameters) else list(params)
     speeds = np.atleast_1d(np.asarray(speeds_kmh, dtype=float))
@@ -458,8 +599,32 @@ def simulate_many(
 
 
 def history_nodes(delay_s: float, count: int) -> np.ndarray:
-    """The times ``theta_j = -tau (1 - cos(j pi / (count - 1))) / 2`` [s] of a control history,
-    from 0 down to ``-delay_s`` (Chebyshev points; the values between are their interpolant)."""
+    """The times [s] of a control history, from 0 down to ``-delay_s`` (Chebyshev points).
+
+    ``theta_j = -tau (1 - cos(j pi / (count - 1))) / 2``; the values between are their interpolant.
+
+    Parameters
+    ----------
+    delay_s : float
+        The delay tau [s], > 0.
+    count : int
+        The number of nodes, >= 2.
+
+    Returns
+    -------
+    ndarray
+        The ``count`` times [s], from 0 to ``-delay_s``.
+
+    Raises
+    ------
+    ValueError
+        A delay not > 0, or fewer than 2 nodes.
+
+    Examples
+    --------
+    >>> history_nodes(0.015, 3).round(6).tolist()
+    [-0.0, -0.0075, -0.015]
+    """
     return np.asarray(_core.nonlinear.history_nodes(float(delay_s), int(count)))
 
 
@@ -480,6 +645,48 @@ def simulate(
     rest). ``gains=None`` is no feedback; with gains the control acts with delay ``delay_s`` [s]
     (the history before t = 0 is the initial state). ``configuration="passive"`` is the bogie
     without the oscillators (see :mod:`bogie.linear.control`).
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie.
+    speed_kmh : float
+        Vehicle speed [km/h] (at the start of a ramp), in [1, 1500] km/h.
+    initial : ndarray or float
+        The initial state (SI, see :func:`state_names`), or ``y_w1`` [m].
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains.
+    delay_s : float
+        The feedback's delay [s], >= 0; a delay needs gains.
+    geometry : ContactGeometry, optional
+        The contact geometry (default: the parameters' conicity polynomial).
+    disturbance : Disturbance, optional
+        The track's lateral displacement ``d(t)`` [m] (default: none).
+    settings : SimulationSettings, optional
+        Step [s], duration [s], decimation, speed ramp [km/h per s], stop limits, windows [s].
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+
+    Returns
+    -------
+    Simulation
+        The kept samples [SI], how the run ended (status, end time [s], the state that crossed a
+        limit) and the amplitudes max ``|y_w1|`` [m] of the last two windows.
+
+    Raises
+    ------
+    ValueError
+        As :func:`simulate_many`.
+
+    Examples
+    --------
+    >>> from bogie import PAPER_GAINS, BogieParameters
+    >>> run = simulate(BogieParameters().with_yaw_damper_fault(), 350.0, 0.003, PAPER_GAINS, 0.015,
+    ...                settings=SimulationSettings(duration_s=1.0))
+    >>> run.describe_end(), run.states.shape
+    ('completed 1 s', (201, 16))
     """
     x0 = initial_state(configuration, float(initial)) if np.ndim(initial) == 0 else np.asarray(initial, dtype=float)
     return simulate_many(params, speed_kmh, x0, gains, delay_s, geometry, disturbance, settings,
@@ -489,7 +696,44 @@ def simulate(
 def wheel_rail_rhs(params: BogieParameters, speed_kmh: float, state: np.ndarray, gains: Sequence[float] | None = None,
                    geometry: ContactGeometry | None = None,
                    configuration: Configuration = "with_oscillators") -> np.ndarray:
-    """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI)."""
+    """``dx/dt`` of the (undelayed) nonlinear model at one state, from the C++ core (SI).
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie.
+    speed_kmh : float
+        Vehicle speed [km/h], in [1, 1500] km/h.
+    state : ndarray
+        The state ``x = [y; dy/dt]`` (SI, see :func:`state_names`): 16 entries, or 12 for ``"passive"``.
+    gains : sequence of 4 float, optional
+        ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
+        absolute velocity, undelayed. ``None`` (default): no feedback, the same loop as zero gains.
+    geometry : ContactGeometry, optional
+        The contact geometry (default: the parameters' conicity polynomial).
+    configuration : {"with_oscillators", "passive"}
+        ``"with_oscillators"`` (default): the two oscillators attached; ``"passive"``: the bogie of 6
+        DOF without them, which takes no gains. The rule of :mod:`bogie.linear.control`.
+
+    Returns
+    -------
+    ndarray
+        ``dx/dt`` (SI: m/s, rad/s, m/s^2, rad/s^2), the size of ``state``.
+
+    Raises
+    ------
+    ValueError
+        An unknown configuration or gains with ``"passive"``; a state of the wrong size; a speed
+        outside [1, 1500] km/h; bad gains; an invalid geometry.
+
+    Examples
+    --------
+    >>> from bogie import BogieParameters
+    >>> state = initial_state("with_oscillators", 0.001)
+    >>> rate = wheel_rail_rhs(BogieParameters().with_yaw_damper_fault(), 350.0, state)
+    >>> rate.shape, round(float(rate[8]), 3)
+    ((16,), -5.263)
+    """
     configuration = core_configuration(configuration)
     core_geometry = (geometry.core() if geometry is not None
                      else _core.nonlinear.ContactGeometry.from_parameters(params._core))
