@@ -50,6 +50,7 @@ add_library(bogie_core STATIC
   cpp/src/critical_speed.cpp
   cpp/src/eigenvalues.cpp
   cpp/src/delay.cpp
+  cpp/src/sensitivity.cpp
   cpp/src/contact.cpp
   cpp/src/nonlinear.cpp
   cpp/src/simulation.cpp)
@@ -65,6 +66,7 @@ if(BOGIE_BUILD_PYTHON)
     cpp/bindings/bind_model.cpp
     cpp/bindings/bind_stability.cpp
     cpp/bindings/bind_delay.cpp
+    cpp/bindings/bind_sensitivity.cpp
     cpp/bindings/bind_nonlinear.cpp)
   target_link_libraries(_core PRIVATE bogie_core)
   target_compile_options(_core PRIVATE -Wall -Wextra)

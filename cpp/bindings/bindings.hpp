@@ -15,6 +15,8 @@ void bind_parameters(pybind11::module_& m);
 void bind_model(pybind11::module_& m);
 void bind_stability(pybind11::module_& m);
 void bind_delay(pybind11::module_& m);
+void bind_sensitivity(pybind11::module_& m);          // _core.linear
+void bind_delayed_sensitivity(pybind11::module_& m);  // _core.delay
 void bind_nonlinear(pybind11::module_& m);
 
 // A batch from the Python arguments; no gains (an empty array) is the open loop, 0 x 4.

@@ -16,8 +16,10 @@ PYBIND11_MODULE(_core, m) {
     bind_parameters(linear);
     bind_model(linear);
     bind_stability(linear);
+    bind_sensitivity(linear);
     auto delay = m.def_submodule("delay", "The delayed control: the CTA, its band-limited index and critical speed.");
     bind_delay(delay);
+    bind_delayed_sensitivity(delay);
     auto nonlinear = m.def_submodule("nonlinear", "The nonlinear bogie: contact, disturbance, RK4 runs in batches.");
     bind_nonlinear(nonlinear);
 }

@@ -15,27 +15,6 @@
 namespace bogie {
 namespace {
 
-std::string describe_case(const CaseBatch& cases, long long i) {
-    std::ostringstream text;
-    text << "case " << i << " (speed " << cases.speeds(broadcast_index(cases.speeds.size(), i)) * 3.6 << " km/h";
-    if (cases.gains.rows() > 0) text << ", gains [" << cases.gains.row(broadcast_index(cases.gains.rows(), i)) << "]";
-    if (cases.params.size() > 1) text << ", parameter set " << i;
-    text << ")";
-    return text.str();
-}
-
-// Runs f() for case i; a failure is re-thrown naming the case, so a batch of thousands says which.
-template <class F>
-auto for_case(const CaseBatch& cases, long long i, F&& f) -> decltype(f()) {
-    try {
-        return f();
-    } catch (const std::invalid_argument& error) {
-        throw std::invalid_argument(describe_case(cases, i) + ": " + error.what());
-    } catch (const std::runtime_error& error) {
-        throw std::runtime_error(describe_case(cases, i) + ": " + error.what());
-    }
-}
-
 // The system matrix of one case, reusing the state space while parameters and speed repeat.
 class CaseMatrices {
 public:
@@ -118,8 +97,6 @@ std::vector<Modes> modes_batch(const CaseBatch& cases, int threads) {
     return result;
 }
 
-namespace {
-// Validates the delayed batch; returns its case count (cases and delays broadcast).
 long long validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options) {
     const long long n = broadcast_size(cases.size(), delays.size(), "delays");
     if (cases.gains.rows() == 0) throw std::invalid_argument("a delay acts in the feedback: give gains");
@@ -130,12 +107,11 @@ long long validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays,
     return n;
 }
 
+namespace {
 Eigen::MatrixXd delayed_matrix(CaseMatrices& matrices, long long i, double tau, const DelayOptions& options) {
     if (tau < kMinResolvedDelay) return matrices.system_matrix(i);  // no delay, the same band-limited index
     const StateSpace& ss = matrices.open_loop(i);
-    const Eigen::MatrixXd G = matrices.feedback(i);
-    if (options.form == CtaForm::full) return cta_full(ss.A, -ss.B * G, tau, options.nodes);
-    return cta_reduced(ss.A, -ss.B, G, tau, options.nodes);
+    return cta_matrix(ss.A, -ss.B, matrices.feedback(i), tau, options);
 }
 
 }  // namespace

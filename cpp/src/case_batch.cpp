@@ -16,6 +16,15 @@ long long broadcast_size(long long current, long long n, const char* name) {
     throw std::invalid_argument(msg.str());
 }
 
+std::string describe_case(const CaseBatch& cases, long long i) {
+    std::ostringstream text;
+    text << "case " << i << " (speed " << cases.speeds(broadcast_index(cases.speeds.size(), i)) * 3.6 << " km/h";
+    if (cases.gains.rows() > 0) text << ", gains [" << cases.gains.row(broadcast_index(cases.gains.rows(), i)) << "]";
+    if (cases.params.size() > 1) text << ", parameter set " << i;
+    text << ")";
+    return text.str();
+}
+
 long long CaseBatch::size() const {
     if (params.empty()) throw std::invalid_argument("params must hold at least one parameter set");
     if (gains.rows() > 0 && gains.cols() != 4) {

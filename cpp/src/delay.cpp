@@ -73,6 +73,12 @@ Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd
     return M;
 }
 
+Eigen::MatrixXd cta_matrix(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
+                           double tau, const DelayOptions& options) {
+    if (options.form == CtaForm::full) return cta_full(A0, Bd * Cd, tau, options.nodes);
+    return cta_reduced(A0, Bd, Cd, tau, options.nodes);
+}
+
 DelayIndex band_limited_index(const Eigen::Ref<const Eigen::VectorXcd>& values, double band, double neutral_tolerance) {
     validate_band(band);
     DelayIndex index{-std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity(), 0};

@@ -10,8 +10,10 @@ import pytest
 from bogie import PAPER_GAINS, BogieParameters
 from bogie.delay.accuracy import node_convergence
 from bogie.delay.cta import delay_matrix, delayed_eigenvalues, delayed_hunting_mode, delayed_index, delayed_root_locus
+from bogie.delay.sensitivity import delayed_mode_sensitivities
 from bogie.linear.control import Control
 from bogie.linear.numpy_reference import NonlinearNumpyModel
+from bogie.linear.sensitivity import mode_sensitivities
 from bogie.linear.stability import (critical_speed, eigenvalues, hunting_mode_shape, modal_analysis, root_locus,
                                     zeta_max)
 from bogie.nonlinear.bifurcation import mode_states
@@ -21,9 +23,9 @@ from bogie.nonlinear.simulation import SimulationSettings, simulate, simulate_ma
 FAULT = BogieParameters().with_yaw_damper_fault()
 ZERO = (0.0, 0.0, 0.0, 0.0)
 WITH_CONFIGURATION = [zeta_max, eigenvalues, modal_analysis, hunting_mode_shape, critical_speed, root_locus,
-                      simulate, simulate_many, wheel_rail_rhs, mode_states, NonlinearNumpyModel.of]
+                      simulate, simulate_many, wheel_rail_rhs, mode_states, NonlinearNumpyModel.of, mode_sensitivities]
 DELAYED = [delayed_index, delayed_eigenvalues, delay_matrix, delayed_root_locus, delayed_hunting_mode,
-           node_convergence]
+           node_convergence, delayed_mode_sensitivities]
 
 
 @pytest.mark.parametrize("function", WITH_CONFIGURATION + DELAYED, ids=lambda f: f.__qualname__)
@@ -39,8 +41,6 @@ def test_gains_default_to_no_feedback_and_the_configuration_to_the_oscillators(f
 def test_none_is_the_loop_of_zero_gains_everywhere():
     assert zeta_max(FAULT, 350.0, None) == zeta_max(FAULT, 350.0, ZERO)
     np.testing.assert_array_equal(eigenvalues(FAULT, 350.0, None), eigenvalues(FAULT, 350.0, ZERO))
-    assert delayed_index(FAULT, 350.0, None, 0.015).zeta_max == delayed_index(FAULT, 350.0, ZERO, 0.015).zeta_max
-    np.testing.assert_array_equal(delay_matrix(FAULT, 350.0, None), delay_matrix(FAULT, 350.0, ZERO))
     x = np.random.default_rng(3).normal(size=16) * 1e-3
     np.testing.assert_array_equal(wheel_rail_rhs(FAULT, 350.0, x, None), wheel_rail_rhs(FAULT, 350.0, x, ZERO))
     settings = SimulationSettings(duration_s=0.5)
@@ -48,6 +48,15 @@ def test_none_is_the_loop_of_zero_gains_everywhere():
     np.testing.assert_allclose(open_loop.states, zero.states, rtol=0, atol=1e-15)
     assert open_loop.states.shape[1] == 16  # the oscillators are there without gains too
     assert mode_states(FAULT, 350.0, None, [0.001]).shape == (1, 16)
+
+
+@pytest.mark.parametrize("function", DELAYED, ids=lambda f: f.__qualname__)
+def test_a_delay_needs_gains_everywhere(function):
+    # As Control(delay_s=...) and simulate(delay_s=...) without gains: no feedback, nothing to delay.
+    with pytest.raises(ValueError, match="a delay acts in the feedback: give gains"):
+        function(FAULT, 350.0, None, 0.015)
+    with pytest.raises(ValueError, match="delay"):
+        simulate(FAULT, 350.0, 0.003, None, 0.015)
 
 
 def test_the_passive_bogie_is_asked_for_by_name_and_takes_no_gains():
@@ -68,5 +77,5 @@ def test_a_nonlinear_case_says_its_control():
     assert cases["5hz-0.5-15ms"].control == Control.feedback(PAPER_GAINS, 0.015)
     assert cases["5hz-0.5-15ms"].configuration == "with_oscillators"
     gainless = select_cases(figure_11_cases(), ["5hz-0.5-0ms"])[0]
-    with pytest.raises(ValueError, match="no gains: use nonlinear_cases.with_gains"):
+    with pytest.raises(ValueError, match="no gains: use bogie.nonlinear.cases.with_gains"):
         gainless.control

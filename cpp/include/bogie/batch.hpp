@@ -20,6 +20,10 @@ Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads = 0);
 // Eigenvalues and unit eigenvectors of every case.
 std::vector<Modes> modes_batch(const CaseBatch& cases, int threads = 0);
 
+// Validates a delayed batch (cases with gains, delays [s] broadcast against them, the options);
+// returns its case count.
+long long validate_delays(const CaseBatch& cases, const Eigen::VectorXd& delays, const DelayOptions& options);
+
 // The system matrix whose eigenvalues approximate the delayed spectrum of case i (the undelayed
 // closed loop when tau = 0). delays has 1 or n entries [s]; cases need gains.
 Eigen::MatrixXd delayed_system_matrix(const CaseBatch& cases, const Eigen::VectorXd& delays, long long i,

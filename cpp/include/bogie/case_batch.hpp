@@ -2,6 +2,8 @@
 // nonlinear runs): the inputs and their broadcasting.
 #pragma once
 
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include <Eigen/Dense>
@@ -28,5 +30,20 @@ struct CaseBatch {
 long long broadcast_size(long long current, long long n, const char* name);
 // The entry of an input of `count` entries that case i uses (a single entry serves every case).
 inline long long broadcast_index(long long count, long long i) { return count == 1 ? 0 : i; }
+
+// "case i (speed ... km/h, gains [...], parameter set i)": what a failure in a batch names.
+std::string describe_case(const CaseBatch& cases, long long i);
+
+// Runs f() for case i; a failure is re-thrown naming the case, so a batch of thousands says which.
+template <class F>
+auto for_case(const CaseBatch& cases, long long i, F&& f) -> decltype(f()) {
+    try {
+        return f();
+    } catch (const std::invalid_argument& error) {
+        throw std::invalid_argument(describe_case(cases, i) + ": " + error.what());
+    } catch (const std::runtime_error& error) {
+        throw std::runtime_error(describe_case(cases, i) + ": " + error.what());
+    }
+}
 
 }  // namespace bogie

@@ -38,6 +38,10 @@ Eigen::MatrixXd cta_full(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, d
 Eigen::MatrixXd cta_reduced(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
                             double tau, int N);
 
+// The CTA of x' = A0 x(t) + Bd Cd x(t - tau) in the form and with the nodes of `options`.
+Eigen::MatrixXd cta_matrix(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& Bd, const Eigen::MatrixXd& Cd,
+                           double tau, const DelayOptions& options);
+
 // Delays below this [s] are treated as no delay by the delayed index: the CTA's differentiation
 // block scales as N^2 / tau, and below about 1e-6 s it outgrows the bogie's own spectrum by more
 // than double precision resolves (at 1e-12 s the index read 1.0 against -0.158 undelayed). The

@@ -7,7 +7,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CtaForm', 'DEFAULT_BAND', 'DEFAULT_NODES', 'DelayIndex', 'MAX_NODES', 'MIN_NODES', 'MIN_RESOLVED_DELAY', 'band_limited_index', 'chebyshev_differentiation', 'critical_speed_delayed', 'cta_full', 'cta_reduced', 'delayed_index_batch', 'delayed_modes_batch', 'delayed_system_matrix']
+__all__: list[str] = ['CtaForm', 'DEFAULT_BAND', 'DEFAULT_NODES', 'DelayIndex', 'MAX_NODES', 'MIN_NODES', 'MIN_RESOLVED_DELAY', 'RefinedRoot', 'band_limited_index', 'chebyshev_differentiation', 'critical_speed_delayed', 'cta_full', 'cta_reduced', 'delayed_index_batch', 'delayed_mode_sensitivities_batch', 'delayed_modes_batch', 'delayed_system_matrix', 'refine_delayed_root']
 class CtaForm:
     """
     How the CTA meshes the delay: the delayed signal only, or the whole state.
@@ -70,6 +70,32 @@ class DelayIndex:
     @property
     def zeta_max(self) -> float:
         ...
+class RefinedRoot:
+    """
+    A root of det(lambda I - A0 - A1 exp(-lambda tau)) = 0 by Newton.
+    """
+    @property
+    def converged(self) -> bool:
+        ...
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def left(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
+        ...
+    @property
+    def residual(self) -> float:
+        """
+        |M v| / |M|_F
+        """
+    @property
+    def right(self) -> typing.Annotated[numpy.typing.NDArray[numpy.complex128], "[m, 1]"]:
+        ...
+    @property
+    def value(self) -> complex:
+        """
+        [rad/s]
+        """
 def band_limited_index(eigenvalues: typing.Annotated[numpy.typing.ArrayLike, numpy.complex128, "[m, 1]"], band: typing.SupportsFloat | typing.SupportsIndex, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001) -> DelayIndex:
     ...
 def chebyshev_differentiation(N: typing.SupportsInt | typing.SupportsIndex) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
@@ -84,11 +110,17 @@ def delayed_index_batch(params: collections.abc.Sequence[bogie._core.linear.Bogi
     """
     Columns: zeta_max in the band, spectral abscissa in the band [1/s], roots in the band, and the index's spread against check_nodes nodes (NaN when check_nodes = 0).
     """
+def delayed_mode_sensitivities_batch(params: collections.abc.Sequence[bogie._core.linear.BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: CtaForm, modes: typing.SupportsInt | typing.SupportsIndex, parameters: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
+    """
+    Exact roots of the delayed loop (CTA roots refined by Newton): (eigenvalues (n, modes) [rad/s], zeta (n, modes), d_eigenvalues (n, modes, variables), d_zeta (n, modes, variables), residuals (n, modes)); modes by zeta, decreasing, NaN where a case has fewer; variables: k1..k4, then the parameters by index, then the delay [s]
+    """
 def delayed_modes_batch(params: collections.abc.Sequence[bogie._core.linear.BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: CtaForm, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> list[bogie._core.linear.Modes]:
     """
     Per case: the eigenvalues and the state part of the eigenvectors (columns).
     """
 def delayed_system_matrix(params: collections.abc.Sequence[bogie._core.linear.BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], delays: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], index: typing.SupportsInt | typing.SupportsIndex, nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: CtaForm) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
+    ...
+def refine_delayed_root(A0: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], A1: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], tau: typing.SupportsFloat | typing.SupportsIndex, guess: complex | typing.SupportsComplex | typing.SupportsFloat | typing.SupportsIndex, tolerance: typing.SupportsFloat | typing.SupportsIndex = 1e-13, max_iterations: typing.SupportsInt | typing.SupportsIndex = 30) -> RefinedRoot:
     ...
 DEFAULT_BAND: float = 376.99111843077515
 DEFAULT_NODES: int = 20

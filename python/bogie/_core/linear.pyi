@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BogieParameters', 'Configuration', 'CriticalSpeedResult', 'CriticalSpeedStatus', 'DEFAULT_NEUTRAL_TOLERANCE', 'MAX_GAIN', 'MAX_SPEED_KMH', 'MIN_SPEED_KMH', 'Modes', 'ParameterSpec', 'SecondOrderModel', 'StateSpace', 'assemble', 'closed_loop', 'closed_loop_reordered', 'critical_speed', 'damping_ratio', 'effective_yaw_damping', 'eigenvalues', 'eigenvalues_batch', 'gain_matrix', 'modes_batch', 'oscillator_damping', 'oscillator_stiffness', 'output_matrix', 'output_matrix_full_state', 'parameter_specs', 'reorder_matrix', 'state_space', 'validate', 'zeta_max', 'zeta_max_batch']
+__all__: list[str] = ['BogieParameters', 'Configuration', 'CriticalSpeedResult', 'CriticalSpeedStatus', 'DEFAULT_NEUTRAL_TOLERANCE', 'MAX_GAIN', 'MAX_SPEED_KMH', 'MIN_SPEED_KMH', 'Modes', 'ParameterSpec', 'SecondOrderModel', 'StateSpace', 'assemble', 'closed_loop', 'closed_loop_reordered', 'critical_speed', 'damping_ratio', 'effective_yaw_damping', 'eigenvalues', 'eigenvalues_batch', 'gain_matrix', 'mode_sensitivities_batch', 'modes_batch', 'oscillator_damping', 'oscillator_stiffness', 'output_matrix', 'output_matrix_full_state', 'parameter_specs', 'reorder_matrix', 'state_space', 'validate', 'zeta_max', 'zeta_max_batch']
 class BogieParameters:
     """
     Numeric bogie parameters (SI), validated in C++.
@@ -476,6 +476,10 @@ def eigenvalues_batch(params: collections.abc.Sequence[BogieParameters], speeds:
     ...
 def gain_matrix(gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"]) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[m, n]"]:
     ...
+def mode_sensitivities_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, modes: typing.SupportsInt | typing.SupportsIndex, parameters: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.001, band: typing.SupportsFloat | typing.SupportsIndex = ..., threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
+    """
+    Undelayed closed loop: (eigenvalues (n, modes) [rad/s], zeta (n, modes), d_eigenvalues (n, modes, variables), d_zeta (n, modes, variables), residuals (n, modes)); modes by zeta, decreasing, NaN where a case has fewer; variables: k1..k4, then the parameters by index
+    """
 def modes_batch(params: collections.abc.Sequence[BogieParameters], speeds: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, 1]"], gains: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], config: Configuration, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.complex128], numpy.typing.NDArray[numpy.complex128]]:
     """
     (eigenvalues (n, s), eigenvectors (n, s, s) with vectors[i][:, j] for eigenvalue j).

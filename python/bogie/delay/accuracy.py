@@ -216,8 +216,9 @@ def node_convergence(params: BogieParameters | None = None, speed_kmh: float = 3
         Vehicle speed [km/h], in [1, 1500] km/h.
     gains : sequence of 4 float, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
-        always has the oscillators (see :mod:`bogie.linear.control`).
+        absolute velocity. A delay acts in the feedback: ``None`` (no
+        feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has the
+        oscillators.
     delay_s : float
         The feedback's delay [s], >= 0.
     nodes : sequence of int

@@ -37,14 +37,6 @@ DEFAULT_BAND_HZ: float = round(_core.delay.DEFAULT_BAND / (2 * np.pi), 9)  # 60 
 FORMS: tuple[str, ...] = tuple(CTA_FORMS)  # ("reduced", "full")
 #: Delays below this [s] are no delay for the linear analysis (the CTA cannot resolve them).
 MIN_RESOLVED_DELAY_S: float = _core.delay.MIN_RESOLVED_DELAY
-#: The gains of no feedback (the CTA always builds the feedback loop).
-NO_FEEDBACK: tuple[float, float, float, float] = (0.0, 0.0, 0.0, 0.0)
-
-
-def feedback_rows(gains: Sequence[float] | np.ndarray | None) -> np.ndarray:
-    """Gains as ``(n, 4)`` rows; ``None`` (no feedback, see :mod:`bogie.linear.control`) is the zero
-    row: the delay then acts on nothing, and the loop is the open one."""
-    return gains_array(NO_FEEDBACK if gains is None else gains)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -99,9 +91,9 @@ def delayed_index(
         Vehicle speed [km/h], or a 1-D array of them; in [1, 1500] km/h.
     gains : sequence of 4 float or ndarray, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity; ``(n, 4)`` for one row per case. ``None`` (default): no feedback, the same
-        loop as zero gains (the delay then acts on nothing). The CTA always has the oscillators: no
-        ``configuration`` (see :mod:`bogie.linear.control`).
+        absolute velocity; ``(n, 4)`` for one row per case. A delay acts in the feedback: ``None``
+        (no feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has
+        the oscillators: no ``configuration``.
     delay_s : float or ndarray
         The feedback's delay [s], or a 1-D array of them; >= 0.
     nodes : int
@@ -155,7 +147,7 @@ def delayed_index(
     neutral_tolerance = real(neutral_tolerance, "neutral_tolerance")
     if is_empty_batch(params, speed_kmh, gains, delay_s):
         return DelayIndex(np.empty(0), np.empty(0), np.empty(0, dtype=int), np.empty(0) if check else None)
-    table = _core.delay.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), feedback_rows(gains),
+    table = _core.delay.delayed_index_batch(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
                                             delays_s(delay_s), nodes, band, core_form, neutral_tolerance, threads,
                                             check_nodes_for(nodes) if check else 0)
     spread = table[:, 3] if check else None
@@ -213,8 +205,9 @@ def delayed_eigenvalues(
         Vehicle speed [km/h], in [1, 1500] km/h.
     gains : sequence of 4 float, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
-        always has the oscillators (see :mod:`bogie.linear.control`).
+        absolute velocity. A delay acts in the feedback: ``None`` (no
+        feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has the
+        oscillators.
     delay_s : float
         The feedback's delay [s], >= 0; below 1 us: the undelayed closed loop.
     nodes : int
@@ -257,8 +250,9 @@ def delay_matrix(params: BogieParameters | None = None, speed_kmh: float = 350.0
         Vehicle speed [km/h], in [1, 1500] km/h.
     gains : sequence of 4 float, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
-        always has the oscillators (see :mod:`bogie.linear.control`).
+        absolute velocity. A delay acts in the feedback: ``None`` (no
+        feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has the
+        oscillators.
     delay_s : float
         The feedback's delay [s], >= 0; below 1 us: the undelayed closed loop.
     nodes : int
@@ -285,7 +279,7 @@ def delay_matrix(params: BogieParameters | None = None, speed_kmh: float = 350.0
     ((56, 56), (16, 16))
     """
     core_form = cta_form(form)
-    return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), feedback_rows(gains),
+    return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
                                              delays_s(delay_s), 0, cta_nodes(nodes), _core.delay.DEFAULT_BAND,
                                              core_form)
 
@@ -362,8 +356,9 @@ def delayed_root_locus(
         Speeds [km/h] (at least one; sorted here), each in [1, 1500] km/h.
     gains : sequence of 4 float, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
-        always has the oscillators (see :mod:`bogie.linear.control`).
+        absolute velocity. A delay acts in the feedback: ``None`` (no
+        feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has the
+        oscillators.
     delay_s : float
         The feedback's delay [s], >= 0.
     nodes : int
@@ -393,7 +388,9 @@ def delayed_root_locus(
     array([-0.1708, -0.0607,  0.0782])
     """
     params = params or BogieParameters()
-    speeds = np.sort(np.asarray(speeds_kmh, dtype=float))
+    speeds = np.sort(np.atleast_1d(np.asarray(speeds_kmh, dtype=float)))
+    if speeds.ndim != 1 or speeds.size == 0:
+        raise ValueError(f"speeds_kmh must be a sequence of speeds [km/h], got shape {np.shape(speeds_kmh)}")
     roots, hunting = [], []
     for values, vectors, index in _modes_in_band(params, speeds, gains, delay_s, nodes, band_hz):
         roots.append(values)
@@ -405,7 +402,7 @@ def _modes_in_band(params: BogieParameters, speeds: np.ndarray, gains, delay_s: 
     """Per speed: the CTA roots in the band, the state parts of their eigenvectors and the hunting
     root's index (the rule of the undelayed analysis), from one C++ batch."""
     band = band_rad_per_s(band_hz)
-    cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), feedback_rows(gains),
+    cases = _core.delay.delayed_modes_batch(core_params(params), speeds_ms(speeds), gains_array(gains),
                                             delays_s(delay_s), cta_nodes(nodes), band, _core.delay.CtaForm.reduced, 0)
     for speed, modes in zip(speeds, cases):
         inside = (np.abs(modes.values.imag) <= band) & (np.abs(modes.values) > DEFAULT_NEUTRAL_TOLERANCE)
@@ -429,8 +426,9 @@ def delayed_hunting_mode(params: BogieParameters | None = None, speed_kmh: float
         Vehicle speed [km/h], in [1, 1500] km/h.
     gains : sequence of 4 float, optional
         ``[k1, k2, k3, k4]``: k1, k3 [N/m] on the relative displacement, k2, k4 [N s/m] on the
-        absolute velocity. ``None`` (default): no feedback, the same loop as zero gains. The CTA
-        always has the oscillators (see :mod:`bogie.linear.control`).
+        absolute velocity. A delay acts in the feedback: ``None`` (no
+        feedback) is refused, as everywhere (:mod:`bogie.linear.control`). The CTA always has the
+        oscillators.
     delay_s : float
         The feedback's delay [s], >= 0.
     nodes : int

@@ -8,7 +8,8 @@ follows one rule:
 - ``configuration``: whether the two oscillators are attached: ``"with_oscillators"`` (the
   default everywhere, linear and nonlinear) or ``"passive"``, the bogie of 6 DOF without them,
   which takes no gains (``ValueError``);
-- ``delay_s``: the feedback's delay [s], which needs gains.
+- ``delay_s``: the feedback's delay [s], which needs gains (every function of :mod:`bogie.delay`
+  refuses ``gains=None``, as :func:`bogie.nonlinear.simulate` refuses a delay without gains).
 
 Nothing infers the configuration from the gains: the passive bogie is always asked for by name.
 :class:`Control` bundles the three for one case, checks them together and derives the

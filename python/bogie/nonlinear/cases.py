@@ -225,11 +225,11 @@ def require_gains(cases: Sequence[NonlinearCase]) -> None:
     >>> require_gains(figure_10_cases())
     Traceback (most recent call last):
     ...
-    ValueError: case 5hz-0.5-0ms has an oscillator but no gains: use nonlinear_cases.with_gains
+    ValueError: case 5hz-0.5-0ms has an oscillator but no gains: use bogie.nonlinear.cases.with_gains
     """
     for case in cases:
         if case.oscillator is not None and case.gains is None:
-            raise ValueError(f"case {case.name} has an oscillator but no gains: use nonlinear_cases.with_gains")
+            raise ValueError(f"case {case.name} has an oscillator but no gains: use bogie.nonlinear.cases.with_gains")
 
 
 def select_cases(cases: Sequence[NonlinearCase], names: Sequence[str] | None) -> list[NonlinearCase]:

@@ -1,0 +1,290 @@
+#include "bogie/sensitivity.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "bogie/batch.hpp"
+#include "bogie/checks.hpp"
+#include "bogie/eigenvalues.hpp"
+#include "bogie/model.hpp"
+#include "bogie/parallel.hpp"
+#include "bogie/parameters.hpp"
+
+namespace bogie {
+namespace {
+
+using Complex = std::complex<double>;
+
+// x' = A0 x(t) + Bd G x(t - tau): A0 the open loop, Bd = -B, G = K_c D T_1 (no rows: no feedback).
+struct Loop {
+    Eigen::MatrixXd A0, Bd, G;
+    Eigen::MatrixXd A1() const {
+        return G.rows() > 0 ? Eigen::MatrixXd(Bd * G) : Eigen::MatrixXd::Zero(A0.rows(), A0.cols());
+    }
+};
+
+Loop loop_of(const BogieParameters& p, double speed, Configuration config, const Eigen::VectorXd& gains) {
+    StateSpace ss = state_space(p, speed, config);
+    Loop loop{std::move(ss.A), -ss.B, Eigen::MatrixXd(0, ss.B.rows())};
+    if (gains.size() == 4) loop.G = gain_matrix(gains) * output_matrix_full_state(p);
+    return loop;
+}
+
+// dA0 / d theta and dA1 / d theta of one variable.
+struct LoopDerivative {
+    Eigen::MatrixXd dA0, dA1;
+};
+
+// The gains act in A1 = -B K_c D T_1 only, and linearly: dA1 / dk_j = -B (dK_c / dk_j) D T_1.
+std::vector<LoopDerivative> gain_derivatives(const BogieParameters& p, const Loop& loop, Configuration config) {
+    const Eigen::Index n = loop.A0.rows();
+    std::vector<LoopDerivative> d(4, LoopDerivative{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)});
+    if (config == Configuration::passive) return d;  // no oscillators, no feedback: nothing moves
+    const Eigen::MatrixXd output = output_matrix_full_state(p);
+    for (int j = 0; j < 4; ++j) d[j].dA1 = loop.Bd * gain_matrix(Eigen::Vector4d::Unit(j)) * output;
+    return d;
+}
+
+// d(A0, A1) / dp for one parameter, by a fourth-order difference of the assembled matrices: central
+// with steps h and 2h, or one-sided (five points) where the range's end is closer than 2h. The step
+// h = 1e-3 of the value (at 0: 1e-6 of the range's width) balances truncation, about (h / x)^4,
+// against rounding, about eps x / h: both near 1e-12 of the derivative.
+LoopDerivative parameter_derivative(const BogieParameters& p, const ParameterSpec& spec, double speed,
+                                    Configuration config, const Eigen::VectorXd& gains, const Loop& at_p) {
+    const double x = p.*(spec.field);
+    const Range range{spec.lower, spec.upper, spec.lower_inclusive, spec.upper_inclusive};
+    const double h = x != 0.0 ? 1e-3 * std::abs(x) : 1e-6 * (spec.upper - spec.lower);
+    std::vector<std::pair<double, double>> stencil;  // (offset, weight)
+    if (range.contains(x - 2 * h) && range.contains(x + 2 * h)) {
+        stencil = {{-2 * h, 1.0}, {-h, -8.0}, {h, 8.0}, {2 * h, -1.0}};
+        for (auto& point : stencil) point.second /= 12.0 * h;
+    } else {
+        const double s = range.contains(x + 4 * h) ? h : -h;
+        stencil = {{0.0, -25.0}, {s, 48.0}, {2 * s, -36.0}, {3 * s, 16.0}, {4 * s, -3.0}};
+        for (auto& point : stencil) point.second /= 12.0 * s;
+    }
+    // The weights sum to 0, so differences to the matrices at p add up to the same derivative, and to
+    // exactly 0 for a parameter the linear model does not use (those of the nonlinear model only).
+    const Eigen::MatrixXd A1 = at_p.A1();
+    LoopDerivative d{Eigen::MatrixXd::Zero(A1.rows(), A1.cols()), Eigen::MatrixXd::Zero(A1.rows(), A1.cols())};
+    for (const auto& [offset, weight] : stencil) {
+        BogieParameters q = p;
+        q.*(spec.field) = x + offset;
+        const Loop loop = loop_of(q, speed, config, gains);
+        d.dA0 += weight * (loop.A0 - at_p.A0);
+        d.dA1 += weight * (loop.A1() - A1);
+    }
+    return d;
+}
+
+Eigen::MatrixXcd characteristic_matrix(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau, Complex lambda) {
+    Eigen::MatrixXcd M = -A0.cast<Complex>() - std::exp(-lambda * tau) * A1.cast<Complex>();
+    M.diagonal().array() += lambda;
+    return M;
+}
+
+// The right and left null vectors of M = M(lambda) (unit 2-norm) and the residual |M v| / |M|_F.
+// Inverse iteration on M + delta I, delta = 1e-12 |M|_F: one LU, and each step shrinks the other
+// directions by delta over M's next smallest singular value (three steps: below rounding). Where
+// the shifted matrix is still singular to working precision, the SVD's last singular vectors.
+void null_vectors(const Eigen::MatrixXcd& M, RefinedRoot& root) {
+    const Eigen::Index n = M.rows();
+    const double norm = M.norm();
+    Eigen::MatrixXcd shifted = M;
+    shifted.diagonal().array() += 1e-12 * std::max(norm, 1e-300);
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(shifted);
+    Eigen::VectorXcd right = Eigen::VectorXcd::Ones(n) / std::sqrt(static_cast<double>(n)), left = right;
+    for (int step = 0; step < 3; ++step) {
+        right = lu.solve(right).normalized();
+        left = lu.adjoint().solve(left).normalized();
+    }
+    if (!right.allFinite() || !left.allFinite()) {
+        const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
+        right = svd.matrixV().col(n - 1);
+        left = svd.matrixU().col(n - 1);
+    }
+    root.right = std::move(right);
+    root.left = std::move(left);
+    root.residual = norm > 0.0 ? (M * root.right).norm() / norm : 0.0;
+}
+
+double damping_derivative(Complex lambda, Complex d_lambda) {
+    const double x = lambda.real(), y = lambda.imag(), r = std::abs(lambda);
+    return (y * y * d_lambda.real() - x * y * d_lambda.imag()) / (r * r * r);
+}
+
+// The mode's derivatives with respect to every variable (and the delay last when with_delay).
+ModeSensitivity sensitivity_of(const Eigen::MatrixXd& A1, double tau, const RefinedRoot& root,
+                               const std::vector<LoopDerivative>& derivatives, bool with_delay) {
+    const Complex lambda = root.value, e = std::exp(-lambda * tau);
+    const Eigen::VectorXcd& v = root.right;
+    const Eigen::VectorXcd& w = root.left;
+    const Eigen::VectorXcd A1v = A1.cast<Complex>() * v;
+    const Complex denominator = w.dot(v + tau * e * A1v);  // w^H (I + tau e A1) v; dot conjugates w
+    const Eigen::Index count = static_cast<Eigen::Index>(derivatives.size()) + (with_delay ? 1 : 0);
+    ModeSensitivity mode;
+    mode.eigenvalue = lambda;
+    mode.zeta = damping_ratio(lambda);
+    mode.residual = root.residual;
+    mode.d_eigenvalue.resize(count);
+    mode.d_zeta.resize(count);
+    for (std::size_t j = 0; j < derivatives.size(); ++j) {
+        const Eigen::VectorXcd dv = derivatives[j].dA0.cast<Complex>() * v + e * (derivatives[j].dA1.cast<Complex>() * v);
+        mode.d_eigenvalue(static_cast<Eigen::Index>(j)) = w.dot(dv) / denominator;
+    }
+    if (with_delay) mode.d_eigenvalue(count - 1) = w.dot(-lambda * e * A1v) / denominator;
+    for (Eigen::Index j = 0; j < count; ++j) mode.d_zeta(j) = damping_derivative(lambda, mode.d_eigenvalue(j));
+    return mode;
+}
+
+// The candidates for the reported modes: Im >= 0, outside the neutral circle, inside the band, by
+// zeta decreasing; at most `count`.
+std::vector<Complex> least_damped(const Eigen::VectorXcd& values, const SensitivityOptions& options, double band,
+                                  std::size_t count) {
+    std::vector<Complex> chosen;
+    for (Eigen::Index i = 0; i < values.size(); ++i) {
+        const Complex lambda = values(i);
+        if (lambda.imag() < 0.0 || std::abs(lambda) <= options.neutral_tolerance || std::abs(lambda.imag()) > band)
+            continue;
+        chosen.push_back(lambda);
+    }
+    std::sort(chosen.begin(), chosen.end(), [](Complex a, Complex b) { return damping_ratio(a) > damping_ratio(b); });
+    if (chosen.size() > count) chosen.resize(count);
+    return chosen;
+}
+
+void validate_options(const SensitivityOptions& options) {
+    check_in_range("modes", options.modes, closed(1, 1000), "", " (least-damped modes per case)");
+    const auto& specs = parameter_specs();
+    for (const int index : options.parameters)
+        check_in_range("parameter index", index, {0.0, static_cast<double>(specs.size()), true, false}, "",
+                       " (an index into the parameter table)");
+    validate_neutral_tolerance(options.neutral_tolerance);
+    validate_band(options.band);
+}
+
+// Everything a case's sensitivities need: its loop, the gains' and the parameters' derivatives.
+struct CaseLoop {
+    Loop loop;
+    Eigen::MatrixXd A1;
+    std::vector<LoopDerivative> derivatives;
+};
+
+CaseLoop case_loop(const CaseBatch& cases, long long i, const SensitivityOptions& options) {
+    const BogieParameters& p = cases.params[broadcast_index(static_cast<long long>(cases.params.size()), i)];
+    const double speed = cases.speeds(broadcast_index(cases.speeds.size(), i));
+    Eigen::VectorXd gains;
+    if (cases.gains.rows() > 0) gains = cases.gains.row(broadcast_index(cases.gains.rows(), i)).transpose();
+    CaseLoop result{loop_of(p, speed, cases.config, gains), {}, {}};
+    result.A1 = result.loop.A1();
+    result.derivatives = gain_derivatives(p, result.loop, cases.config);
+    const auto& specs = parameter_specs();
+    for (const int index : options.parameters)
+        result.derivatives.push_back(parameter_derivative(p, specs[index], speed, cases.config, gains, result.loop));
+    return result;
+}
+
+}  // namespace
+
+RefinedRoot refine_delayed_root(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau, Complex guess,
+                                double tolerance, int max_iterations) {
+    const Eigen::Index n = A0.rows();
+    RefinedRoot root;
+    root.value = guess;
+    null_vectors(characteristic_matrix(A0, A1, tau, guess), root);
+    Eigen::VectorXcd v = root.right;
+    const Eigen::VectorXcd c = v;  // the normalisation c^H v = 1 fixes v's scale and phase
+    Eigen::MatrixXcd J(n + 1, n + 1);
+    Eigen::VectorXcd F(n + 1);
+    for (int k = 1; k <= max_iterations; ++k) {
+        const Complex lambda = root.value, e = std::exp(-lambda * tau);
+        const Eigen::MatrixXcd M = characteristic_matrix(A0, A1, tau, lambda);
+        J.topLeftCorner(n, n) = M;
+        J.col(n).head(n) = v + tau * e * (A1.cast<Complex>() * v);  // dM/dlambda v
+        J.row(n).head(n) = c.adjoint();
+        J(n, n) = 0.0;
+        F.head(n) = M * v;
+        F(n) = c.dot(v) - 1.0;
+        const Eigen::VectorXcd step = J.partialPivLu().solve(-F);
+        v += step.head(n);
+        root.value += step(n);
+        root.iterations = k;
+        if (!std::isfinite(std::abs(root.value))) break;
+        if (std::abs(step(n)) <= tolerance * std::max(1.0, std::abs(root.value))) {
+            root.converged = true;
+            break;
+        }
+    }
+    if (!std::isfinite(std::abs(root.value))) {
+        root.value = guess;  // diverged: report the guess, unconverged, with its residual
+        root.converged = false;
+    }
+    null_vectors(characteristic_matrix(A0, A1, tau, root.value), root);
+    return root;
+}
+
+std::vector<CaseSensitivity> mode_sensitivities_batch(const CaseBatch& cases, const SensitivityOptions& options,
+                                                      int threads) {
+    validate_options(options);
+    const long long n = cases.size();
+    std::vector<CaseSensitivity> result(n);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        EigenvalueSolver solver(2 * dof_count(cases.config));
+        for (long long i = begin; i < end; ++i) {
+            result[i] = for_case(cases, i, [&] {
+                const CaseLoop c = case_loop(cases, i, options);
+                const Eigen::MatrixXd A = c.loop.A0 + c.A1;
+                CaseSensitivity modes;
+                for (const Complex lambda : least_damped(solver.compute(A), options, options.band, options.modes)) {
+                    RefinedRoot root;
+                    root.value = lambda;
+                    null_vectors(characteristic_matrix(c.loop.A0, c.A1, 0.0, lambda), root);
+                    modes.push_back(sensitivity_of(c.A1, 0.0, root, c.derivatives, false));
+                }
+                return modes;
+            });
+        }
+    });
+    return result;
+}
+
+std::vector<CaseSensitivity> delayed_mode_sensitivities_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
+                                                              const DelayOptions& delay,
+                                                              const SensitivityOptions& options, int threads) {
+    validate_options(options);
+    const long long n = validate_delays(cases, delays, delay);
+    const double band = std::isfinite(options.band) ? options.band : delay.band;
+    std::vector<CaseSensitivity> result(n);
+    parallel_for(n, threads, [&](long long begin, long long end) {
+        EigenvalueSolver solver;
+        for (long long i = begin; i < end; ++i) {
+            const double tau = delays(broadcast_index(delays.size(), i));
+            result[i] = for_case(cases, i, [&] {
+                const CaseLoop c = case_loop(cases, i, options);
+                const bool delayed = tau >= kMinResolvedDelay;  // below: the undelayed loop, as the index
+                const double t = delayed ? tau : 0.0;
+                const Eigen::MatrixXd system = delayed ? cta_matrix(c.loop.A0, c.loop.Bd, c.loop.G, tau, delay)
+                                                       : Eigen::MatrixXd(c.loop.A0 + c.A1);
+                // A few more candidates than asked: two CTA roots may refine to the same exact one.
+                const auto guesses = least_damped(solver.compute(system), options, band, options.modes + 2);
+                CaseSensitivity modes;
+                for (const Complex guess : guesses) {
+                    const RefinedRoot root = refine_delayed_root(c.loop.A0, c.A1, t, guess);
+                    const bool repeated = std::any_of(modes.begin(), modes.end(), [&](const ModeSensitivity& m) {
+                        return std::abs(m.eigenvalue - root.value) <= 1e-8 * std::max(1.0, std::abs(root.value));
+                    });
+                    if (!repeated && root.value.imag() >= 0.0 && std::abs(root.value.imag()) <= band)
+                        modes.push_back(sensitivity_of(c.A1, t, root, c.derivatives, true));
+                }
+                std::sort(modes.begin(), modes.end(),
+                          [](const ModeSensitivity& a, const ModeSensitivity& b) { return a.zeta > b.zeta; });
+                if (modes.size() > static_cast<std::size_t>(options.modes)) modes.resize(options.modes);
+                return modes;
+            });
+        }
+    });
+    return result;
+}
+
+}  // namespace bogie
