@@ -36,16 +36,6 @@ struct LoopDerivative {
     Eigen::MatrixXd dA0, dA1;
 };
 
-// The gains act in A1 = -B K_c D T_1 only, and linearly: dA1 / dk_j = -B (dK_c / dk_j) D T_1.
-std::vector<LoopDerivative> gain_derivatives(const BogieParameters& p, const Loop& loop, Configuration config) {
-    const Eigen::Index n = loop.A0.rows();
-    std::vector<LoopDerivative> d(4, LoopDerivative{Eigen::MatrixXd::Zero(n, n), Eigen::MatrixXd::Zero(n, n)});
-    if (config == Configuration::passive) return d;  // no oscillators, no feedback: nothing moves
-    const Eigen::MatrixXd output = output_matrix_full_state(p);
-    for (int j = 0; j < 4; ++j) d[j].dA1 = loop.Bd * gain_matrix(Eigen::Vector4d::Unit(j)) * output;
-    return d;
-}
-
 // d(A0, A1) / dp for one parameter, by a fourth-order difference of the assembled matrices: central
 // with steps h and 2h, or one-sided (five points) where the range's end is closer than 2h. The step
 // h = 1e-3 of the value (at 0: 1e-6 of the range's width) balances truncation, about (h / x)^4,
@@ -114,24 +104,42 @@ double damping_derivative(Complex lambda, Complex d_lambda) {
     return (y * y * d_lambda.real() - x * y * d_lambda.imag()) / (r * r * r);
 }
 
-// The mode's derivatives with respect to every variable (and the delay last when with_delay).
-ModeSensitivity sensitivity_of(const Eigen::MatrixXd& A1, double tau, const RefinedRoot& root,
-                               const std::vector<LoopDerivative>& derivatives, bool with_delay) {
+// Everything a case's sensitivities need: its loop, the output D T_1 that the gains feed back
+// (no rows for the passive bogie) and the parameters' derivatives.
+struct CaseLoop {
+    Loop loop;
+    Eigen::MatrixXd A1, output;
+    std::vector<LoopDerivative> parameters;
+};
+
+// The mode's derivatives: the gains, the parameters, and the delay last when with_delay. The gains
+// act in A1 = Bd K_c D T_1 only, and linearly: w^H dA1/dk_j v = (w^H Bd) (dK_c/dk_j) (D T_1 v),
+// a product of 2 and 4 numbers; the parameters through their derivative matrices.
+ModeSensitivity sensitivity_of(const CaseLoop& c, double tau, const RefinedRoot& root, bool with_delay) {
     const Complex lambda = root.value, e = std::exp(-lambda * tau);
     const Eigen::VectorXcd& v = root.right;
     const Eigen::VectorXcd& w = root.left;
-    const Eigen::VectorXcd A1v = A1.cast<Complex>() * v;
+    const Eigen::VectorXcd A1v = c.A1.cast<Complex>() * v;
     const Complex denominator = w.dot(v + tau * e * A1v);  // w^H (I + tau e A1) v; dot conjugates w
-    const Eigen::Index count = static_cast<Eigen::Index>(derivatives.size()) + (with_delay ? 1 : 0);
+    const Eigen::Index parameters = static_cast<Eigen::Index>(c.parameters.size());
+    const Eigen::Index count = 4 + parameters + (with_delay ? 1 : 0);
     ModeSensitivity mode;
     mode.eigenvalue = lambda;
     mode.zeta = damping_ratio(lambda);
     mode.residual = root.residual;
-    mode.d_eigenvalue.resize(count);
+    mode.d_eigenvalue = Eigen::VectorXcd::Zero(count);
     mode.d_zeta.resize(count);
-    for (std::size_t j = 0; j < derivatives.size(); ++j) {
-        const Eigen::VectorXcd dv = derivatives[j].dA0.cast<Complex>() * v + e * (derivatives[j].dA1.cast<Complex>() * v);
-        mode.d_eigenvalue(static_cast<Eigen::Index>(j)) = w.dot(dv) / denominator;
+    if (c.output.rows() > 0) {
+        const Eigen::RowVector2cd wB = w.adjoint() * c.loop.Bd.cast<Complex>();
+        const Eigen::Vector4cd z = c.output.cast<Complex>() * v;
+        // K_c: k1 at (0, 0), k2 at (0, 2), k3 at (1, 1), k4 at (1, 3) (gain_matrix).
+        const Complex terms[4] = {wB(0) * z(0), wB(0) * z(2), wB(1) * z(1), wB(1) * z(3)};
+        for (int j = 0; j < 4; ++j) mode.d_eigenvalue(j) = e * terms[j] / denominator;
+    }
+    for (Eigen::Index j = 0; j < parameters; ++j) {
+        const LoopDerivative& d = c.parameters[static_cast<std::size_t>(j)];
+        const Eigen::VectorXcd dv = d.dA0.cast<Complex>() * v + e * (d.dA1.cast<Complex>() * v);
+        mode.d_eigenvalue(4 + j) = w.dot(dv) / denominator;
     }
     if (with_delay) mode.d_eigenvalue(count - 1) = w.dot(-lambda * e * A1v) / denominator;
     for (Eigen::Index j = 0; j < count; ++j) mode.d_zeta(j) = damping_derivative(lambda, mode.d_eigenvalue(j));
@@ -164,24 +172,17 @@ void validate_options(const SensitivityOptions& options) {
     validate_band(options.band);
 }
 
-// Everything a case's sensitivities need: its loop, the gains' and the parameters' derivatives.
-struct CaseLoop {
-    Loop loop;
-    Eigen::MatrixXd A1;
-    std::vector<LoopDerivative> derivatives;
-};
-
 CaseLoop case_loop(const CaseBatch& cases, long long i, const SensitivityOptions& options) {
     const BogieParameters& p = cases.params[broadcast_index(static_cast<long long>(cases.params.size()), i)];
     const double speed = cases.speeds(broadcast_index(cases.speeds.size(), i));
     Eigen::VectorXd gains;
     if (cases.gains.rows() > 0) gains = cases.gains.row(broadcast_index(cases.gains.rows(), i)).transpose();
-    CaseLoop result{loop_of(p, speed, cases.config, gains), {}, {}};
+    CaseLoop result{loop_of(p, speed, cases.config, gains), {}, {}, {}};
     result.A1 = result.loop.A1();
-    result.derivatives = gain_derivatives(p, result.loop, cases.config);
+    if (cases.config == Configuration::with_oscillators) result.output = output_matrix_full_state(p);
     const auto& specs = parameter_specs();
     for (const int index : options.parameters)
-        result.derivatives.push_back(parameter_derivative(p, specs[index], speed, cases.config, gains, result.loop));
+        result.parameters.push_back(parameter_derivative(p, specs[index], speed, cases.config, gains, result.loop));
     return result;
 }
 
@@ -240,7 +241,7 @@ std::vector<CaseSensitivity> mode_sensitivities_batch(const CaseBatch& cases, co
                     RefinedRoot root;
                     root.value = lambda;
                     null_vectors(characteristic_matrix(c.loop.A0, c.A1, 0.0, lambda), root);
-                    modes.push_back(sensitivity_of(c.A1, 0.0, root, c.derivatives, false));
+                    modes.push_back(sensitivity_of(c, 0.0, root, false));
                 }
                 return modes;
             });
@@ -275,7 +276,7 @@ std::vector<CaseSensitivity> delayed_mode_sensitivities_batch(const CaseBatch& c
                         return std::abs(m.eigenvalue - root.value) <= 1e-8 * std::max(1.0, std::abs(root.value));
                     });
                     if (!repeated && root.value.imag() >= 0.0 && std::abs(root.value.imag()) <= band)
-                        modes.push_back(sensitivity_of(c.A1, t, root, c.derivatives, true));
+                        modes.push_back(sensitivity_of(c, t, root, true));
                 }
                 std::sort(modes.begin(), modes.end(),
                           [](const ModeSensitivity& a, const ModeSensitivity& b) { return a.zeta > b.zeta; });
