@@ -1,14 +1,17 @@
 """The design of the paper's Eq. 13 and the least reachable zeta_max, by differential evolution.
 
 The least zeta_max any gains in the box can reach (the extreme of the Pareto front of Eq. 12, the
-quantity of Figs. 2 and 4) comes from one of two methods:
+quantity of Figs. 2 and 4) comes from one of three methods:
 
 - ``"de"`` (default, the fast path): differential evolution on zeta_max alone over the gain box
   (scipy, one batch call per generation). Validated against NSGA-II in the tests: it reaches the
   NSGA-II front's minimum to 5e-4, or a lower one.
 - ``"nsga2"``: the paper's NSGA-II (population and generations settable), the front's minimum.
+- ``"gradient"``: SLSQP on the exact sensitivities of the least-damped modes, from several starts
+  (:mod:`bogie.design.gradient`); population and generations do not apply.
 
-:func:`select_gains` is the Eq. 13 design without a whole front: two DE solves.
+:func:`select_gains` is the Eq. 13 design without a whole front: two solves, by DE or by the
+gradient method.
 """
 
 from __future__ import annotations
@@ -18,14 +21,17 @@ from typing import Sequence
 
 import numpy as np
 
-from bogie._internal.inputs import integer
+from bogie._internal.inputs import check_speed_kmh, integer, real
 from bogie._internal.result import Result
 from bogie.delay.cta import delayed_index
+from bogie.design import gradient
 from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort,
                                    optimize_gains, stability_index)
 from bogie.linear.parameters import BogieParameters
 
-METHODS = ("de", "nsga2")
+METHODS = ("de", "nsga2", "gradient")
+#: The methods of :func:`select_gains` (no NSGA-II front there).
+DESIGN_METHODS = ("de", "gradient")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -34,7 +40,7 @@ class MinimumZeta(Result):
 
     zeta_max: float  #: [-]
     gains: tuple[float, float, float, float]  #: k1, k3 [N/m]; k2, k4 [N s/m]
-    method: str  #: "de" or "nsga2"
+    method: str  #: "de", "nsga2" or "gradient"
     evaluations: int  #: eigen-analyses spent
 
 
@@ -78,8 +84,10 @@ def minimum_zeta_max(
     bounds : tuple of 2 float or of 2 sequences of 4 float
         The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
         k2, k4 [N s/m].
-    method : {"de", "nsga2"}
-        Differential evolution on zeta_max alone (default), or the minimum of an NSGA-II front.
+    method : {"de", "nsga2", "gradient"}
+        Differential evolution on zeta_max alone (default), the minimum of an NSGA-II front, or
+        SLSQP on the exact sensitivities (:mod:`bogie.design.gradient`; the delayed index is then
+        that of the exact roots while it searches, and the CTA's for the result, as the others).
     seed : int
         The optimiser's seed, in [0, 2**32 - 1]; a run is reproducible.
     population : int
@@ -116,8 +124,14 @@ def minimum_zeta_max(
     """
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
+    check_speed_kmh(speed_kmh)
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
+    if method == "gradient":
+        gains, _, evaluations = gradient.minimum_zeta(params, speed_kmh, low, high, delays,
+                                                      integer(seed, "seed", 0, MAX_SEED), threads, warm_start)
+        zeta = float(stability_index(params, speed_kmh, gains[np.newaxis], delays, threads)[0])
+        return MinimumZeta(zeta, _gains(gains), method, evaluations)
     if method == "nsga2":
         front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads,
                                delays_s=delays or None)
@@ -213,14 +227,16 @@ def select_gains(
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
     warm_start: GainDesign | None = None,
+    method: str = "de",
 ) -> GainDesign:
     """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
 
-    Two differential-evolution solves over the gain box: the least reachable zeta_max gives
+    Two solves over the gain box: the least reachable zeta_max gives
     ``zeta_set = max(min zeta_max, zeta_limit)``; then the least effort with ``zeta_max <= zeta_set``
-    (a penalty of 1000 per unit of zeta above it, on effort normalised by the box's largest; a
-    design may exceed zeta_set by at most 1e-6). Validated
-    against the Eq. 13 choice from the NSGA-II front in the tests. ``warm_start``: the result at a
+    (a design may exceed zeta_set by at most 1e-6). By differential evolution (``"de"``: a penalty
+    of 1000 per unit of zeta above zeta_set, on effort normalised by the box's largest), validated
+    against the Eq. 13 choice from the NSGA-II front in the tests; or by SLSQP on the exact
+    sensitivities (``"gradient"``, :mod:`bogie.design.gradient`). ``warm_start``: the result at a
     neighbouring condition; both solves then start around its designs (a smaller budget suffices).
 
     Parameters
@@ -246,6 +262,8 @@ def select_gains(
         Design delays [s], each >= 0 (worst case over them); ``None`` (default): no delay.
     warm_start : GainDesign, optional
         The design at a neighbouring condition.
+    method : {"de", "gradient"}
+        Differential evolution (default) or SLSQP on the exact sensitivities.
 
     Returns
     -------
@@ -256,8 +274,8 @@ def select_gains(
     Raises
     ------
     ValueError
-        Gain bounds that are not finite or not lower < upper; a negative or non-finite delay; a seed
-        outside [0, 2**32 - 1].
+        An unknown method; a speed outside [1, 1500] km/h; gain bounds that are not finite or not
+        lower < upper; a negative or non-finite delay; a seed outside [0, 2**32 - 1].
 
     Warns
     -----
@@ -271,21 +289,27 @@ def select_gains(
     >>> design.zeta_set, design.zeta_max <= design.zeta_set + 1e-6
     (-0.15, True)
     """
+    if method not in DESIGN_METHODS:
+        raise ValueError(f"method must be one of {DESIGN_METHODS}, got {method!r}")
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
-    best = minimum_zeta_max(params, speed_kmh, (low, high), "de", seed, population, generations, threads, delays or None,
-                            warm_start=warm_start.gains_min if warm_start else None)
-    zeta_set = max(best.zeta_max, float(zeta_limit))
+    best = minimum_zeta_max(params, speed_kmh, (low, high), method, seed, population, generations, threads,
+                            delays or None, warm_start=warm_start.gains_min if warm_start else None)
+    zeta_set = max(best.zeta_max, real(zeta_limit, "zeta_limit"))
     gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
     if zeta_set > best.zeta_max:
-        scale = max_effort(low, high)
+        if method == "gradient":
+            candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_set, gains, delays, seed,
+                                                        threads, warm_start.gains if warm_start else None)
+        else:
+            scale = max_effort(low, high)
 
-        def penalised_effort(G: np.ndarray) -> np.ndarray:
-            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
-            return np.sum(G**2, axis=1) / scale + 1e3 * excess
+            def penalised_effort(G: np.ndarray) -> np.ndarray:
+                excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
+                return np.sum(G**2, axis=1) / scale + 1e3 * excess
 
-        candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
-                                                      warm_start.gains if warm_start else None)
+            candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
+                                                          warm_start.gains if warm_start else None)
         candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
         if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
             gains, zeta = candidate, candidate_zeta

@@ -65,7 +65,7 @@ def design_sweep(
         The bogie the points change (default: the built-in one with the yaw-damper fault).
     speed_kmh : float
         The speed [km/h] where the grid has no ``speed_kmh`` axis.
-    method : {"de", "nsga2"}
+    method : {"de", "nsga2", "gradient"}
         The optimiser of each point.
     bounds : tuple of 2 float or of 2 sequences of 4 float
         The gain box: k1, k3 [N/m], k2, k4 [N s/m].

@@ -1,0 +1,77 @@
+"""Eq. 13 and the least reachable zeta_max by the gradient method (bogie.design.gradient) against
+the differential-evolution path at the same conditions: feasible, and no worse.
+
+"No worse" is judged by evaluating both designs with the same index (``stability_index``, the
+CTA's band-limited one with delay): the gradient design's effort at most 1 % above the DE one's,
+its least reachable zeta_max at most 1e-4 above. The 50 random conditions at the paper's DE budget
+are in ``bench/bench_eq13.py`` (minutes); here a smaller set keeps the suite short.
+"""
+
+import numpy as np
+import pytest
+
+from bogie import BogieParameters
+from bogie.cli import build_parser
+from bogie.design.eq13 import METHODS, minimum_zeta_max, select_gains
+from bogie.design.gradient import quasi_random_starts
+from bogie.design.optimize import stability_index
+
+FAULT = BogieParameters().with_yaw_damper_fault()
+
+
+def _conditions(count: int, seed: int):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        params = BogieParameters(oscillator_frequency=rng.uniform(2.0, 10.0),
+                                 oscillator_damping_ratio=rng.uniform(0.2, 1.0),
+                                 oscillator_mass=rng.choice([10.0, 100.0, 400.0, 850.0])
+                                 ).with_yaw_damper_fault(bool(rng.integers(2)))
+        yield params, float(rng.uniform(200.0, 500.0))
+
+
+def _check_no_worse(params, speed, delays, population=60, generations=300):
+    ours = select_gains(params, speed, delays_s=delays, method="gradient", threads=1)
+    theirs = select_gains(params, speed, delays_s=delays, population=population, generations=generations, threads=1)
+    delays_tuple = () if delays is None else (delays,)
+    index = stability_index(params, speed, np.array([ours.gains, theirs.gains]), delays_tuple, threads=1)
+    assert index[0] == pytest.approx(ours.zeta_max, abs=1e-12)  # reported with the same index
+    assert ours.zeta_min <= theirs.zeta_min + 1e-4, (params, speed, ours, theirs)
+    assert index[0] <= ours.zeta_set + 1e-6  # feasible
+    assert ours.effort <= 1.01 * theirs.effort + 1e-6, (params, speed, ours, theirs)  # 0 where no gains do
+    return ours, theirs
+
+
+def test_the_paper_condition_gives_the_de_design():
+    ours, theirs = _check_no_worse(FAULT, 350.0, None)
+    # Both methods find the same design here (measured: effort 1.382383e9 both, zeta_set -0.15).
+    assert ours.effort == pytest.approx(theirs.effort, rel=1e-6)
+    assert ours.evaluations < theirs.evaluations / 50  # measured 495 against 32280
+
+
+@pytest.mark.parametrize("params, speed", list(_conditions(8, seed=21)))
+def test_no_worse_than_differential_evolution_without_delay(params, speed):
+    _check_no_worse(params, speed, None)
+
+
+@pytest.mark.parametrize("params, speed, delay", [(FAULT, 350.0, 0.015), (FAULT.with_yaw_damper_fault(False), 300.0, 0.03)])
+def test_no_worse_than_differential_evolution_with_delay(params, speed, delay):
+    # DE with delay at a third of the paper's budget keeps the suite short (its cost is the CTA's).
+    _check_no_worse(params, speed, delay, population=32, generations=100)
+
+
+def test_minimum_zeta_by_gradient_reaches_de():
+    ours = minimum_zeta_max(FAULT, 350.0, method="gradient")
+    theirs = minimum_zeta_max(FAULT, 350.0)
+    assert ours.method == "gradient" and ours.zeta_max <= theirs.zeta_max + 1e-6
+
+
+def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
+    points = quasi_random_starts(np.full(4, -1e5), np.full(4, 1e5), 4, seed=1)
+    assert points.shape == (4, 4) and np.all(np.abs(points) <= 1e5)
+    assert np.ptp(points, axis=0).min() > 5e4  # spread over the box, not bunched
+    actions = {a.dest: a for a in build_parser()._subparsers._group_actions[0].choices["design-map"]._actions}
+    assert tuple(actions["method"].choices) == METHODS
+    with pytest.raises(ValueError, match="method must be one of"):
+        select_gains(FAULT, 350.0, method="nsga2")
+    with pytest.raises(ValueError, match="speed"):
+        select_gains(FAULT, -5.0, method="gradient")
