@@ -23,7 +23,7 @@ def test_design_map_quick_writes_figures_and_resumes(tmp_path, capsys):
     args = ["design-map", "--quick", "--masses", "10", "--out", str(tmp_path)]
     assert main(args) == 0
     data = json.loads((tmp_path / "fig2_design_map.json").read_text())
-    assert np.array(data["zeta_max"]).shape == (1, 6, 6) and data["method"] == "de"
+    assert np.array(data["zeta_max"]).shape == (1, 6, 6) and data["method"] == "gradient"  # the default
     assert (tmp_path / "fig4_mass_effect.png").stat().st_size > 10_000
     capsys.readouterr()
     stores = {p.name: p.read_text() for p in tmp_path.glob("*_store.jsonl")}

@@ -25,7 +25,7 @@ def test_warm_started_delay_row_matches_cold_selection(tmp_path):
 def test_undelayed_gains_lose_their_margin_with_delay(tmp_path):
     study = delay_study(tmp_path / "u.jsonl", "5", speeds_kmh=(350.0,), delays_s=(0.0, 0.015), masses_kg=(10.0,),
                         gains="undelayed")
-    design = select_gains(FAULT, 350.0)
+    design = select_gains(FAULT, 350.0, method="gradient")  # the study's method
     assert study.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design.gains, 0.015), abs=1e-9)
     assert study.zeta_max[0, 0, 1] > study.zeta_max[0, 0, 0] + 0.03
 
@@ -66,8 +66,9 @@ def test_fig_7_map_rows_and_trend(tmp_path):
     result = delay_map(tmp_path / "m.jsonl", speeds_kmh=(350.0,), delays_s=(0.0, 0.015),
                        frequencies_hz=(2.0, 9.0), damping_ratios=(0.9,))
     assert result.zeta_max.shape == (1, 2, 1, 2)
-    # Section 4.2: without delay a hard suspension is better; with 15 ms it is harmful.
-    assert result.zeta_max[0, 0, 0, 1] <= result.zeta_max[0, 0, 0, 0]
+    # Section 4.2: without delay a hard suspension is better (or as good: both designs meet Eq. 13's
+    # zeta_set = -0.15 exactly, to 1e-12, when both can); with 15 ms it is harmful.
+    assert result.zeta_max[0, 0, 0, 1] <= result.zeta_max[0, 0, 0, 0] + 1e-9
     assert result.zeta_max[0, 1, 0, 1] > result.zeta_max[0, 0, 0, 1] + 0.01
 
 

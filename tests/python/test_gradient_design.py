@@ -30,8 +30,9 @@ def _conditions(count: int, seed: int):
 
 
 def _check_no_worse(params, speed, delays, population=60, generations=300):
-    ours = select_gains(params, speed, delays_s=delays, method="gradient", threads=1)
-    theirs = select_gains(params, speed, delays_s=delays, population=population, generations=generations, threads=1)
+    ours = select_gains(params, speed, delays_s=delays, threads=1)  # the default: gradient
+    theirs = select_gains(params, speed, delays_s=delays, population=population, generations=generations, threads=1,
+                          method="de")
     delays_tuple = () if delays is None else (delays,)
     index = stability_index(params, speed, np.array([ours.gains, theirs.gains]), delays_tuple, threads=1)
     assert index[0] == pytest.approx(ours.zeta_max, abs=1e-12)  # reported with the same index
@@ -61,7 +62,7 @@ def test_no_worse_than_differential_evolution_with_delay(params, speed, delay):
 
 def test_minimum_zeta_by_gradient_reaches_de():
     ours = minimum_zeta_max(FAULT, 350.0, method="gradient")
-    theirs = minimum_zeta_max(FAULT, 350.0)
+    theirs = minimum_zeta_max(FAULT, 350.0, method="de")
     assert ours.method == "gradient" and ours.zeta_max <= theirs.zeta_max + 1e-6
 
 

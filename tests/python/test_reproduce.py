@@ -64,8 +64,9 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
 ADDED_FILES = {"cta-accuracy": {"cta_accuracy.json"}}
 
 
-def test_the_redesign_kept_every_number_and_file(smoke):
-    # tests/python/data/smoke_reference.json: the smoke reproduction before the redesign of issue 13.
+def test_the_smoke_reproduction_keeps_every_number_and_file(smoke):
+    # tests/python/data/smoke_reference.json: the smoke reproduction before the redesign of issue 13,
+    # its headline values since the gradient designs of issue 14 (its "about" says what changed).
     out, summary = smoke
     reference = json.loads((Path(__file__).parent / "data" / "smoke_reference.json").read_text(encoding="utf-8"))
     ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "agrees": r["agrees"]}

@@ -25,14 +25,14 @@ def delay_study_settings(args):
     ratios = tuple(args.damping_ratios) if args.damping_ratios else None
     if args.figure == "5":
         return figures.MassDelaySettings.preset(level).replace(
-            speeds_kmh=speeds, delays_s=common["delays_s"], gains=args.gains)
+            speeds_kmh=speeds, delays_s=common["delays_s"], gains=args.gains, method=args.method)
     if args.figure == "6":
         return figures.SuspensionDelaySettings.preset(level).replace(
-            speeds_kmh=speeds, damping_ratios=ratios, gains=args.gains, **common)
+            speeds_kmh=speeds, damping_ratios=ratios, gains=args.gains, method=args.method, **common)
     if args.figure == "7":
         return figures.DelayMapSettings.preset(level).replace(
-            speeds_kmh=speeds, damping_ratios=ratios, **common)
-    return figures.RobustnessSettings.preset(level).replace(parameter=args.vary, **common)
+            speeds_kmh=speeds, damping_ratios=ratios, method=args.method, **common)
+    return figures.RobustnessSettings.preset(level).replace(parameter=args.vary, method=args.method, **common)
 
 
 def cmd_delay_study(args) -> None:
@@ -81,6 +81,9 @@ def add_parsers(sub) -> None:
                    help="Fig. 8: the parameter varied around the design")
     p.add_argument("--gains", choices=("per-delay", "undelayed"), default="per-delay",
                    help="Figs. 5, 6: Eq. 13 design for each delay (default) or once without delay")
+    p.add_argument("--method", choices=("gradient", "de"), default="gradient",  # bogie.design.eq13.DESIGN_METHODS
+                   help="how each Eq. 13 design is made: gradient (SLSQP on exact sensitivities, default) or de "
+                        "(differential evolution, to check)")
     p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
     p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500; not Fig. 8)")
     p.add_argument("--delays-ms", dest="delays_s", type=shared.milliseconds, nargs="+", metavar="MS",

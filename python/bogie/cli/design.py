@@ -81,9 +81,9 @@ def add_parsers(sub) -> None:
     shared.common(p, fault_by_default=True)
     p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
     p.add_argument("--masses", type=float, nargs="+", default=[10.0, 850.0], help="Fig. 2 masses [kg]")
-    p.add_argument("--method", choices=("de", "nsga2", "gradient"), default="de",  # bogie.design.eq13.METHODS
-                   help="de: differential evolution on zeta_max (validated); nsga2: the front's minimum; "
-                        "gradient: SLSQP on the exact sensitivities (fastest)")
+    p.add_argument("--method", choices=("de", "nsga2", "gradient"), default="gradient",  # bogie.design.eq13.METHODS
+                   help="gradient: SLSQP on the exact sensitivities (default); de: differential evolution on "
+                        "zeta_max; nsga2: the front's minimum")
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
     shared.sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map, settings=design_map_settings)

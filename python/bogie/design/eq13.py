@@ -3,12 +3,13 @@
 The least zeta_max any gains in the box can reach (the extreme of the Pareto front of Eq. 12, the
 quantity of Figs. 2 and 4) comes from one of three methods:
 
-- ``"de"`` (default, the fast path): differential evolution on zeta_max alone over the gain box
-  (scipy, one batch call per generation). Validated against NSGA-II in the tests: it reaches the
+- ``"gradient"`` (default): SLSQP on the exact sensitivities of the least-damped modes, from
+  several starts (:mod:`bogie.design.gradient`); population and generations do not apply. At 50
+  random conditions it finds the DE designs' effort to 1e-4 or lower (``bench/bench_eq13.py``).
+- ``"de"``: differential evolution on zeta_max alone over the gain box (scipy, one batch call per
+  generation), kept to check the other. Validated against NSGA-II in the tests: it reaches the
   NSGA-II front's minimum to 5e-4, or a lower one.
 - ``"nsga2"``: the paper's NSGA-II (population and generations settable), the front's minimum.
-- ``"gradient"``: SLSQP on the exact sensitivities of the least-damped modes, from several starts
-  (:mod:`bogie.design.gradient`); population and generations do not apply.
 
 :func:`select_gains` is the Eq. 13 design without a whole front: two solves, by DE or by the
 gradient method.
@@ -60,7 +61,7 @@ def minimum_zeta_max(
     params: BogieParameters,
     speed_kmh: float = 350.0,
     bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
-    method: str = "de",
+    method: str = "gradient",
     seed: int = 1,
     population: int = 60,
     generations: int = 300,
@@ -72,8 +73,9 @@ def minimum_zeta_max(
 
     ``population`` and ``generations`` are the optimiser's budget (DE: population is rounded to a
     multiple of the 4 gains). ``delays_s`` as in :func:`bogie.design.optimize.optimize_gains`.
-    ``warm_start`` (DE only): gains of a neighbouring condition; the initial population is then
-    spread around them (see :func:`warm_population`) instead of over the whole box.
+    ``warm_start``: gains of a neighbouring condition; DE spreads its initial population around
+    them (see :func:`warm_population`) instead of over the whole box, the gradient method starts
+    from them first.
 
     Parameters
     ----------
@@ -84,10 +86,10 @@ def minimum_zeta_max(
     bounds : tuple of 2 float or of 2 sequences of 4 float
         The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
         k2, k4 [N s/m].
-    method : {"de", "nsga2", "gradient"}
-        Differential evolution on zeta_max alone (default), the minimum of an NSGA-II front, or
-        SLSQP on the exact sensitivities (:mod:`bogie.design.gradient`; the delayed index is then
-        that of the exact roots while it searches, and the CTA's for the result, as the others).
+    method : {"gradient", "de", "nsga2"}
+        SLSQP on the exact sensitivities (default; :mod:`bogie.design.gradient`: the delayed index
+        is then that of the exact roots while it searches, and the CTA's for the result, as the
+        others), differential evolution on zeta_max alone, or the minimum of an NSGA-II front.
     seed : int
         The optimiser's seed, in [0, 2**32 - 1]; a run is reproducible.
     population : int
@@ -118,8 +120,12 @@ def minimum_zeta_max(
     Examples
     --------
     >>> from bogie import BogieParameters
-    >>> best = minimum_zeta_max(BogieParameters().with_yaw_damper_fault(), 350.0, population=8, generations=5)
-    >>> best.method, best.evaluations, best.zeta_max < -0.1
+    >>> fault = BogieParameters().with_yaw_damper_fault()
+    >>> best = minimum_zeta_max(fault, 350.0)
+    >>> best.method, round(best.zeta_max, 4)
+    ('gradient', -0.1598)
+    >>> rough = minimum_zeta_max(fault, 350.0, method="de", population=8, generations=5)
+    >>> rough.method, rough.evaluations, rough.zeta_max < -0.1
     ('de', 48, True)
     """
     if method not in METHODS:
@@ -152,6 +158,7 @@ def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, popula
     from scipy.optimize import differential_evolution
 
     seed, count = integer(seed, "seed", 0, MAX_SEED), 0
+    population, generations = integer(population, "population", 1), integer(generations, "generations", 1)
 
     def batch(X: np.ndarray) -> np.ndarray:  # DE passes (4, n) when vectorised
         nonlocal count
@@ -227,7 +234,7 @@ def select_gains(
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
     warm_start: GainDesign | None = None,
-    method: str = "de",
+    method: str = "gradient",
 ) -> GainDesign:
     """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
 
@@ -253,17 +260,17 @@ def select_gains(
     seed : int
         The optimiser's seed, in [0, 2**32 - 1].
     population : int
-        DE's population per solve.
+        DE's population per solve (``"de"`` only).
     generations : int
-        DE's generations per solve.
+        DE's generations per solve (``"de"`` only).
     threads : int
         Threads of the batch calls; 0 (default): all cores.
     delays_s : float or sequence of float, optional
         Design delays [s], each >= 0 (worst case over them); ``None`` (default): no delay.
     warm_start : GainDesign, optional
         The design at a neighbouring condition.
-    method : {"de", "gradient"}
-        Differential evolution (default) or SLSQP on the exact sensitivities.
+    method : {"gradient", "de"}
+        SLSQP on the exact sensitivities (default) or differential evolution.
 
     Returns
     -------
@@ -285,9 +292,9 @@ def select_gains(
     Examples
     --------
     >>> from bogie import BogieParameters
-    >>> design = select_gains(BogieParameters().with_yaw_damper_fault(), 350.0, population=8, generations=5)
-    >>> design.zeta_set, design.zeta_max <= design.zeta_set + 1e-6
-    (-0.15, True)
+    >>> design = select_gains(BogieParameters().with_yaw_damper_fault(), 350.0)
+    >>> design.zeta_set, round(design.zeta_max, 6), f"{design.effort:.4e}"
+    (-0.15, -0.15, '1.3824e+09')
     """
     if method not in DESIGN_METHODS:
         raise ValueError(f"method must be one of {DESIGN_METHODS}, got {method!r}")

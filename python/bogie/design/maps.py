@@ -42,7 +42,7 @@ def design_sweep(
     store: str | Path,
     params: BogieParameters | None = None,
     speed_kmh: float = 350.0,
-    method: str = "de",
+    method: str = "gradient",
     bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
     seed: int = 1,
     population: int = 60,
@@ -65,8 +65,8 @@ def design_sweep(
         The bogie the points change (default: the built-in one with the yaw-damper fault).
     speed_kmh : float
         The speed [km/h] where the grid has no ``speed_kmh`` axis.
-    method : {"de", "nsga2", "gradient"}
-        The optimiser of each point.
+    method : {"gradient", "de", "nsga2"}
+        The optimiser of each point (see :func:`bogie.design.minimum_zeta_max`).
     bounds : tuple of 2 float or of 2 sequences of 4 float
         The gain box: k1, k3 [N/m], k2, k4 [N s/m].
     seed : int
@@ -138,7 +138,7 @@ class OscillatorStudy(Result):
                      "oscillator_damping_ratio": damping_ratios})
         result = design_sweep(grid, store, **options)
         return cls(np.asarray(masses_kg, float), np.asarray(frequencies_hz, float),
-                   np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "de"))
+                   np.asarray(damping_ratios, float), result.array("zeta_max"), options.get("method", "gradient"))
 
 
 class DesignMap(OscillatorStudy):

@@ -196,7 +196,7 @@ def with_gains(cases: Sequence[NonlinearCase], base: BogieParameters, threads: i
             continue
         key = (case.fault, case.oscillator)
         if key not in designs:
-            design = select_gains(case.params(base), DESIGN_SPEED_KMH, threads=threads)
+            design = select_gains(case.params(base), DESIGN_SPEED_KMH, threads=threads, method="gradient")
             designs[key] = design.gains
         out.append(dataclasses.replace(case, gains=designs[key]))
     return out

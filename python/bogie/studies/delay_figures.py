@@ -29,6 +29,7 @@ class MassDelaySettings(Settings):
     delays_s: tuple[float, ...] = sweeps.PAPER_DELAYS_S  #: [s]
     masses_kg: tuple[float, ...] = sweeps.FIG5_MASSES_KG  #: [kg]
     gains: str = "per-delay"  #: "per-delay" (Eq. 13 at each delay) or "undelayed" (once, without delay)
+    method: str = "gradient"  #: how the Eq. 13 designs are made: "gradient" or "de"
 
     @classmethod
     def quick(cls) -> "MassDelaySettings":
@@ -45,6 +46,7 @@ class SuspensionDelaySettings(Settings):
     frequencies_hz: tuple[float, ...] = sweeps.FIG6_FREQUENCIES_HZ  #: f_o [Hz]
     damping_ratios: tuple[float, ...] = sweeps.FIG6_DAMPING_RATIOS  #: xi_o [-]
     gains: str = "per-delay"  #: as :class:`MassDelaySettings`
+    method: str = "gradient"  #: as :class:`MassDelaySettings`
 
     @classmethod
     def quick(cls) -> "SuspensionDelaySettings":
@@ -60,6 +62,7 @@ class DelayMapSettings(Settings):
     delays_s: tuple[float, ...] = (0.0, 0.015)  #: [s]
     frequencies_hz: tuple[float, ...] = tuple(np.linspace(0.5, 10.0, 20))  #: f_o [Hz]
     damping_ratios: tuple[float, ...] = tuple(np.linspace(0.05, 1.0, 20))  #: xi_o [-]
+    method: str = "gradient"  #: as :class:`MassDelaySettings`
 
     @classmethod
     def quick(cls) -> "DelayMapSettings":
@@ -76,6 +79,7 @@ class RobustnessSettings(Settings):
     frequencies_hz: tuple[float, ...] = (3.0, 5.0, 7.0, 9.0)  #: f_o [Hz]
     delays_s: tuple[float, ...] = (0.0, 0.010)  #: [s]
     nominal_speed_kmh: float = 350.0  #: where the designs are made [km/h]
+    method: str = "gradient"  #: as :class:`MassDelaySettings`
 
     @classmethod
     def quick(cls) -> "RobustnessSettings":
@@ -120,7 +124,7 @@ def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | 
     """
     return _run("5", out, progress, lambda store, callback: sweeps.delay_study(
         store, "5", settings.speeds_kmh, settings.delays_s, masses_kg=settings.masses_kg, params=params,
-        gains=settings.gains, executor=executor, progress=callback))
+        gains=settings.gains, executor=executor, progress=callback, method=settings.method))
 
 
 def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings, out: str | Path, executor=None,
@@ -153,7 +157,8 @@ def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings,
     """
     return _run("6", out, progress, lambda store, callback: sweeps.delay_study(
         store, "6", settings.speeds_kmh, settings.delays_s, frequencies_hz=settings.frequencies_hz,
-        damping_ratios=settings.damping_ratios, params=params, gains=settings.gains, executor=executor,
+        damping_ratios=settings.damping_ratios, params=params, gains=settings.gains, method=settings.method,
+        executor=executor,
         progress=callback))
 
 
@@ -187,7 +192,7 @@ def delay_map(params: BogieParameters, settings: DelayMapSettings, out: str | Pa
     """
     return _run("7", out, progress, lambda store, callback: sweeps.delay_map(
         store, settings.speeds_kmh, settings.delays_s, settings.frequencies_hz, settings.damping_ratios, params,
-        executor=executor, progress=callback))
+        executor=executor, progress=callback, method=settings.method))
 
 
 def robustness(params: BogieParameters, settings: RobustnessSettings, out: str | Path, executor=None,
@@ -220,7 +225,8 @@ def robustness(params: BogieParameters, settings: RobustnessSettings, out: str |
     """
     return _run("8", out, progress, lambda store, callback: sweeps.robustness(
         store, settings.parameter, settings.values, settings.frequencies_hz, settings.delays_s,
-        settings.nominal_speed_kmh, params, executor=executor, progress=callback), f"fig8_{settings.parameter}")
+        settings.nominal_speed_kmh, params, executor=executor, progress=callback, method=settings.method),
+        f"fig8_{settings.parameter}")
 
 
 def _run(figure: str, out: str | Path, progress: ProgressFactory | None, sweep, tag: str | None = None):

@@ -8,9 +8,13 @@ equivalent conicity and yaw damping, at 0 and 10 ms.
 At every condition the gains follow Eq. 13. The paper leaves open whether they are chosen for each
 delay ("zeta_max calculated by MOOP versus time delay") or once without delay; both are offered:
 
-- ``gains="per-delay"`` (default): the Eq. 13 design of the delayed loop at each delay, by the
-  validated fast path (:func:`bogie.design.select_gains`), warm-started from the previous delay;
+- ``gains="per-delay"`` (default): the Eq. 13 design of the delayed loop at each delay
+  (:func:`bogie.design.select_gains`), warm-started from the previous delay;
 - ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
+
+Every design is made by ``method``: ``"gradient"`` (default: SLSQP on the exact sensitivities,
+:mod:`bogie.design.gradient`) or ``"de"`` (differential evolution at the paper's budget, a smaller
+one where a neighbour's design starts it), kept to check the other.
 
 Each (speed, oscillator) row of delays is one task of the sweep engine: parallel, saved as it
 goes, resumable.
@@ -27,7 +31,7 @@ import numpy as np
 
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import delayed_index
-from bogie.design.eq13 import select_gains
+from bogie.design.eq13 import DESIGN_METHODS, select_gains
 from bogie.design.optimize import delays_tuple
 from bogie.linear.parameters import BogieParameters, check_conditions
 from bogie.sweep import Grid, Progress, run_sweep
@@ -40,21 +44,36 @@ FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
 
 
+def check_method(method: str) -> None:
+    """``ValueError`` for a design method other than :data:`bogie.design.eq13.DESIGN_METHODS`."""
+    if method not in DESIGN_METHODS:
+        raise ValueError(f"method must be one of {DESIGN_METHODS}, got {method!r}")
+
+
+def _design(params: BogieParameters, speed_kmh: float, settings: Mapping[str, Any], delay_s: float = 0.0,
+            warm_start=None, warm_budget: tuple[int, int] = (32, 100)):
+    """The Eq. 13 design of one condition by the sweep's method (DE: the paper's budget, or
+    ``warm_budget`` (population, generations) when a neighbour's design starts it)."""
+    options = {"delays_s": delay_s or None, "warm_start": warm_start, "threads": 1, "method": settings["method"]}
+    if settings["method"] == "de" and warm_start is not None:
+        options.update(population=warm_budget[0], generations=warm_budget[1])
+    return select_gains(params, speed_kmh, **options)
+
+
 def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
     """Sweep task: zeta_max and the gains at every delay of one condition."""
     values = dict(point)
     speed = values.pop("speed_kmh")
     params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     delays = settings["delays_s"]
-    design = select_gains(params, speed, threads=1)
+    design = _design(params, speed, settings)
     if settings["gains"] == "undelayed":
         zeta = delayed_index(params, speed, design.gains, np.asarray(delays), threads=1).zeta_max
         return {"zeta_max": [float(z) for z in zeta], "gains": [list(design.gains)] * len(delays)}
     zetas, gains, previous = [], [], design
     for tau in delays:
         if tau > 0:
-            previous = select_gains(params, speed, delays_s=tau, population=32, generations=100,
-                                    warm_start=previous, threads=1)
+            previous = _design(params, speed, settings, tau, previous)
         zetas.append(previous.zeta_max)
         gains.append(list(previous.gains))
     return {"zeta_max": zetas, "gains": gains}
@@ -68,12 +87,7 @@ def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str,
     base = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     zetas, previous = [], None
     for frequency in settings["frequencies_hz"]:
-        params = base.replace(oscillator_frequency=frequency)
-        if previous is None:
-            previous = select_gains(params, speed, delays_s=tau or None, threads=1)
-        else:
-            previous = select_gains(params, speed, delays_s=tau or None, population=20, generations=60,
-                                    warm_start=previous, threads=1)
+        previous = _design(base.replace(oscillator_frequency=frequency), speed, settings, tau, previous, (20, 60))
         zetas.append(previous.zeta_max)
     return {"zeta_max": zetas}
 
@@ -84,7 +98,7 @@ def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> di
     tau = values.pop("delay_s")
     params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     nominal = settings["nominal_speed_kmh"]
-    design = select_gains(params, nominal, delays_s=tau or None, threads=1)
+    design = _design(params, nominal, settings, tau)
     name, grid = settings["parameter"], np.asarray(settings["values"], dtype=float)
     if name == "speed_kmh":
         index = delayed_index(params, grid, design.gains, tau, threads=1)
@@ -138,14 +152,16 @@ def delay_map(
     params: BogieParameters | None = None,
     executor=None,
     progress: Progress | None = None,
+    method: str = "gradient",
 ) -> DelayMap:
     """Fig. 7 on the sweep engine; one task per (speed, delay, damping ratio) row of frequencies."""
+    check_method(method)
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     frequencies = [float(f) for f in frequencies_hz]
     grid = Grid({"speed_kmh": list(speeds_kmh), "delay_s": list(delays_tuple(delays_s)),
                  "oscillator_damping_ratio": list(damping_ratios)})
     check_conditions(params, [{**p, "oscillator_frequency": f} for p in grid.points() for f in frequencies])
-    settings = {"params": params.to_dict(), "frequencies_hz": frequencies}
+    settings = {"params": params.to_dict(), "frequencies_hz": frequencies, "method": method}
     result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.map_row", **settings}, executor=executor, progress=progress)
     return DelayMap(np.asarray(speeds_kmh, float), np.asarray(delays_s, float), np.asarray(damping_ratios, float),
@@ -170,18 +186,20 @@ def robustness(
     params: BogieParameters | None = None,
     executor=None,
     progress: Progress | None = None,
+    method: str = "gradient",
 ) -> Robustness:
     """Fig. 8: a design by Eq. 13 at the nominal condition for each (f_o, delay), then zeta_max as
     ``parameter`` (speed_kmh, equivalent_conicity or yaw_damping) varies over ``values``."""
     if parameter not in ROBUSTNESS_PARAMETERS:
         raise ValueError(f"parameter must be one of {sorted(ROBUSTNESS_PARAMETERS)}, got {parameter!r}")
+    check_method(method)
     values = [float(v) for v in (values if values is not None else ROBUSTNESS_PARAMETERS[parameter])]
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     grid = Grid({"delay_s": list(delays_tuple(delays_s)), "oscillator_frequency": list(frequencies_hz)})
     varied = [{"speed_kmh": nominal_speed_kmh, parameter: v} for v in values]  # speed_kmh may be the varied one
     check_conditions(params, [{**p, **change} for p in grid.points() for change in varied])
     settings = {"params": params.to_dict(), "parameter": parameter, "values": values,
-                "nominal_speed_kmh": float(nominal_speed_kmh)}
+                "nominal_speed_kmh": float(nominal_speed_kmh), "method": method}
     result = run_sweep(functools.partial(_robustness_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.robustness_row", **settings}, executor=executor,
                        progress=progress)
@@ -277,12 +295,14 @@ def delay_study(
     gains: str = "per-delay",
     executor=None,
     progress: Progress | None = None,
+    method: str = "gradient",
 ) -> DelayStudy:
     """Fig. 5 (masses; 5 Hz, 0.5) or Fig. 6 (frequencies and damping ratios; 10 kg) on the sweep engine."""
     if figure not in ("5", "6"):
         raise ValueError(f"figure must be '5' or '6', got {figure!r}")
     if gains not in GAIN_CHOICES:
         raise ValueError(f"gains must be one of {GAIN_CHOICES}, got {gains!r}")
+    check_method(method)
     delays = list(delays_tuple(delays_s))
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
     if figure == "5":
@@ -292,7 +312,7 @@ def delay_study(
                 "oscillator_damping_ratio": list(damping_ratios or FIG6_DAMPING_RATIOS)}
     grid = Grid(axes)
     check_conditions(params, grid.points())
-    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains}
+    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains, "method": method}
     result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.delay_row", **settings}, executor=executor,
                        progress=progress)

@@ -35,7 +35,7 @@ class RootLocusSettings(Settings):
 
             if self.gains is not None:
                 raise ValueError("design_gains chooses the gains: give no gains")
-            return Control.feedback(select_gains(params, DESIGN_SPEED_KMH).gains, self.delay_s)
+            return Control.feedback(select_gains(params, DESIGN_SPEED_KMH, method="gradient").gains, self.delay_s)
         return Control(self.gains, self.delay_s, not self.passive)
 
 
