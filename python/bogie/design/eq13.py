@@ -302,29 +302,39 @@ def select_gains(
     delays = delays_tuple(delays_s)
     best = minimum_zeta_max(params, speed_kmh, (low, high), method, seed, population, generations, threads,
                             delays or None, warm_start=warm_start.gains_min if warm_start else None)
-    zeta_set = max(best.zeta_max, real(zeta_limit, "zeta_limit"))
+    zeta_limit = real(zeta_limit, "zeta_limit")
+    zeta_set = max(best.zeta_max, zeta_limit)
     gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
-    if zeta_set > best.zeta_max:
-        if method == "gradient":
-            candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_set, gains, delays, seed,
-                                                        threads, warm_start.gains if warm_start else None)
-        else:
-            scale = max_effort(low, high)
+    zeta_min, gains_min = best.zeta_max, best.gains
+    if method == "gradient":
+        # The least effort at the limit, asked even where the search found no gains reaching it: a
+        # local method may miss the least zeta_max, and where the limit is reachable zeta_set is the
+        # limit (the least zeta_max then at most the design's). Where it is not, the design is the
+        # least-zeta one (zeta_set = zeta_min).
+        candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_limit, gains, delays, seed,
+                                                    threads, warm_start.gains if warm_start else None)
+        evaluations += count
+        candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
+        if candidate_zeta <= zeta_limit + gradient.FEASIBILITY:
+            zeta_set, gains, zeta = zeta_limit, candidate, candidate_zeta
+            if candidate_zeta < zeta_min:
+                zeta_min, gains_min = candidate_zeta, _gains(candidate)
+    elif zeta_set > best.zeta_max:
+        scale = max_effort(low, high)
 
-            def penalised_effort(G: np.ndarray) -> np.ndarray:
-                excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
-                return np.sum(G**2, axis=1) / scale + 1e3 * excess
+        def penalised_effort(G: np.ndarray) -> np.ndarray:
+            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
+            return np.sum(G**2, axis=1) / scale + 1e3 * excess
 
-            candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
-                                                          warm_start.gains if warm_start else None)
+        candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
+                                                      warm_start.gains if warm_start else None)
         candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
         if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
             gains, zeta = candidate, candidate_zeta
         evaluations += count
     if delays:  # the search ran unchecked; the design it reports is checked for the CTA's convergence (warns)
         delayed_index(params, speed_kmh, gains, np.asarray(delays), threads=threads)
-    return GainDesign(_gains(gains), zeta, float(np.sum(gains**2)), zeta_set, best.zeta_max, best.gains,
-                      int(evaluations))
+    return GainDesign(_gains(gains), zeta, float(np.sum(gains**2)), zeta_set, zeta_min, gains_min, int(evaluations))
 
 
 def _gains(values) -> tuple[float, float, float, float]:

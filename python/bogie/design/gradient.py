@@ -164,9 +164,11 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
 
 def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray, zeta_set: float,
                  feasible: np.ndarray, delays_s: Sequence[float] = (), seed: int = 1, threads: int = 0,
-                 warm_start: Sequence[float] | None = None) -> tuple[np.ndarray, float, int]:
+                 warm_start: Sequence[float] | None = None,
+                 multistart: bool = True) -> tuple[np.ndarray, float, int]:
     """Eq. 13: ``min sum k_j^2`` s.t. ``zeta_i(k) <= zeta_set``, from ``feasible`` (gains that meet
-    ``zeta_set``, such as the least-zeta design) and the other starts.
+    ``zeta_set``, such as the least-zeta design) and the other starts; without ``multistart``, from
+    ``feasible`` alone (a continuation: a front's next level from the last).
 
     Returns the gains, their zeta_max and the eigen-analyses spent; the gains of least effort among
     the ends within :data:`FEASIBILITY` of ``zeta_set`` (``feasible`` itself when no end is better).
@@ -194,7 +196,9 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
         return (gains, float(np.sum(gains**2)) / effort_scale) if feasible_end else None
 
     # No gains first: where the bogie without feedback already meets zeta_set, that is the design.
-    found = _multistart(_starts([np.zeros(4), warm_start, feasible, PAPER_GAINS], low, high, seed), solve)
+    starts = (_starts([np.zeros(4), warm_start, feasible, PAPER_GAINS], low, high, seed) if multistart
+              else np.asarray(feasible, dtype=float)[np.newaxis])
+    found = _multistart(starts, solve)
     best = np.asarray(feasible, dtype=float)
     if found is not None and found[1] * effort_scale < float(np.sum(best**2)):
         best = found[0]
