@@ -190,7 +190,8 @@ def test_the_compiled_modules_stub_names_every_public_name():
                                     "bogie.design.eq13", "bogie.design.optimize", "bogie.design.maps",
                                     "bogie.nonlinear.simulation", "bogie.nonlinear.cases",
                                     "bogie.nonlinear.bifurcation", "bogie.nonlinear.continuation",
-                                    "bogie.nonlinear.branches", "bogie.sweep"])
+                                    "bogie.nonlinear.branches", "bogie.sweep", "bogie.linear.sensitivity",
+                                    "bogie.delay.sensitivity", "bogie.design.epsilon"])
 def test_the_examples_in_the_docstrings_run(module):
     import doctest
     import importlib

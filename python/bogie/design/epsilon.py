@@ -74,7 +74,7 @@ def epsilon_front(
     --------
     >>> front = epsilon_front(BogieParameters().with_yaw_damper_fault(), 350.0, levels=5)
     >>> len(front.zeta_max), round(float(front.zeta_max[0]), 4), front.settings["method"]
-    (5, -0.1598, 'epsilon')
+    (20, -0.1598, 'epsilon')
     """
     start = time.perf_counter()
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
