@@ -19,6 +19,22 @@ def test_optimize_writes_fronts_selected_gains_and_figure(tmp_path, capsys):
     assert not list(tmp_path.glob("checkpoint_*"))
 
 
+def test_optimize_by_epsilon_writes_the_same_files_and_both_overlays(tmp_path, capsys):
+    from bogie.studies.pareto_fronts import ParetoFronts
+
+    assert main(["optimize", "--method", "epsilon", "--masses", "10", "--out", str(tmp_path / "e")]) == 0
+    assert {p.name for p in (tmp_path / "e").iterdir()} == {"pareto_front_m10kg.npz", "pareto_front_m10kg.csv",
+                                                          "pareto_front_m10kg.json", "pareto_fronts.png"}
+    assert ParetoFront.load(tmp_path / "e", "pareto_front_m10kg.json").settings["method"] == "epsilon"
+    args = ["optimize", "--method", "both", "--quick", "--population", "24", "--generations", "5", "--masses", "10",
+            "--out", str(tmp_path / "b")]
+    assert main(args) == 0
+    assert "epsilon-constraint front" in capsys.readouterr().out
+    both = ParetoFronts.load(tmp_path / "b")
+    assert len(both.others) == 1 and both.others[0].settings["method"] == "epsilon"
+    assert both.others[0].hypervolume() > both.fronts[0].hypervolume()  # 5 NSGA-II generations: far below
+
+
 def test_design_map_quick_writes_figures_and_resumes(tmp_path, capsys):
     args = ["design-map", "--quick", "--masses", "10", "--out", str(tmp_path)]
     assert main(args) == 0

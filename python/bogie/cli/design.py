@@ -16,23 +16,29 @@ def optimize_settings(args):
         speed_kmh=args.speed_kmh, masses_kg=tuple(args.masses) if args.masses else None, seed=args.seed,
         bounds=tuple(args.bounds), zeta_limit=args.zeta_limit, driver=args.driver,
         delays_s=tuple(args.delays_s) if args.delays_s else None, population=args.population,
-        generations=args.generations)
+        generations=args.generations, method=args.method)
 
 
 def cmd_optimize(args) -> None:
-    """`bogie optimize`: NSGA-II Pareto fronts (Fig. 3) and the Eq. 13 gains; resumable."""
+    """`bogie optimize`: Pareto fronts (Fig. 3) by NSGA-II (resumable) or the epsilon-constraint method, and the
+    Eq. 13 gains."""
     from bogie.studies.pareto_fronts import pareto_fronts
 
     settings = optimize_settings(args)
     result = pareto_fronts(shared.params(args), settings, args.out, progress=shared.ProgressBar)
     for mass, front, chosen in zip(result.masses_kg, result.fronts, result.designs()):
-        print(f"m_o = {mass:g} kg: {settings.driver} NSGA-II, population {settings.population}, "
-              f"{settings.generations} generations, seed {settings.seed}: {len(front.zeta_max)} Pareto designs in "
-              f"{front.settings['seconds']:.1f} s")
+        how = (f"{settings.driver} NSGA-II, population {settings.population}, {settings.generations} generations, "
+               f"seed {settings.seed}" if front.settings.get("method") != "epsilon"
+               else f"epsilon-constraint, {front.settings['levels']} levels")
+        print(f"m_o = {mass:g} kg: {how}: {len(front.zeta_max)} Pareto designs in {front.settings['seconds']:.1f} s"
+              f" (hypervolume {front.hypervolume():.6f})")
         print(f"  minimum zeta_max on the front: {front.zeta_max.min():.4f}")
         print(f"  Eq. 13 design (zeta_set = {chosen.zeta_set:.4f}): gains k1..k4 = "
               + ", ".join(f"{g:.1f}" for g in chosen.gains) + f"; zeta_max {chosen.zeta_max:.4f}; effort {chosen.effort:.4g}")
         print(f"  wrote {args.out / f'pareto_front_m{mass:g}kg'}.npz, .csv, .json")
+    for mass, other in zip(result.masses_kg, result.others):
+        print(f"m_o = {mass:g} kg: epsilon-constraint front, {len(other.zeta_max)} designs in "
+              f"{other.settings['seconds']:.1f} s (hypervolume {other.hypervolume():.6f}), in {args.out / 'epsilon'}")
     print(f"wrote {args.out / 'pareto_fronts.png'}")
 
 
@@ -71,6 +77,9 @@ def add_parsers(sub) -> None:
     p.add_argument("--zeta-limit", type=float, default=-0.15, help="the -0.15 of Eq. 13")
     p.add_argument("--delay-ms", dest="delays_s", type=shared.milliseconds, nargs="+", metavar="MS",
                    help="design for a control delay [ms]; several values: the worst case over them")
+    p.add_argument("--method", choices=("nsga2", "epsilon", "both"), default="nsga2",  # pareto_fronts.METHODS
+                   help="nsga2: the paper's NSGA-II (default); epsilon: the epsilon-constraint front on exact "
+                        "sensitivities (the same files, seconds); both: NSGA-II's, the epsilon fronts overlaid")
     p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
                    help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
     p.add_argument("--out", type=shared.output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "

@@ -7,12 +7,16 @@ import re
 from pathlib import Path
 
 from bogie._internal.result import Result, new_axes
+from bogie.design.epsilon import epsilon_front
 from bogie.design.optimize import (DEFAULT_GAIN_BOUND, PAPER_GENERATIONS, PAPER_POPULATION, PAPER_ZETA_LIMIT,
                                    ParetoFront, SelectedDesign, optimize_gains)
 from bogie.linear.parameters import BogieParameters
 from bogie.studies.settings import ProgressFactory, Settings, progress_or_silent
 
 FIGURE = "pareto_fronts.png"
+#: The folder of the overlaid epsilon fronts (``method="both"``).
+OTHERS = "epsilon"
+METHODS = ("nsga2", "epsilon", "both")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -28,6 +32,9 @@ class ParetoFrontsSettings(Settings):
     zeta_limit: float = PAPER_ZETA_LIMIT  #: the -0.15 of Eq. 13
     delays_s: tuple[float, ...] | None = None  #: design for these delays (the worst case over them) [s]
     driver: str = "pymoo"  #: "pymoo" or "pygmo"
+    #: "nsga2" (the paper's), "epsilon" (the epsilon-constraint front, the same files), or "both"
+    #: (NSGA-II's fronts, and the epsilon fronts overlaid in the figure and saved in ``epsilon/``)
+    method: str = "nsga2"
 
     @classmethod
     def quick(cls) -> "ParetoFrontsSettings":
@@ -49,6 +56,8 @@ class ParetoFronts(Result):
     masses_kg: tuple[float, ...]
     fronts: tuple[ParetoFront, ...]
     zeta_limit: float
+    #: With ``method="both"``: the epsilon-constraint front of each mass, overlaid (``epsilon/``).
+    others: tuple[ParetoFront, ...] = ()
 
     def designs(self) -> tuple[SelectedDesign, ...]:
         """The Eq. 13 design of each front."""
@@ -59,6 +68,8 @@ class ParetoFronts(Result):
         folder.mkdir(parents=True, exist_ok=True)
         for front in self.fronts:
             front.save(folder)
+        for other in self.others:
+            other.save(folder / OTHERS)
         self.save_figure(folder / FIGURE)
         return folder / FIGURE
 
@@ -73,7 +84,11 @@ class ParetoFronts(Result):
         if not found:
             raise ValueError(f"{folder} holds no Pareto front (pareto_front_m<mass>kg.json)")
         found.sort(key=lambda item: item[0])
-        return cls(tuple(m for m, _ in found), tuple(f for _, f in found), zeta_limit)
+        masses, fronts = tuple(m for m, _ in found), tuple(f for _, f in found)
+        others = ()
+        if (Path(folder) / OTHERS).is_dir():
+            others = cls.load(Path(folder) / OTHERS, name, zeta_limit).fronts
+        return cls(masses, fronts, zeta_limit, others)
 
     def front(self, mass_kg: float) -> ParetoFront:
         """The front of one mass; ``ValueError`` naming the masses if there is none."""
@@ -85,8 +100,14 @@ class ParetoFronts(Result):
     def plot(self, ax=None):
         """A panel per mass: effort against zeta_max, the Eq. 13 design marked; returns the figure."""
         figure, axes = new_axes(ax, 1, len(self.fronts), size=(6.5, 4.5))
-        for panel, mass, front in zip(axes[0], self.masses_kg, self.fronts):
-            front.plot(ax=panel, zeta_limit=self.zeta_limit)
+        for i, (panel, mass, front) in enumerate(zip(axes[0], self.masses_kg, self.fronts)):
+            front.plot(ax=panel, zeta_limit=self.zeta_limit, label=front.settings.get("algorithm"))
+            if self.others:
+                other = self.others[i]
+                panel.plot(other.zeta_max, other.effort, "-", color="tab:green", lw=1.2,
+                           label=f"epsilon-constraint (hypervolume {other.hypervolume():.5f} against "
+                                 f"{front.hypervolume():.5f})")
+                panel.legend(fontsize=7)
             panel.set_title(f"Pareto front, {front.settings['speed_kmh']:g} km/h, m_o = {mass:g} kg")
         figure.tight_layout()
         return figure
@@ -128,18 +149,28 @@ def pareto_fronts(
     ValueError
         A setting out of its range, or a checkpoint of other settings.
     """
+    if settings.method not in METHODS:
+        raise ValueError(f"method must be one of {METHODS}, got {settings.method!r}")
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
     bar = progress_or_silent(progress)
     masses = settings.masses_kg or (params.oscillator_mass,)
+    delays = list(settings.delays_s) if settings.delays_s else None
+    epsilon = tuple(epsilon_front(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
+                                  seed=settings.seed, delays_s=delays)
+                    for mass in masses) if settings.method != "nsga2" else ()
+    if settings.method == "epsilon":
+        result = ParetoFronts(tuple(float(m) for m in masses), epsilon, float(settings.zeta_limit))
+        result.save(out)
+        return result
     fronts = []
     for mass in masses:
         with bar(f"NSGA-II, m_o = {mass:g} kg") as callback:
             fronts.append(optimize_gains(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
                                          settings.population, settings.generations, settings.seed, progress=callback,
                                          checkpoint=out / f"checkpoint_{_tag(mass)}.npz", driver=settings.driver,
-                                         delays_s=list(settings.delays_s) if settings.delays_s else None))
-    result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit))
+                                         delays_s=delays))
+    result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit), epsilon)
     result.save(out)
     return result
 
