@@ -307,18 +307,23 @@ def select_gains(
     gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
     zeta_min, gains_min = best.zeta_max, best.gains
     if method == "gradient":
-        # The least effort at the limit, asked even where the search found no gains reaching it: a
-        # local method may miss the least zeta_max, and where the limit is reachable zeta_set is the
-        # limit (the least zeta_max then at most the design's). Where it is not, the design is the
-        # least-zeta one (zeta_set = zeta_min).
-        candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_limit, gains, delays, seed,
-                                                    threads, warm_start.gains if warm_start else None)
-        evaluations += count
-        candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
-        if candidate_zeta <= zeta_limit + gradient.FEASIBILITY:
-            zeta_set, gains, zeta = zeta_limit, candidate, candidate_zeta
-            if candidate_zeta < zeta_min:
-                zeta_min, gains_min = candidate_zeta, _gains(candidate)
+        if zeta_limit < best.zeta_max < zeta_limit + gradient.PROBE_MARGIN:
+            # A local method may miss the least zeta_max: just above the limit, whether the limit is
+            # reachable is asked of the effort problem itself (one start, the least-zeta gains).
+            probe, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_limit, gains, delays, seed,
+                                                    threads, multistart=False)
+            evaluations += count
+            probe_zeta = float(stability_index(params, speed_kmh, probe[np.newaxis], delays, threads)[0])
+            if probe_zeta <= zeta_limit + gradient.FEASIBILITY:
+                zeta_set, gains, zeta = zeta_limit, probe, probe_zeta
+                zeta_min, gains_min = probe_zeta, _gains(probe)
+        if zeta_set > zeta_min:
+            candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_set, gains, delays, seed,
+                                                        threads, warm_start.gains if warm_start else None)
+            evaluations += count
+            candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
+            if candidate_zeta <= zeta_set + gradient.FEASIBILITY:
+                gains, zeta = candidate, candidate_zeta
     elif zeta_set > best.zeta_max:
         scale = max_effort(low, high)
 

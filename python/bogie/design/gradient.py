@@ -36,10 +36,17 @@ RANDOM_STARTS = 4
 #: minima (two, 2e-4 apart, at 547 km/h, 5 Hz / 0.77, 523 kg, where the named starts find the worse).
 SCREEN = 256
 SCREENED_STARTS = 3
+#: With a neighbour's design to start from (along a study's grid), fewer screened points suffice.
+WARM_SCREEN = 32
+#: SLSQP's iterations per start: the least zeta_max (a minimax problem, slower), the least effort.
+MINIMUM_ITERATIONS, EFFORT_ITERATIONS = 300, 100
 #: A design may exceed zeta_set by this much (as the DE path's): SLSQP's own feasibility tolerance.
 FEASIBILITY = 1e-6
 #: Two ends agree when their objectives (zeta, or effort relative to the box's largest) differ by less.
 AGREEMENT = 1e-7
+#: Eq. 13 asks whether the limit is reachable after all where the least zeta_max found lies less
+#: than this above it (a missed basin lies near; far above, the probe would only spend iterations).
+PROBE_MARGIN = 0.01
 
 
 class ModeConstraints:
@@ -75,8 +82,11 @@ class ModeConstraints:
                                            threads=self.threads)
             self.evaluations += len(self.delays_s)
             zeta, gradient = s.zeta.reshape(-1), s.d_zeta[:, :, :4].reshape(-1, 4)
-        present = np.isfinite(zeta)  # a case with fewer modes in the band than asked
-        return zeta[present], gradient[present]
+        # A delay with fewer modes in the band than asked: the missing ones are constraints that always
+        # hold (zeta = -1, the least a damping ratio can be), so that SLSQP sees as many at every point.
+        missing = ~np.isfinite(zeta)
+        zeta[missing], gradient[missing] = -1.0, 0.0
+        return zeta, gradient
 
 
 def quasi_random_starts(low: np.ndarray, high: np.ndarray, count: int, seed: int) -> np.ndarray:
@@ -91,12 +101,12 @@ def quasi_random_starts(low: np.ndarray, high: np.ndarray, count: int, seed: int
 
 
 def screened_starts(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
-                    delays_s: Sequence[float], seed: int, threads: int) -> np.ndarray:
-    """The :data:`SCREENED_STARTS` gains of least zeta_max among :data:`SCREEN` quasi-random ones
-    and the paper's gains, by one batch of the index (the design's: worst case over the delays)."""
+                    delays_s: Sequence[float], seed: int, threads: int, count: int = SCREEN) -> np.ndarray:
+    """The :data:`SCREENED_STARTS` gains of least zeta_max among ``count`` quasi-random ones and the
+    paper's gains, by one batch of the index (the design's: worst case over the delays)."""
     from bogie.design.optimize import stability_index
 
-    candidates = np.vstack([np.clip(PAPER_GAINS, low, high), quasi_random_starts(low, high, SCREEN, seed)])
+    candidates = np.vstack([np.clip(PAPER_GAINS, low, high), quasi_random_starts(low, high, count, seed)])
     zeta = stability_index(params, speed_kmh, candidates, tuple(delays_s), threads)
     return candidates[np.argsort(zeta)[:SCREENED_STARTS]]
 
@@ -106,11 +116,11 @@ def _starts(named: Sequence[Sequence[float] | None], low: np.ndarray, high: np.n
     return np.vstack(rows + [quasi_random_starts(low, high, RANDOM_STARTS, seed)])
 
 
-def _slsqp(objective: Callable, jacobian: Callable, constraints: dict, x0: np.ndarray, bounds: list):
+def _slsqp(objective: Callable, jacobian: Callable, constraints: dict, x0: np.ndarray, bounds: list, iterations: int):
     from scipy.optimize import minimize
 
     return minimize(objective, x0, jac=jacobian, constraints=[constraints], bounds=bounds, method="SLSQP",
-                    options={"maxiter": 300, "ftol": 1e-12})
+                    options={"maxiter": iterations, "ftol": 1e-12})
 
 
 def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], tuple[np.ndarray, float] | None]):
@@ -153,13 +163,14 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     def solve(start):
         t0 = float(np.max(modes.at(start)[0]))
         result = _slsqp(lambda x: x[4], lambda x: np.eye(5)[4], {"type": "ineq", "fun": constraint,
-                        "jac": constraint_jacobian}, np.append(start / scale, t0), bounds)
+                        "jac": constraint_jacobian}, np.append(start / scale, t0), bounds, MINIMUM_ITERATIONS)
         gains = np.clip(result.x[:4] * scale, low, high)
         return gains, float(np.max(modes.at(gains)[0]))
 
-    screened = screened_starts(params, speed_kmh, low, high, delays_s, seed, threads)
+    count = SCREEN if warm_start is None else WARM_SCREEN
+    screened = screened_starts(params, speed_kmh, low, high, delays_s, seed, threads, count)
     gains, zeta = _multistart(_starts([warm_start, *screened], low, high, seed), solve)
-    return gains, zeta, modes.evaluations + (SCREEN + 1) * max(1, len(delays_s))
+    return gains, zeta, modes.evaluations + (count + 1) * max(1, len(delays_s))
 
 
 def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray, zeta_set: float,
@@ -190,7 +201,8 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     def solve(start):
         result = _slsqp(lambda u: float(np.sum((u * scale) ** 2)) / effort_scale,
                         lambda u: 2.0 * u * scale**2 / effort_scale,
-                        {"type": "ineq", "fun": constraint, "jac": constraint_jacobian}, start / scale, bounds)
+                        {"type": "ineq", "fun": constraint, "jac": constraint_jacobian}, start / scale, bounds,
+                        EFFORT_ITERATIONS)
         gains = np.clip(result.x * scale, low, high)
         feasible_end = float(np.max(modes.at(gains)[0])) <= zeta_set + FEASIBILITY
         return (gains, float(np.sum(gains**2)) / effort_scale) if feasible_end else None
@@ -205,5 +217,5 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     return best, float(np.max(modes.at(best)[0])), modes.evaluations
 
 
-__all__ = ["AGREEMENT", "FEASIBILITY", "MODES", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "ModeConstraints",
+__all__ = ["AGREEMENT", "FEASIBILITY", "MODES", "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "MINIMUM_ITERATIONS", "EFFORT_ITERATIONS", "ModeConstraints",
            "least_effort", "minimum_zeta", "quasi_random_starts", "screened_starts"]
