@@ -76,3 +76,17 @@ def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
         select_gains(FAULT, 350.0, method="nsga2")
     with pytest.raises(ValueError, match="speed"):
         select_gains(FAULT, -5.0, method="gradient")
+
+
+def test_modes_missing_from_the_band_are_constraints_that_hold(monkeypatch):
+    # A delayed loop can have fewer modes in the band than the constraints ask for (Fig. 5 at long
+    # delays): they are filled with zeta = -1 and no gradient, so SLSQP sees as many at every point.
+    from bogie.design import gradient
+
+    monkeypatch.setattr(gradient, "MODES", 40)  # more than the 60 Hz band holds
+    constraints = gradient.ModeConstraints(FAULT, 350.0, (0.015,), threads=1)
+    zeta, slope = constraints.at(np.array([1858.0, 40630.0, 1858.0, 40630.0]))
+    assert zeta.shape == (40,) and slope.shape == (40, 4)
+    assert np.any(zeta == -1.0) and np.all(slope[zeta == -1.0] == 0.0) and np.all(np.isfinite(zeta))
+    gains, zeta_min, _ = gradient.minimum_zeta(FAULT, 350.0, np.full(4, -1e5), np.full(4, 1e5), (0.015,))
+    assert zeta_min < -0.15
