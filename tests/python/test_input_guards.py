@@ -195,3 +195,22 @@ def test_a_contact_table_must_hold_the_centred_wheelset():
     with pytest.raises(ValueError, match=r"r_left - r_right = 0.0001 m at y = 0"):
         ContactGeometry.table(y, 0.3 * y + 1e-4)
     assert ContactGeometry.table(y, 0.3 * y).conicity_at_centre == pytest.approx(0.15, rel=1e-9)
+
+
+def test_speeds_and_tolerances_are_checked_before_any_work(tmp_path):
+    # Found while writing the lower-level docstrings: a design sweep's own speed, a bifurcation
+    # speed above the model's range (it failed inside a sweep task, after other points were saved)
+    # and a negative neutral tolerance of the modal analysis went unchecked.
+    from bogie.design.maps import design_sweep
+    from bogie.nonlinear.bifurcation import bifurcation_diagrams
+    from bogie.nonlinear.cases import figure_11_cases, select_cases
+    from bogie.sweep import Grid
+
+    with pytest.raises(ValueError, match=r"speed_kmh = 3000 km/h is outside the allowed range"):
+        design_sweep(Grid({"oscillator_mass": [10.0]}), tmp_path / "d.jsonl", speed_kmh=3000.0)
+    with pytest.raises(ValueError, match=r"speeds_kmh = 3000 km/h is outside the allowed range"):
+        bifurcation_diagrams(select_cases(figure_11_cases(), ["passive-fault"]), tmp_path / "b.jsonl",
+                             speeds_kmh=(300.0, 3000.0))
+    with pytest.raises(ValueError, match=r"neutral_tolerance = -1 is outside the allowed range"):
+        bogie.modal_analysis(FAULT, 350.0, neutral_tolerance=-1.0)
+    assert not any(tmp_path.iterdir())

@@ -11,6 +11,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._internal.inputs import check_speed_kmh
 from bogie._internal.result import Result, new_axes
 from bogie.design.eq13 import METHODS, minimum_zeta_max
 from bogie.design.optimize import DEFAULT_GAIN_BOUND, gain_bounds
@@ -90,7 +91,7 @@ def design_sweep(
     ValueError
         An axis that is not a parameter or ``speed_kmh``; an unknown method; gain bounds that are not
         finite or not lower < upper; a grid point with a parameter out of its range, or with a
-        ``speed_kmh`` outside [1, 1500] km/h; a store of another sweep, or damaged;
+        ``speed_kmh`` (or a ``speed_kmh`` argument) outside [1, 1500] km/h; a store of another sweep, or damaged;
         :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a store in use.
     bogie.sweep.SweepInterrupted
         Ctrl-C or a worker that died: the finished points are in the store.
@@ -110,7 +111,8 @@ def design_sweep(
     if method not in METHODS:
         raise ValueError(f"method must be one of {METHODS}, got {method!r}")
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
-    settings = {"params": params.to_dict(), "speed_kmh": float(speed_kmh), "method": method,
+    speed_kmh = check_speed_kmh(speed_kmh)  # the grid's points are checked below; this one too
+    settings = {"params": params.to_dict(), "speed_kmh": speed_kmh, "method": method,
                 "bounds": list(map(float, bounds)), "seed": int(seed), "population": int(population),
                 "generations": int(generations)}
     gain_bounds(bounds)

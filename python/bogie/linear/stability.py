@@ -266,7 +266,7 @@ def modal_analysis(
     ------
     ValueError
         A speed outside [1, 1500] km/h, bad gains, an unknown configuration or gains with
-        ``"passive"``, a ``neutral_tolerance`` that leaves no eigenvalue.
+        ``"passive"``, a negative ``neutral_tolerance`` or one that leaves no eigenvalue.
 
     Examples
     --------
@@ -276,6 +276,8 @@ def modal_analysis(
     (-0.1577, 6.46, True)
     """
     params = params or BogieParameters()
+    if not real(neutral_tolerance, "neutral_tolerance") >= 0.0:
+        raise ValueError(f"neutral_tolerance = {neutral_tolerance:g} is outside the allowed range [0, inf) rad/s")
     values, vectors = _core.linear.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
     hunting_j = hunting_index(params, speed_kmh, values, vectors, configuration)

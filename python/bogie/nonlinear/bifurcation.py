@@ -28,6 +28,7 @@ from typing import Any, Mapping, Sequence
 
 import numpy as np
 
+from bogie._internal.inputs import check_speed_kmh
 from bogie._internal.result import Result, new_axes
 from bogie.nonlinear.simulation import ContactGeometry, SimulationSettings, initial_state, simulate_many
 from bogie.nonlinear.cases import NonlinearCase, require_gains
@@ -304,7 +305,7 @@ def bifurcation_diagrams(
     base : BogieParameters, optional
         The bogie the cases change (default: the built-in one).
     speeds_kmh : sequence of float
-        At least two speeds [km/h] (sorted here), > 0 and finite.
+        At least two speeds [km/h] (sorted here), each in [1, 1500] km/h.
     amplitudes_m : sequence of float
         The initial amplitudes of ``y_w1`` [m], > 0.
     settings : SimulationSettings
@@ -329,7 +330,7 @@ def bifurcation_diagrams(
     Raises
     ------
     ValueError
-        Fewer than two speeds, or one not > 0 or not finite; no amplitude, or one not > 0;
+        Fewer than two speeds, or one outside [1, 1500] km/h; no amplitude, or one not > 0;
         ``refine_tolerance_kmh`` not > 0; a case without its gains; settings out of their range; an
         unknown ``initial``; a store of another sweep, or damaged;
         :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a store in use; and the
@@ -355,9 +356,9 @@ def bifurcation_diagrams(
     ([[0, 0], [0, 1], [1, 1]], 'found', (243.75, 246.875))
     """
     base = base if base is not None else BogieParameters()
-    speeds = sorted(float(v) for v in speeds_kmh)
-    if len(speeds) < 2 or speeds[0] <= 0 or not np.isfinite(speeds[-1]):
-        raise ValueError(f"speeds_kmh needs at least 2 positive finite speeds, got {speeds_kmh}")
+    speeds = sorted(check_speed_kmh(v, "speeds_kmh") for v in speeds_kmh)  # before any run is saved
+    if len(speeds) < 2:
+        raise ValueError(f"speeds_kmh needs at least 2 speeds, got {speeds_kmh}")
     amplitudes = [float(a) for a in amplitudes_m]
     if not amplitudes or min(amplitudes) <= 0:
         raise ValueError(f"amplitudes_m must be positive, got {amplitudes_m}")
