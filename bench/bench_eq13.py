@@ -38,7 +38,7 @@ def paper_condition() -> None:
     print(f"{'delay':>8}{'method':>10}{'time [s]':>10}{'evaluations':>13}{'effort':>13}{'zeta_max':>10}  gains")
     for delay in (None, 0.015):
         ours, t_ours = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="gradient"), 3)
-        theirs, t_theirs = timed(lambda: select_gains(params, 350.0, delays_s=delay))
+        theirs, t_theirs = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="de"))
         for name, design, t in (("gradient", ours, t_ours), ("de", theirs, t_theirs)):
             print(f"{(delay or 0) * 1e3:>6g}ms{name:>10}{t:>10.3f}{design.evaluations:>13}{design.effort:>13.5e}"
                   f"{design.zeta_max:>10.5f}  {np.round(design.gains).tolist()}")
@@ -56,7 +56,7 @@ def random_conditions(count: int, delayed_share: float, seed: int = 5) -> None:
         speed = float(rng.uniform(200.0, 550.0))
         delay = float(rng.uniform(0.005, 0.03)) if rng.uniform() < delayed_share else None
         ours, t_ours = timed(lambda: select_gains(params, speed, delays_s=delay, method="gradient"))
-        theirs, t_theirs = timed(lambda: select_gains(params, speed, delays_s=delay))
+        theirs, t_theirs = timed(lambda: select_gains(params, speed, delays_s=delay, method="de"))
         t_ours_total, t_theirs_total = t_ours_total + t_ours, t_theirs_total + t_theirs
         index = stability_index(params, speed, np.array([ours.gains, theirs.gains]), () if delay is None else (delay,))
         feasible = index[0] <= ours.zeta_set + 1e-6
