@@ -255,7 +255,7 @@ std::vector<CaseSensitivity> delayed_mode_sensitivities_batch(const CaseBatch& c
                                                               const SensitivityOptions& options, int threads) {
     validate_options(options);
     const long long n = validate_delays(cases, delays, delay);
-    const double band = std::isfinite(options.band) ? options.band : delay.band;
+    const double band = delay.band;  // the delayed index's band
     std::vector<CaseSensitivity> result(n);
     parallel_for(n, threads, [&](long long begin, long long end) {
         EigenvalueSolver solver;

@@ -70,8 +70,19 @@ def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
     points = quasi_random_starts(np.full(4, -1e5), np.full(4, 1e5), 4, seed=1)
     assert points.shape == (4, 4) and np.all(np.abs(points) <= 1e5)
     assert np.ptp(points, axis=0).min() > 5e4  # spread over the box, not bunched
-    actions = {a.dest: a for a in build_parser()._subparsers._group_actions[0].choices["design-map"]._actions}
-    assert tuple(actions["method"].choices) == METHODS
+    # The command line writes its method choices out (it imports no optimiser to build its parser):
+    # they and their defaults must be the library's.
+    from bogie.design.eq13 import DESIGN_METHODS
+    from bogie.studies.delay_figures import MassDelaySettings
+    from bogie.studies.design_maps import DesignMapsSettings
+    from bogie.studies.pareto_fronts import METHODS as FRONT_METHODS, ParetoFrontsSettings
+
+    commands = build_parser()._subparsers._group_actions[0].choices
+    for command, choices, default in (("design-map", METHODS, DesignMapsSettings().method),
+                                      ("delay-study", DESIGN_METHODS, MassDelaySettings().method),
+                                      ("optimize", FRONT_METHODS, ParetoFrontsSettings().method)):
+        method = next(a for a in commands[command]._actions if a.dest == "method")
+        assert set(method.choices) == set(choices) and method.default == default, command
     with pytest.raises(ValueError, match="method must be one of"):
         select_gains(FAULT, 350.0, method="nsga2")
     with pytest.raises(ValueError, match="speed"):

@@ -12,7 +12,8 @@
 //
 // The gains enter A1 linearly, so their derivatives are exact. The parameters enter A0 and A1
 // through the model's assembly: dA/dp is a fourth-order difference of the assembled matrices
-// (central, or one-sided at a range's end), relative error about 1e-11 (docs/optimization.md).
+// (central, or one-sided at a range's end); measured against differences of zeta_max itself:
+// median 3e-11, largest 8e-9 relative (docs/optimization.md).
 #pragma once
 
 #include <complex>
@@ -34,7 +35,7 @@ struct SensitivityOptions {
     int modes = 4;                                        // least-damped modes reported per case
     std::vector<int> parameters;                          // indices into parameter_specs()
     double neutral_tolerance = kDefaultNeutralTolerance;  // |lambda| at or below: left out [rad/s]
-    double band = kInf;                                   // |Im lambda| above: left out [rad/s]
+    double band = kInf;                                   // undelayed: |Im lambda| above is left out [rad/s]
 };
 
 // One mode (the member of its pair with Im >= 0) and its derivatives.
@@ -57,7 +58,7 @@ std::vector<CaseSensitivity> mode_sensitivities_batch(const CaseBatch& cases, co
                                                       int threads = 0);
 
 // Delayed: every case's exact roots (delays: 1 or n entries [s]; cases need gains), found from
-// the CTA of delay options' nodes and refined; options.band replaces delay.band when finite.
+// the CTA of delay options' nodes and refined, within delay.band (options.band: undelayed only).
 std::vector<CaseSensitivity> delayed_mode_sensitivities_batch(const CaseBatch& cases, const Eigen::VectorXd& delays,
                                                               const DelayOptions& delay,
                                                               const SensitivityOptions& options, int threads = 0);

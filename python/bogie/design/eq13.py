@@ -26,6 +26,7 @@ from bogie._internal.inputs import check_speed_kmh, integer, real
 from bogie._internal.result import Result
 from bogie.delay.cta import delayed_index
 from bogie.design import gradient
+from bogie.design.gradient import FEASIBILITY
 from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort,
                                    optimize_gains, stability_index)
 from bogie.linear.parameters import BogieParameters
@@ -306,37 +307,40 @@ def select_gains(
     zeta_set = max(best.zeta_max, zeta_limit)
     gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
     zeta_min, gains_min = best.zeta_max, best.gains
-    if method == "gradient":
-        if zeta_limit < best.zeta_max < zeta_limit + gradient.PROBE_MARGIN:
-            # A local method may miss the least zeta_max: just above the limit, whether the limit is
-            # reachable is asked of the effort problem itself (one start, the least-zeta gains).
-            probe, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_limit, gains, delays, seed,
-                                                    threads, multistart=False)
-            evaluations += count
-            probe_zeta = float(stability_index(params, speed_kmh, probe[np.newaxis], delays, threads)[0])
-            if probe_zeta <= zeta_limit + gradient.FEASIBILITY:
-                zeta_set, gains, zeta = zeta_limit, probe, probe_zeta
-                zeta_min, gains_min = probe_zeta, _gains(probe)
-        if zeta_set > zeta_min:
-            candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_set, gains, delays, seed,
-                                                        threads, warm_start.gains if warm_start else None)
-            evaluations += count
-            candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
-            if candidate_zeta <= zeta_set + gradient.FEASIBILITY:
-                gains, zeta = candidate, candidate_zeta
-    elif zeta_set > best.zeta_max:
+
+    def index(candidate: np.ndarray) -> float:  # the design's index, as every method reports it
+        return float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
+
+    def least_effort(target: float, start: np.ndarray, **options) -> tuple[np.ndarray, int]:
+        if method == "gradient":
+            candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, target, start, delays, seed,
+                                                        threads, **options)
+            return candidate, count
         scale = max_effort(low, high)
 
         def penalised_effort(G: np.ndarray) -> np.ndarray:
-            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - zeta_set)
+            excess = np.maximum(0.0, stability_index(params, speed_kmh, G, delays, threads) - target)
             return np.sum(G**2, axis=1) / scale + 1e3 * excess
 
         candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
-                                                      warm_start.gains if warm_start else None)
-        candidate_zeta = float(stability_index(params, speed_kmh, candidate[np.newaxis], delays, threads)[0])
-        if candidate_zeta <= zeta_set + 1e-6:  # else keep the minimum-zeta design, which meets zeta_set
-            gains, zeta = candidate, candidate_zeta
+                                                      options.get("warm_start"))
+        return candidate, count
+
+    if method == "gradient" and zeta_limit < best.zeta_max < zeta_limit + gradient.PROBE_MARGIN:
+        # A local method may miss the least zeta_max: just above the limit, whether the limit is
+        # reachable is asked of the effort problem itself (one start, the least-zeta gains).
+        probe, count = least_effort(zeta_limit, gains, multistart=False)
         evaluations += count
+        probe_zeta = index(probe)
+        if probe_zeta <= zeta_limit + FEASIBILITY:
+            zeta_set, gains, zeta = zeta_limit, probe, probe_zeta
+            zeta_min, gains_min = zeta, _gains(probe)
+    if zeta_set > zeta_min:
+        candidate, count = least_effort(zeta_set, gains, warm_start=warm_start.gains if warm_start else None)
+        evaluations += count
+        candidate_zeta = index(candidate)
+        if candidate_zeta <= zeta_set + FEASIBILITY:  # else keep the least-zeta design, which meets zeta_set
+            gains, zeta = candidate, candidate_zeta
     if delays:  # the search ran unchecked; the design it reports is checked for the CTA's convergence (warns)
         delayed_index(params, speed_kmh, gains, np.asarray(delays), threads=threads)
     return GainDesign(_gains(gains), zeta, float(np.sum(gains**2)), zeta_set, zeta_min, gains_min, int(evaluations))
