@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # The whole test suite from a fresh clone: installs what it needs (Python packages from PyPI; the
 # doctest framework and a headless Chromium from Debian's packages when missing), then runs the
-# C++ tests (ctest, plain and under AddressSanitizer + UndefinedBehaviorSanitizer) and the Python
-# tests (pytest).
+# C++ tests (ctest, under AddressSanitizer + UndefinedBehaviorSanitizer) and the Python tests
+# (pytest). The C++ tests run once, in a Debug build with the sanitizers: the optimised build is
+# the one pip made, which every Python test exercises; an optimised build of the tests as well
+# would cost 4 minutes of the suite's 15 (7.5 with the sanitizers) and find what these find.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -30,19 +32,12 @@ echo "== Python environment $venv and the package with its test extras"
 export PATH="$PWD/$venv/bin:$PATH"
 jobs=$(nproc 2>/dev/null || echo 2)
 
-run_ctest() {  # $1: build folder, then extra CMake options
-  local dir=$1
-  shift
-  cmake -S . -B "$dir" -G Ninja -DBOGIE_BUILD_TESTS=ON -DPython_EXECUTABLE="$PWD/$venv/bin/python" "$@" >/dev/null
-  cmake --build "$dir" --parallel "$jobs"
-  ctest --test-dir "$dir" --output-on-failure
-}
-
-echo "== C++ tests (Release)"
-run_ctest build/ctest -DCMAKE_BUILD_TYPE=Release
 echo "== C++ tests under AddressSanitizer and UndefinedBehaviorSanitizer"
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 \
-  run_ctest build/ctest-sanitize -DCMAKE_BUILD_TYPE=Debug -DBOGIE_SANITIZE=ON
+build=build/ctest-sanitize
+cmake -S . -B "$build" -G Ninja -DBOGIE_BUILD_TESTS=ON -DPython_EXECUTABLE="$PWD/$venv/bin/python" \
+  -DCMAKE_BUILD_TYPE=Debug -DBOGIE_SANITIZE=ON >/dev/null
+cmake --build "$build" --parallel "$jobs"
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure
 
 echo "== Python tests"
 "$venv/bin/python" -m pytest -q
