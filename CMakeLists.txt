@@ -51,6 +51,8 @@ add_library(bogie_core STATIC
   cpp/src/eigenvalues.cpp
   cpp/src/delay.cpp
   cpp/src/sensitivity.cpp
+  cpp/src/sqp.cpp
+  cpp/src/gain_design.cpp
   cpp/src/contact.cpp
   cpp/src/nonlinear.cpp
   cpp/src/simulation.cpp)
@@ -67,6 +69,7 @@ if(BOGIE_BUILD_PYTHON)
     cpp/bindings/bind_stability.cpp
     cpp/bindings/bind_delay.cpp
     cpp/bindings/bind_sensitivity.cpp
+    cpp/bindings/bind_design.cpp
     cpp/bindings/bind_nonlinear.cpp)
   target_link_libraries(_core PRIVATE bogie_core)
   target_compile_options(_core PRIVATE -Wall -Wextra)

@@ -18,6 +18,7 @@ void bind_delay(pybind11::module_& m);
 void bind_sensitivity(pybind11::module_& m);          // _core.linear
 void bind_delayed_sensitivity(pybind11::module_& m);  // _core.delay
 void bind_nonlinear(pybind11::module_& m);
+void bind_design(pybind11::module_& m);  // _core.design
 
 // A batch from the Python arguments; no gains (an empty array) is the open loop, 0 x 4.
 inline bogie::CaseBatch make_batch(std::vector<bogie::BogieParameters> params, Eigen::VectorXd speeds,

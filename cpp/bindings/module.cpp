@@ -4,7 +4,8 @@
 //   linear     the parameters (BogieParameters, ParameterSpec, validate), the model (Configuration,
 //              assembly, state space), eigen-solves, zeta_max and the critical speed;
 //   delay      the CTA (CtaForm), the band-limited index, delayed modes, the delayed critical speed;
-//   nonlinear  contact geometry, disturbance, integration options, simulate_batch and its result.
+//   nonlinear  contact geometry, disturbance, integration options, simulate_batch and its result;
+//   design     the gain designs of one condition by the SQP on exact sensitivities.
 // What several submodules share lives in the lowest one, as in the Python layers: delay and
 // nonlinear build on the linear model, so BogieParameters, Configuration, Modes and
 // CriticalSpeedResult are registered (first) in linear and the others take and return them.
@@ -22,4 +23,6 @@ PYBIND11_MODULE(_core, m) {
     bind_delayed_sensitivity(delay);
     auto nonlinear = m.def_submodule("nonlinear", "The nonlinear bogie: contact, disturbance, RK4 runs in batches.");
     bind_nonlinear(nonlinear);
+    auto design = m.def_submodule("design", "Gain designs (least zeta_max, Eq. 13) by the SQP on the modes' sensitivities.");
+    bind_design(design);
 }

@@ -4,7 +4,7 @@ find_package(doctest REQUIRED)
 add_library(test_main OBJECT test_main.cpp)
 target_link_libraries(test_main PRIVATE doctest::doctest)
 
-foreach(name checks parameters model eigenvalues stability batch critical_speed delay sensitivity contact nonlinear)
+foreach(name checks parameters model eigenvalues stability batch critical_speed delay sensitivity sqp contact nonlinear)
   add_executable(test_${name} $<TARGET_OBJECTS:test_main> test_${name}.cpp)
   target_link_libraries(test_${name} PRIVATE bogie_core doctest::doctest)
   target_compile_options(test_${name} PRIVATE -Wall -Wextra)

@@ -173,7 +173,7 @@ def test_the_compiled_modules_stub_names_every_public_name():
         return {name for name in dir(module) if not name.startswith("_")}
 
     submodules = {name for name in public(_core) if isinstance(getattr(_core, name), types.ModuleType)}
-    assert submodules == {"linear", "delay", "nonlinear"}
+    assert submodules == {"linear", "delay", "nonlinear", "design"}
     assert declared(stubs / "__init__.pyi") == public(_core), hint
     assert {stub.stem for stub in stubs.glob("*.pyi")} == submodules | {"__init__"}, hint
     for name in sorted(submodules):

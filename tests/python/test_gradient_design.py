@@ -91,12 +91,11 @@ def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
 
 def test_modes_missing_from_the_band_are_constraints_that_hold(monkeypatch):
     # A delayed loop can have fewer modes in the band than the constraints ask for (Fig. 5 at long
-    # delays): they are filled with zeta = -1 and no gradient, so SLSQP sees as many at every point.
+    # delays): they are filled with zeta = -1 and no gradient, so the SQP sees as many at every point.
     from bogie.design import gradient
 
     monkeypatch.setattr(gradient, "MODES", 40)  # more than the 60 Hz band holds
-    constraints = gradient.ModeConstraints(FAULT, 350.0, (0.015,), threads=1)
-    zeta, slope = constraints.at(np.array([1858.0, 40630.0, 1858.0, 40630.0]))
+    zeta, slope = gradient.mode_set(FAULT, 350.0, [1858.0, 40630.0, 1858.0, 40630.0], (0.015,))
     assert zeta.shape == (40,) and slope.shape == (40, 4)
     assert np.any(zeta == -1.0) and np.all(slope[zeta == -1.0] == 0.0) and np.all(np.isfinite(zeta))
     gains, zeta_min, _ = gradient.minimum_zeta(FAULT, 350.0, np.full(4, -1e5), np.full(4, 1e5), (0.015,))

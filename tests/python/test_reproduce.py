@@ -71,6 +71,11 @@ def test_the_smoke_reproduction_keeps_every_number_and_file(smoke):
     reference = json.loads((Path(__file__).parent / "data" / "smoke_reference.json").read_text(encoding="utf-8"))
     ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "agrees": r["agrees"]}
             for r in summary["headline"]}
+    # A spread of rounding (a flat curve's, below 1e-9) has no digits to keep: only its size.
+    for key, row in reference["headline"].items():
+        if row["ours"] is not None and abs(float(row["ours"])) < 1e-9 and key in ours:
+            assert ours[key]["ours"] is not None and abs(float(ours[key]["ours"])) < 1e-9, key
+            ours[key]["ours"] = row["ours"]
     assert ours == reference["headline"]
     for step, files in reference["files"].items():
         found = {f.name for f in (out / "steps" / step).iterdir() if not f.name.startswith(".")}

@@ -5,4 +5,5 @@ from __future__ import annotations
 from . import linear
 from . import delay
 from . import nonlinear
-__all__: list[str] = ['delay', 'linear', 'nonlinear']
+from . import design
+__all__: list[str] = ['delay', 'design', 'linear', 'nonlinear']

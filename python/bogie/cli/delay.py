@@ -82,7 +82,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--gains", choices=("per-delay", "undelayed"), default="per-delay",
                    help="Figs. 5, 6: Eq. 13 design for each delay (default) or once without delay")
     p.add_argument("--method", choices=("gradient", "de"), default="gradient",  # bogie.design.eq13.DESIGN_METHODS
-                   help="how each Eq. 13 design is made: gradient (SLSQP on exact sensitivities, default) or de "
+                   help="how each Eq. 13 design is made: gradient (SQP on exact sensitivities, default) or de "
                         "(differential evolution, to check)")
     p.add_argument("--quick", action="store_true", help="11 delays, fewer oscillator settings")
     p.add_argument("--speeds-kmh", type=float, nargs="+", help="speeds [km/h] (default 200 350 500; not Fig. 8)")

@@ -91,7 +91,7 @@ def add_parsers(sub) -> None:
     p.add_argument("--speed-kmh", type=float, default=350.0, help="speed [km/h] (default 350)")
     p.add_argument("--masses", type=float, nargs="+", default=[10.0, 850.0], help="Fig. 2 masses [kg]")
     p.add_argument("--method", choices=("de", "nsga2", "gradient"), default="gradient",  # bogie.design.eq13.METHODS
-                   help="gradient: SLSQP on the exact sensitivities (default); de: differential evolution on "
+                   help="gradient: the SQP on the exact sensitivities (default); de: differential evolution on "
                         "zeta_max; nsga2: the front's minimum")
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
     shared.sweep_options(p, "design-map")

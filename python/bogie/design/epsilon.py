@@ -74,7 +74,7 @@ def epsilon_front(
     --------
     >>> front = epsilon_front(BogieParameters().with_yaw_damper_fault(), 350.0, levels=5)
     >>> len(front.zeta_max), round(float(front.zeta_max[0]), 4), front.settings["method"]
-    (20, -0.1598, 'epsilon')
+    (19, -0.1598, 'epsilon')
     """
     start = time.perf_counter()
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
@@ -113,7 +113,7 @@ def epsilon_front(
     keep = _non_dominated(zeta, effort)
     order = keep[np.argsort(zeta[keep])]
     settings = {
-        "method": "epsilon", "algorithm": "epsilon-constraint, SLSQP on exact sensitivities",
+        "method": "epsilon", "algorithm": "epsilon-constraint, SQP on exact sensitivities",
         "params": params.to_dict(), "speed_kmh": float(speed_kmh), "bounds": [low.tolist(), high.tolist()],
         "max_effort": max_effort(low, high), "levels": levels, "seed": seed, "delays_s": list(delays),
         "evaluations": int(evaluations), "seconds": time.perf_counter() - start,

@@ -3,7 +3,7 @@
 The least zeta_max any gains in the box can reach (the extreme of the Pareto front of Eq. 12, the
 quantity of Figs. 2 and 4) comes from one of three methods:
 
-- ``"gradient"`` (default): SLSQP on the exact sensitivities of the least-damped modes, from
+- ``"gradient"`` (default): the SQP on the exact sensitivities of the least-damped modes, from
   several starts (:mod:`bogie.design.gradient`); population and generations do not apply. At 50
   random conditions it finds the DE designs' effort to 1e-4 or lower (``bench/bench_eq13.py``).
 - ``"de"``: differential evolution on zeta_max alone over the gain box (scipy, one batch call per
@@ -88,7 +88,7 @@ def minimum_zeta_max(
         The gain box: ``(low, high)`` for every gain, or a lower and an upper 4-vector; k1, k3 [N/m],
         k2, k4 [N s/m].
     method : {"gradient", "de", "nsga2"}
-        SLSQP on the exact sensitivities (default; :mod:`bogie.design.gradient`: the delayed index
+        the SQP on the exact sensitivities (default; :mod:`bogie.design.gradient`: the delayed index
         is then that of the exact roots while it searches, and the CTA's for the result, as the
         others), differential evolution on zeta_max alone, or the minimum of an NSGA-II front.
     seed : int
@@ -243,7 +243,7 @@ def select_gains(
     ``zeta_set = max(min zeta_max, zeta_limit)``; then the least effort with ``zeta_max <= zeta_set``
     (a design may exceed zeta_set by at most 1e-6). By differential evolution (``"de"``: a penalty
     of 1000 per unit of zeta above zeta_set, on effort normalised by the box's largest), validated
-    against the Eq. 13 choice from the NSGA-II front in the tests; or by SLSQP on the exact
+    against the Eq. 13 choice from the NSGA-II front in the tests; or by the SQP on the exact
     sensitivities (``"gradient"``, :mod:`bogie.design.gradient`). ``warm_start``: the result at a
     neighbouring condition; both solves then start around its designs (a smaller budget suffices).
 
@@ -271,7 +271,7 @@ def select_gains(
     warm_start : GainDesign, optional
         The design at a neighbouring condition.
     method : {"gradient", "de"}
-        SLSQP on the exact sensitivities (default) or differential evolution.
+        the SQP on the exact sensitivities (default) or differential evolution.
 
     Returns
     -------

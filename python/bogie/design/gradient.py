@@ -2,28 +2,31 @@
 
 Both are smooth problems once the index's kinks are taken apart: ``zeta_max`` is the largest of the
 modes' damping ratios, each smooth where its mode is simple, so every least-damped mode becomes a
-constraint of its own (the active set of a minimax problem) with its exact gradient from
-:mod:`bogie.linear.sensitivity` (:mod:`bogie.delay.sensitivity` with delays, one set of modes per
-design delay: the worst case over them):
+constraint of its own (the active set of a minimax problem) with its exact gradient (the C++
+sensitivities of :mod:`bogie.linear.sensitivity`; with delays those of the exact roots,
+:mod:`bogie.delay.sensitivity`, one set of modes per design delay: the worst case over them):
 
 - the least reachable ``zeta_max``: ``min t`` over ``(k, t)`` subject to ``zeta_i(k) <= t``;
 - Eq. 13: ``min sum k_j^2`` subject to ``zeta_i(k) <= zeta_set``;
 
-both over the gain box, by SciPy's SLSQP in gains scaled to the box (``k = s u``, ``|u| <= 1``),
-from several starts in turn: no gains (Eq. 13), the neighbouring condition's solution
+both over the gain box, by the compiled SQP (``_core.design``: SLSQP's method, with no Python
+between its iterations) in gains scaled to the box (``k = s u``, ``|u| <= 1``), from several starts,
+:data:`PARALLEL_STARTS` at a time: no gains (Eq. 13), the neighbouring condition's solution
 (``warm_start``), the least-``zeta`` design (Eq. 13), the paper's gains, then quasi-random points of
 the box. The best feasible end wins; the starts stop once a second one has ended at the best value
-found (within :data:`AGREEMENT`), which is then taken as confirmed. The modes taken: the ``MODES``
-least damped at every evaluation (order statistics, so the constraints keep their number while modes
-swap ranks).
+found (within :data:`AGREEMENT`), which is then taken as confirmed. The modes taken: the
+:data:`MODES` least damped at every evaluation (order statistics, so the constraints keep their
+number while modes swap ranks); a delay with fewer in its band fills the rest with ``zeta = -1``.
 """
 
 from __future__ import annotations
 
+import functools
 from typing import Callable, Sequence
 
 import numpy as np
 
+from bogie import _core
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters
 
@@ -38,66 +41,57 @@ SCREEN = 256
 SCREENED_STARTS = 3
 #: With a neighbour's design to start from (along a study's grid), fewer screened points suffice.
 WARM_SCREEN = 32
-#: SLSQP's iterations per start: the least zeta_max (a minimax problem, slower), the least effort.
+#: SQP iterations per start: the least zeta_max (a minimax problem, slower), the least effort.
 MINIMUM_ITERATIONS, EFFORT_ITERATIONS = 300, 100
-#: A design may exceed zeta_set by this much (as the DE path's): SLSQP's own feasibility tolerance.
+#: A design may exceed zeta_set by this much (as the DE path's).
 FEASIBILITY = 1e-6
 #: Two ends agree when their objectives (zeta, or effort relative to the box's largest) differ by less.
 AGREEMENT = 1e-7
 #: Eq. 13 asks whether the limit is reachable after all where the least zeta_max found lies less
 #: than this above it (a missed basin lies near; far above, the probe would only spend iterations).
 PROBE_MARGIN = 0.01
+#: Starts solved at once, in parallel: a fixed number, so that which starts are solved (and so the
+#: result) does not depend on the machine's cores.
+PARALLEL_STARTS = 2
 
 
-class ModeConstraints:
-    """The ``MODES`` least-damped modes' zeta and their gradients by the gains, for the worst case
-    over the design delays (none: the undelayed loop), cached for the last gains asked (SLSQP asks
-    the objective, the constraints and their Jacobian at the same point)."""
+def condition(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
+              delays_s: Sequence[float] = ()) -> _core.design.GainCondition:
+    """The C++ design condition: the bogie at ``speed_kmh``, the gain box, the design delays [s]
+    (their exact roots start from the CTA's of the delayed index's nodes, within its band)."""
+    from bogie.delay.cta import DEFAULT_BAND_HZ, DEFAULT_NODES
+    from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE
 
-    def __init__(self, params: BogieParameters, speed_kmh: float, delays_s: Sequence[float], threads: int) -> None:
-        self.params, self.speed_kmh, self.delays_s, self.threads = params, float(speed_kmh), tuple(delays_s), threads
-        self.evaluations = 0
-        self._gains: np.ndarray | None = None
-        self._zeta = self._gradient = np.empty(0)
+    return _core.design.GainCondition(params._core, float(speed_kmh) / 3.6, [float(d) for d in delays_s],
+                                      DEFAULT_NODES, 2 * np.pi * DEFAULT_BAND_HZ, _core.delay.CtaForm.reduced,
+                                      DEFAULT_NEUTRAL_TOLERANCE, np.asarray(low, dtype=float),
+                                      np.asarray(high, dtype=float), MODES)
 
-    def at(self, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        """zeta ``(m,)`` and d zeta / dk ``(m, 4)`` of the modes at ``gains`` (all delays' modes)."""
-        if self._gains is None or not np.array_equal(gains, self._gains):
-            self._gains = np.array(gains, dtype=float)
-            self._zeta, self._gradient = self._evaluate(self._gains)
-        return self._zeta, self._gradient
 
-    def _evaluate(self, gains: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        if not self.delays_s:
-            from bogie.linear.sensitivity import mode_sensitivities
-
-            s = mode_sensitivities(self.params, self.speed_kmh, gains, modes=MODES, threads=1)
-            self.evaluations += 1
-            zeta, gradient = s.zeta, s.d_zeta[:, :4]
-        else:
-            from bogie.delay.sensitivity import delayed_mode_sensitivities
-
-            batch = np.tile(gains, (len(self.delays_s), 1))
-            s = delayed_mode_sensitivities(self.params, self.speed_kmh, batch, np.asarray(self.delays_s), modes=MODES,
-                                           threads=self.threads)
-            self.evaluations += len(self.delays_s)
-            zeta, gradient = s.zeta.reshape(-1), s.d_zeta[:, :, :4].reshape(-1, 4)
-        # A delay with fewer modes in the band than asked: the missing ones are constraints that always
-        # hold (zeta = -1, the least a damping ratio can be), so that SLSQP sees as many at every point.
-        missing = ~np.isfinite(zeta)
-        zeta[missing], gradient[missing] = -1.0, 0.0
-        return zeta, gradient
+def mode_set(params: BogieParameters, speed_kmh: float, gains: Sequence[float], delays_s: Sequence[float] = (),
+             bound: float = 1e5) -> tuple[np.ndarray, np.ndarray]:
+    """The constraints' modes at ``gains``: zeta ``(m,)`` and d zeta / dk ``(m, 4)`` of the
+    :data:`MODES` least damped per design delay (missing ones: ``zeta = -1``, no gradient)."""
+    box = np.full(4, float(bound))
+    return _core.design.mode_set(condition(params, speed_kmh, -box, box, delays_s), np.asarray(gains, dtype=float))
 
 
 def quasi_random_starts(low: np.ndarray, high: np.ndarray, count: int, seed: int) -> np.ndarray:
     """``count`` points of the gain box by a scrambled Sobol sequence (``(count, 4)``; the first
     ``count`` of a power-of-2 set, which keeps the sequence's balance)."""
+    return low + _unit_sobol(count, seed) * (high - low)
+
+
+@functools.lru_cache(maxsize=64)
+def _unit_sobol(count: int, seed: int) -> np.ndarray:
+    # Cached: a study asks the same few sets at every point, and scrambling one costs about 1 ms.
     from scipy.stats import qmc
 
     if count == 0:
         return np.empty((0, 4))
     points = qmc.Sobol(4, scramble=True, seed=seed).random_base2(int(np.ceil(np.log2(count))))[:count]
-    return low + points * (high - low)
+    points.flags.writeable = False
+    return points
 
 
 def screened_starts(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
@@ -116,21 +110,13 @@ def _starts(named: Sequence[Sequence[float] | None], low: np.ndarray, high: np.n
     return np.vstack(rows + [quasi_random_starts(low, high, RANDOM_STARTS, seed)])
 
 
-def _slsqp(objective: Callable, jacobian: Callable, constraints: dict, x0: np.ndarray, bounds: list, iterations: int):
-    from scipy.optimize import minimize
-
-    return minimize(objective, x0, jac=jacobian, constraints=[constraints], bounds=bounds, method="SLSQP",
-                    options={"maxiter": iterations, "ftol": 1e-12})
-
-
-def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], tuple[np.ndarray, float] | None]):
-    """The best of ``solve(start)`` (an end and its objective, or None when infeasible) over the
-    starts in turn, stopping once two ends agree with the best to :data:`AGREEMENT`."""
+def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], list[tuple[np.ndarray, float] | None]]):
+    """The best of ``solve(chunk)`` (per start an end and its objective, or None when infeasible)
+    over the starts :data:`PARALLEL_STARTS` at a time, stopping once two ends agree with the best
+    to :data:`AGREEMENT`."""
     ends: list[tuple[np.ndarray, float]] = []
-    for start in starts:
-        end = solve(start)
-        if end is not None:
-            ends.append(end)
+    for first in range(0, len(starts), PARALLEL_STARTS):
+        ends += [end for end in solve(starts[first:first + PARALLEL_STARTS]) if end is not None]
         if ends:
             best = min(value for _, value in ends)
             if sum(value <= best + AGREEMENT for _, value in ends) >= 2:
@@ -147,30 +133,20 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     Returns the gains ``(4,)`` [N/m, N s/m, N/m, N s/m], their zeta_max [-] and the number of
     eigen-analyses spent (one per mode-set evaluation and design delay).
     """
-    modes = ModeConstraints(params, speed_kmh, delays_s, threads)
-    scale = np.maximum(np.abs(low), np.abs(high))
+    problem = condition(params, speed_kmh, low, high, delays_s)
+    per_evaluation = max(1, len(delays_s))
+    spent = 0
 
-    def constraint(x):
-        zeta, _ = modes.at(x[:4] * scale)
-        return x[4] - zeta
-
-    def constraint_jacobian(x):
-        _, gradient = modes.at(x[:4] * scale)
-        return np.column_stack([-gradient * scale, np.ones(len(gradient))])
-
-    bounds = [(lo, hi) for lo, hi in zip(low / scale, high / scale)] + [(-1.0, 1.0)]
-
-    def solve(start):
-        t0 = float(np.max(modes.at(start)[0]))
-        result = _slsqp(lambda x: x[4], lambda x: np.eye(5)[4], {"type": "ineq", "fun": constraint,
-                        "jac": constraint_jacobian}, np.append(start / scale, t0), bounds, MINIMUM_ITERATIONS)
-        gains = np.clip(result.x[:4] * scale, low, high)
-        return gains, float(np.max(modes.at(gains)[0]))
+    def solve(chunk):
+        nonlocal spent
+        gains, zeta, _, evaluations, _ = _core.design.least_zeta_solutions(problem, chunk, MINIMUM_ITERATIONS, threads)
+        spent += int(evaluations.sum()) * per_evaluation
+        return list(zip(gains, zeta.tolist()))
 
     count = SCREEN if warm_start is None else WARM_SCREEN
     screened = screened_starts(params, speed_kmh, low, high, delays_s, seed, threads, count)
     gains, zeta = _multistart(_starts([warm_start, *screened], low, high, seed), solve)
-    return gains, zeta, modes.evaluations + (count + 1) * max(1, len(delays_s))
+    return gains, zeta, spent + (count + 1) * per_evaluation
 
 
 def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray, zeta_set: float,
@@ -184,28 +160,18 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     Returns the gains, their zeta_max and the eigen-analyses spent; the gains of least effort among
     the ends within :data:`FEASIBILITY` of ``zeta_set`` (``feasible`` itself when no end is better).
     """
-    modes = ModeConstraints(params, speed_kmh, delays_s, threads)
-    scale = np.maximum(np.abs(low), np.abs(high))
-    effort_scale = float(np.sum(scale**2))
+    problem = condition(params, speed_kmh, low, high, delays_s)
+    effort_scale = float(np.sum(np.maximum(np.abs(low), np.abs(high)) ** 2))
+    per_evaluation = max(1, len(delays_s))
+    spent = 0
 
-    def constraint(u):
-        zeta, _ = modes.at(u * scale)
-        return zeta_set - zeta
-
-    def constraint_jacobian(u):
-        _, gradient = modes.at(u * scale)
-        return -gradient * scale
-
-    bounds = list(zip(low / scale, high / scale))
-
-    def solve(start):
-        result = _slsqp(lambda u: float(np.sum((u * scale) ** 2)) / effort_scale,
-                        lambda u: 2.0 * u * scale**2 / effort_scale,
-                        {"type": "ineq", "fun": constraint, "jac": constraint_jacobian}, start / scale, bounds,
-                        EFFORT_ITERATIONS)
-        gains = np.clip(result.x * scale, low, high)
-        feasible_end = float(np.max(modes.at(gains)[0])) <= zeta_set + FEASIBILITY
-        return (gains, float(np.sum(gains**2)) / effort_scale) if feasible_end else None
+    def solve(chunk):
+        nonlocal spent
+        gains, zeta, _, evaluations, _ = _core.design.least_effort_solutions(problem, zeta_set, chunk,
+                                                                             EFFORT_ITERATIONS, threads)
+        spent += int(evaluations.sum()) * per_evaluation
+        return [(g, float(np.sum(g**2)) / effort_scale) if z <= zeta_set + FEASIBILITY else None
+                for g, z in zip(gains, zeta)]
 
     # No gains first: where the bogie without feedback already meets zeta_set, that is the design.
     starts = (_starts([np.zeros(4), warm_start, feasible, PAPER_GAINS], low, high, seed) if multistart
@@ -214,8 +180,10 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     best = np.asarray(feasible, dtype=float)
     if found is not None and found[1] * effort_scale < float(np.sum(best**2)):
         best = found[0]
-    return best, float(np.max(modes.at(best)[0])), modes.evaluations
+    zeta = float(np.max(_core.design.mode_set(problem, best)[0]))
+    return best, zeta, spent + per_evaluation
 
 
-__all__ = ["AGREEMENT", "FEASIBILITY", "MODES", "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "MINIMUM_ITERATIONS", "EFFORT_ITERATIONS", "ModeConstraints",
-           "least_effort", "minimum_zeta", "quasi_random_starts", "screened_starts"]
+__all__ = ["AGREEMENT", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
+           "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "condition", "least_effort",
+           "minimum_zeta", "mode_set", "quasi_random_starts", "screened_starts"]

@@ -12,7 +12,7 @@ delay ("zeta_max calculated by MOOP versus time delay") or once without delay; b
   (:func:`bogie.design.select_gains`), warm-started from the previous delay;
 - ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
 
-Every design is made by ``method``: ``"gradient"`` (default: SLSQP on the exact sensitivities,
+Every design is made by ``method``: ``"gradient"`` (default: the SQP on the exact sensitivities,
 :mod:`bogie.design.gradient`) or ``"de"`` (differential evolution at the paper's budget, a smaller
 one where a neighbour's design starts it), kept to check the other.
 

@@ -23,7 +23,7 @@ class DesignMapsSettings(Settings):
     frequencies_hz: tuple[float, ...] = tuple(maps.PAPER_FREQUENCIES_HZ)  #: Fig. 2's f_o [Hz]
     damping_ratios: tuple[float, ...] = tuple(maps.PAPER_DAMPING_RATIOS)  #: Fig. 2's xi_o [-]
     mass_effect_masses_kg: tuple[float, ...] = maps.MASS_EFFECT_MASSES_KG  #: Fig. 4's masses [kg]
-    method: str = "gradient"  #: "gradient" (SLSQP on exact sensitivities), "de" (differential evolution) or "nsga2"
+    method: str = "gradient"  #: "gradient" (SQP on exact sensitivities), "de" (differential evolution) or "nsga2"
     population: int = 60
     generations: int = 300
 

@@ -1,0 +1,57 @@
+// The gain designs of one condition by the SQP (sqp.hpp) on the modes' exact sensitivities
+// (sensitivity.hpp), with no Python between the iterations:
+//
+//   the least reachable zeta_max:  min t         s.t.  zeta_i(k) <= t        (a minimax problem)
+//   Eq. 13:                        min sum k_j^2 s.t.  zeta_i(k) <= zeta_set
+//
+// over the gain box. zeta_i are the `modes` least-damped modes of the loop (order statistics, so the
+// constraints keep their number while modes swap ranks), for every design delay: the worst case
+// over them; a delay with fewer modes in its band fills the rest with zeta = -1 (always met). The
+// gains are scaled to the box (k = s u, s the box's largest magnitude per gain), the effort by
+// sum s_j^2, so that the SQP sees variables and values of order 1.
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include "bogie/delay.hpp"
+#include "bogie/parameters.hpp"
+
+namespace bogie {
+
+struct GainCondition {
+    BogieParameters params;
+    double speed = 0.0;          // [m/s]
+    std::vector<double> delays;  // design delays [s]; empty: the undelayed loop
+    DelayOptions delay;          // the delayed roots' CTA (their starting guesses) and band
+    Eigen::Vector4d low, high;   // the gain box: k1, k3 [N/m]; k2, k4 [N s/m]
+    int modes = 4;               // least-damped modes per design delay
+};
+
+// zeta of the condition's modes at some gains and d zeta / dk (rows: modes, all delays').
+struct ModeSet {
+    Eigen::VectorXd zeta;
+    Eigen::MatrixXd gradient;
+};
+
+// Throws std::invalid_argument naming the value (speed, delays, box, modes) outside its range.
+void validate(const GainCondition& condition);
+
+ModeSet mode_set(const GainCondition& condition, const Eigen::Vector4d& gains);
+
+struct GainSolution {
+    Eigen::Vector4d gains;  // the end, in the box
+    double zeta_max = 0.0;  // the largest zeta of its mode set
+    int iterations = 0;     // SQP iterations
+    int evaluations = 0;    // mode-set evaluations (each one eigen-analysis per design delay)
+    bool converged = false;
+};
+
+// One end per start (rows of `starts`, gains), the starts in parallel on `threads` (0: all cores).
+std::vector<GainSolution> least_zeta_solutions(const GainCondition& condition, const Eigen::MatrixXd& starts,
+                                               int max_iterations, int threads = 0);
+std::vector<GainSolution> least_effort_solutions(const GainCondition& condition, double zeta_set,
+                                                 const Eigen::MatrixXd& starts, int max_iterations, int threads = 0);
+
+}  // namespace bogie

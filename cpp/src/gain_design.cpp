@@ -1,0 +1,158 @@
+#include "bogie/gain_design.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <string>
+
+#include "bogie/case_batch.hpp"
+#include "bogie/checks.hpp"
+#include "bogie/parallel.hpp"
+#include "bogie/sensitivity.hpp"
+#include "bogie/sqp.hpp"
+
+namespace bogie {
+namespace {
+
+// The variables' scale: the box's largest magnitude per gain.
+Eigen::Vector4d box_scale(const GainCondition& c) { return c.low.cwiseAbs().cwiseMax(c.high.cwiseAbs()); }
+
+void check_starts(const Eigen::MatrixXd& starts, int max_iterations) {
+    if (starts.cols() != 4) throw std::invalid_argument("starts have " + std::to_string(starts.cols()) +
+                                                        " columns; a start is 4 gains [k1, k2, k3, k4]");
+    if (!starts.allFinite()) throw std::invalid_argument("starts: every gain must be finite");
+    check_in_range("max_iterations", max_iterations, closed(1, 100000), "", " (SQP iterations per start)");
+}
+
+template <class Solve>
+std::vector<GainSolution> for_starts(const Eigen::MatrixXd& starts, int threads, Solve solve) {
+    std::vector<GainSolution> result(static_cast<std::size_t>(starts.rows()));
+    parallel_for(starts.rows(), threads, [&](long long begin, long long end) {
+        for (long long i = begin; i < end; ++i) result[i] = solve(Eigen::Vector4d(starts.row(i).transpose()));
+    });
+    return result;
+}
+
+// The SQP from `start` on the mode set's constraints; `objective` adds the objective to an
+// evaluation whose c and jacobian hold the modes' zeta_i and d zeta_i / du (in scaled gains), and
+// turns them into its constraints; x's first 4 entries are the scaled gains.
+GainSolution solve(const GainCondition& c, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
+                   const Eigen::VectorXd& upper, int max_iterations,
+                   const std::function<void(const Eigen::VectorXd&, SqpEvaluation&)>& objective,
+                   const std::function<double(const Eigen::VectorXd&, const SqpEvaluation&)>& zeta_max) {
+    const Eigen::Vector4d scale = box_scale(c);
+    int evaluations = 0;
+    const SqpFunction function = [&](const Eigen::VectorXd& x) {
+        ModeSet modes = mode_set(c, x.head<4>().cwiseProduct(scale));
+        ++evaluations;
+        SqpEvaluation e;
+        e.c = std::move(modes.zeta);
+        e.jacobian = Eigen::MatrixXd::Zero(e.c.size(), x.size());
+        e.jacobian.leftCols<4>() = modes.gradient * scale.asDiagonal();
+        objective(x, e);
+        return e;
+    };
+    SqpOptions options;
+    options.max_iterations = max_iterations;
+    const SqpResult r = minimize_sqp(function, x0, lower, upper, options);
+    GainSolution solution;
+    solution.gains = r.x.head<4>().cwiseProduct(scale).cwiseMax(c.low).cwiseMin(c.high);
+    solution.zeta_max = zeta_max(r.x, r.at);
+    solution.iterations = r.iterations;
+    solution.evaluations = evaluations;
+    solution.converged = r.converged;
+    return solution;
+}
+
+}  // namespace
+
+void validate(const GainCondition& c) {
+    validate(c.params);
+    validate_speed(c.speed);
+    for (const double tau : c.delays) validate_delay(tau);
+    if (!c.delays.empty()) {
+        validate_nodes(c.delay.nodes);
+        validate_band(c.delay.band);
+    }
+    for (int j = 0; j < 4; ++j) {
+        const std::string name = "gain bound of k" + std::to_string(j + 1);
+        check_in_range(name + " (lower)", c.low(j), finite());
+        check_in_range(name + " (upper)", c.high(j), greater_than(c.low(j)));
+        check_in_range(name + " (upper)", c.high(j), finite());
+    }
+    check_in_range("modes", c.modes, closed(1, 1000), "", " (least-damped modes per design delay)");
+}
+
+ModeSet mode_set(const GainCondition& c, const Eigen::Vector4d& gains) {
+    const CaseBatch cases{{c.params}, Eigen::VectorXd::Constant(1, c.speed), gains.transpose(),
+                          Configuration::with_oscillators};
+    SensitivityOptions options;
+    options.modes = c.modes;
+    options.neutral_tolerance = c.delay.neutral_tolerance;
+    const std::vector<CaseSensitivity> cases_modes =
+        c.delays.empty() ? mode_sensitivities_batch(cases, options, 1)
+                         : delayed_mode_sensitivities_batch(
+                               cases, Eigen::Map<const Eigen::VectorXd>(c.delays.data(),
+                                                                        static_cast<Eigen::Index>(c.delays.size())),
+                               c.delay, options, 1);
+    const Eigen::Index per_case = c.modes, rows = per_case * static_cast<Eigen::Index>(cases_modes.size());
+    // Missing modes (fewer in the band than asked): zeta = -1, the least a damping ratio can be.
+    ModeSet set{Eigen::VectorXd::Constant(rows, -1.0), Eigen::MatrixXd::Zero(rows, 4)};
+    for (std::size_t i = 0; i < cases_modes.size(); ++i)
+        for (std::size_t j = 0; j < cases_modes[i].size(); ++j) {
+            const Eigen::Index row = static_cast<Eigen::Index>(i) * per_case + static_cast<Eigen::Index>(j);
+            set.zeta(row) = cases_modes[i][j].zeta;
+            set.gradient.row(row) = cases_modes[i][j].d_zeta.head<4>().transpose();
+        }
+    return set;
+}
+
+// x = (u, t): min t s.t. t - zeta_i(s u) >= 0, t in [-1, 1] (every damping ratio's range).
+std::vector<GainSolution> least_zeta_solutions(const GainCondition& c, const Eigen::MatrixXd& starts,
+                                               int max_iterations, int threads) {
+    validate(c);
+    check_starts(starts, max_iterations);
+    const Eigen::Vector4d scale = box_scale(c);
+    Eigen::VectorXd lower(5), upper(5);
+    lower << c.low.cwiseQuotient(scale), -1.0;
+    upper << c.high.cwiseQuotient(scale), 1.0;
+    const auto objective = [](const Eigen::VectorXd& x, SqpEvaluation& e) {
+        e.f = x(4);
+        e.gradient = Eigen::VectorXd::Unit(5, 4);
+        e.c = (x(4) - e.c.array()).matrix();
+        e.jacobian = -e.jacobian;
+        e.jacobian.col(4).setOnes();
+    };
+    const auto zeta_max = [](const Eigen::VectorXd& x, const SqpEvaluation& e) { return x(4) - e.c.minCoeff(); };
+    return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
+        Eigen::VectorXd x0(5);
+        x0 << start.cwiseQuotient(scale), std::clamp(mode_set(c, start.cwiseMax(c.low).cwiseMin(c.high)).zeta.maxCoeff(),
+                                                     -1.0, 1.0);
+        GainSolution s = solve(c, x0, lower, upper, max_iterations, objective, zeta_max);
+        ++s.evaluations;  // the start's t
+        return s;
+    });
+}
+
+// u: min |s u|^2 / |s|^2 s.t. zeta_set - zeta_i(s u) >= 0.
+std::vector<GainSolution> least_effort_solutions(const GainCondition& c, double zeta_set,
+                                                 const Eigen::MatrixXd& starts, int max_iterations, int threads) {
+    validate(c);
+    check_in_range("zeta_set", zeta_set, closed(-1.0, 1.0));
+    check_starts(starts, max_iterations);
+    const Eigen::Vector4d scale = box_scale(c);
+    const Eigen::Vector4d weight = 2.0 * scale.cwiseAbs2() / scale.squaredNorm();
+    const Eigen::VectorXd lower = c.low.cwiseQuotient(scale), upper = c.high.cwiseQuotient(scale);
+    const auto objective = [&](const Eigen::VectorXd& u, SqpEvaluation& e) {
+        e.f = 0.5 * weight.dot(u.cwiseAbs2());
+        e.gradient = weight.cwiseProduct(u);
+        e.c = (zeta_set - e.c.array()).matrix();
+        e.jacobian = -e.jacobian;
+    };
+    const auto zeta_max = [&](const Eigen::VectorXd&, const SqpEvaluation& e) { return zeta_set - e.c.minCoeff(); };
+    return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
+        return solve(c, start.cwiseQuotient(scale), lower, upper, max_iterations, objective, zeta_max);
+    });
+}
+
+}  // namespace bogie

@@ -1,0 +1,138 @@
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <stdexcept>
+
+#include "bogie/gain_design.hpp"
+#include "bogie/sqp.hpp"
+
+using namespace bogie;
+
+namespace {
+Eigen::VectorXd vec(std::initializer_list<double> values) {
+    Eigen::VectorXd v(static_cast<Eigen::Index>(values.size()));
+    Eigen::Index i = 0;
+    for (const double x : values) v(i++) = x;
+    return v;
+}
+}  // namespace
+
+TEST_CASE("non-negative least squares meets the Kuhn-Tucker conditions") {
+    // Random overdetermined problems: u >= 0, w = E'(f - E u) <= 0, and w = 0 where u > 0.
+    for (int seed = 1; seed <= 20; ++seed) {
+        std::srand(static_cast<unsigned>(seed));
+        const Eigen::MatrixXd E = Eigen::MatrixXd::Random(8, 5);
+        const Eigen::VectorXd f = Eigen::VectorXd::Random(8);
+        const Eigen::VectorXd u = nonnegative_least_squares(E, f);
+        const Eigen::VectorXd w = E.transpose() * (f - E * u);
+        CHECK(u.minCoeff() >= 0.0);
+        for (Eigen::Index j = 0; j < 5; ++j) {
+            CHECK(w(j) <= 1e-12);
+            if (u(j) > 0.0) CHECK(std::abs(w(j)) <= 1e-12);
+        }
+    }
+    // Non-negative data that the unconstrained solution already fits: the same solution.
+    Eigen::MatrixXd E(3, 2);
+    E << 1, 0, 0, 1, 1, 1;
+    const Eigen::VectorXd u = nonnegative_least_squares(E, vec({1, 2, 3}));
+    CHECK(u(0) == doctest::Approx(1.0).epsilon(1e-14));
+    CHECK(u(1) == doctest::Approx(2.0).epsilon(1e-14));
+}
+
+TEST_CASE("the convex QP gives the closed-form solution and its multipliers, and detects inconsistency") {
+    // min 0.5 |x|^2 - x1 - x2 s.t. x1 + x2 <= 1: x = (0.5, 0.5), multiplier 0.5.
+    const Eigen::MatrixXd G = Eigen::MatrixXd::Identity(2, 2);
+    Eigen::MatrixXd C(1, 2);
+    C << -1, -1;
+    Eigen::VectorXd x, multipliers;
+    REQUIRE(solve_convex_qp(G, vec({-1, -1}), C, vec({-1}), x, multipliers));
+    CHECK(x(0) == doctest::Approx(0.5).epsilon(1e-13));
+    CHECK(x(1) == doctest::Approx(0.5).epsilon(1e-13));
+    CHECK(multipliers(0) == doctest::Approx(0.5).epsilon(1e-13));
+    // An inactive constraint has multiplier 0 and leaves the unconstrained minimum (1, 1).
+    REQUIRE(solve_convex_qp(G, vec({-1, -1}), C, vec({-5}), x, multipliers));
+    CHECK((x - vec({1, 1})).norm() < 1e-13);
+    CHECK(multipliers(0) == doctest::Approx(0.0));
+    // x1 >= 1 and x1 <= 0 cannot both hold.
+    Eigen::MatrixXd D(2, 2);
+    D << 1, 0, -1, 0;
+    CHECK_FALSE(solve_convex_qp(G, vec({0, 0}), D, vec({1, 0}), x, multipliers));
+}
+
+TEST_CASE("the SQP solves constrained problems with known solutions") {
+    SUBCASE("two inequalities active at (1, 1)") {
+        // min (x1 - 2)^2 + (x2 - 1)^2 s.t. x2 >= x1^2, x1 + x2 <= 2: x* = (1, 1), f* = 1, multipliers (2/3, 2/3).
+        const SqpFunction f = [](const Eigen::VectorXd& x) {
+            SqpEvaluation e;
+            e.f = std::pow(x(0) - 2, 2) + std::pow(x(1) - 1, 2);
+            e.gradient = vec({2 * (x(0) - 2), 2 * (x(1) - 1)});
+            e.c = vec({x(1) - x(0) * x(0), 2 - x(0) - x(1)});
+            e.jacobian.resize(2, 2);
+            e.jacobian << -2 * x(0), 1, -1, -1;
+            return e;
+        };
+        const SqpResult r = minimize_sqp(f, vec({0, 0}), vec({-5, -5}), vec({5, 5}));
+        CHECK(r.converged);
+        CHECK((r.x - vec({1, 1})).norm() < 1e-8);
+        CHECK(r.at.f == doctest::Approx(1.0).epsilon(1e-10));
+    }
+    SUBCASE("a start where the linearised constraint is inconsistent (the elastic step)") {
+        // min (x - 0.5)^2 s.t. x^2 >= 4 in [-3, 3], from 0 (gradient of c is 0 there): x* = 2.
+        const SqpFunction f = [](const Eigen::VectorXd& x) {
+            SqpEvaluation e;
+            e.f = std::pow(x(0) - 0.5, 2);
+            e.gradient = vec({2 * (x(0) - 0.5)});
+            e.c = vec({x(0) * x(0) - 4});
+            e.jacobian.resize(1, 1);
+            e.jacobian << 2 * x(0);
+            return e;
+        };
+        const SqpResult r = minimize_sqp(f, vec({0}), vec({-3}), vec({3}));
+        CHECK(r.converged);
+        CHECK(r.x(0) == doctest::Approx(2.0).epsilon(1e-9));
+    }
+    SUBCASE("a minimax problem (min t s.t. t >= f_i) with a bound active") {
+        // min max((x1 - 1)^2 + x2^2, (x1 + 1)^2 + x2^2) with x2 >= 0.5: x* = (0, 0.5), t* = 1.25.
+        const SqpFunction f = [](const Eigen::VectorXd& x) {
+            SqpEvaluation e;
+            e.f = x(2);
+            e.gradient = vec({0, 0, 1});
+            const double a = std::pow(x(0) - 1, 2) + x(1) * x(1), b = std::pow(x(0) + 1, 2) + x(1) * x(1);
+            e.c = vec({x(2) - a, x(2) - b});
+            e.jacobian.resize(2, 3);
+            e.jacobian << -2 * (x(0) - 1), -2 * x(1), 1, -2 * (x(0) + 1), -2 * x(1), 1;
+            return e;
+        };
+        const SqpResult r = minimize_sqp(f, vec({0.7, 2.0, 10.0}), vec({-3, 0.5, -100}), vec({3, 3, 100}));
+        CHECK(r.converged);
+        CHECK((r.x.head(2) - vec({0, 0.5})).norm() < 1e-8);
+        CHECK(r.at.f == doctest::Approx(1.25).epsilon(1e-10));
+    }
+    CHECK_THROWS_AS(minimize_sqp([](const Eigen::VectorXd&) { return SqpEvaluation{}; }, vec({0}), vec({1}), vec({0})),
+                    std::invalid_argument);
+}
+
+TEST_CASE("gain designs: the least zeta_max is a minimum of the modes, Eq. 13 meets its limit at least effort") {
+    GainCondition c;
+    c.params.yaw_damper_fault = true;
+    c.speed = 350.0 / 3.6;
+    c.low = Eigen::Vector4d::Constant(-1e5);
+    c.high = Eigen::Vector4d::Constant(1e5);
+    Eigen::MatrixXd starts(2, 4);
+    starts << 1858.0, 40630.0, 1858.0, 40630.0, 0.0, 0.0, 0.0, 0.0;
+    const auto least = least_zeta_solutions(c, starts, 300, 1);
+    const ModeSet at_paper = mode_set(c, starts.row(0).transpose());
+    for (const GainSolution& s : least) {
+        CHECK(s.converged);
+        CHECK(s.zeta_max == doctest::Approx(mode_set(c, s.gains).zeta.maxCoeff()).epsilon(1e-9));
+        CHECK(s.zeta_max < at_paper.zeta.maxCoeff());
+    }
+    CHECK(least[0].zeta_max == doctest::Approx(least[1].zeta_max).epsilon(1e-6));
+    // Eq. 13 at -0.15 from the least-zeta design: feasible, the limit active, less effort than the paper's gains.
+    const auto design = least_effort_solutions(c, -0.15, least[0].gains.transpose(), 100, 1);
+    CHECK(design[0].zeta_max <= -0.15 + 1e-9);
+    CHECK(design[0].zeta_max == doctest::Approx(-0.15).epsilon(1e-6));
+    CHECK(design[0].gains.squaredNorm() < starts.row(0).squaredNorm());
+    c.modes = 0;
+    CHECK_THROWS_AS(least_zeta_solutions(c, starts, 300, 1), std::invalid_argument);
+}
