@@ -214,3 +214,27 @@ def test_speeds_and_tolerances_are_checked_before_any_work(tmp_path):
     with pytest.raises(ValueError, match=r"neutral_tolerance = -1 is outside the allowed range"):
         bogie.modal_analysis(FAULT, 350.0, neutral_tolerance=-1.0)
     assert not any(tmp_path.iterdir())
+
+
+def test_one_case_functions_refuse_batches_and_out_of_range_values():
+    # delay_matrix and delayed_eigenvalues are one case: a batch used to be cut to its first entry.
+    from bogie.delay.accuracy import scalar_delay_roots
+    from bogie.delay.cta import delay_matrix, delayed_eigenvalues
+    from bogie.nonlinear.bifurcation import classify
+
+    for call in (lambda: delay_matrix(None, [350.0, 400.0], PAPER_GAINS),
+                 lambda: delay_matrix(None, 350.0, np.tile(PAPER_GAINS, (2, 1))),
+                 lambda: delayed_eigenvalues(None, 350.0, PAPER_GAINS, [0.01, 0.02]),
+                 lambda: delay_matrix([BogieParameters(), BogieParameters()], 350.0, PAPER_GAINS),
+                 lambda: modal_analysis(None, [350.0, 400.0]),
+                 lambda: modal_analysis(None, 350.0, np.tile(PAPER_GAINS, (2, 1)))):
+        with pytest.raises(ValueError, match="one"):
+            call()
+    with pytest.raises(ValueError, match=r"tau = 0 s is outside the allowed range \(0, inf\)"):
+        scalar_delay_roots(-1.0, -2.0, 0.0)
+    with pytest.raises(ValueError, match="'finished' is not a run's status"):
+        classify("finished", 0.01, 0.01)
+    from bogie.delay.accuracy import cta_accuracy
+
+    with pytest.raises(ValueError, match="band_hz = 0.01 Hz holds no root"):
+        cta_accuracy(band_hz=0.01)

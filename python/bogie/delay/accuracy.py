@@ -10,7 +10,7 @@ import numpy as np
 
 from bogie import _core
 from bogie._internal.atomic import write_atomically
-from bogie._internal.inputs import band_rad_per_s
+from bogie._internal.inputs import band_rad_per_s, real
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import DEFAULT_BAND_HZ, FORMS, delayed_eigenvalues
 from bogie.linear.model import LinearModel
@@ -162,7 +162,7 @@ def scalar_delay_roots(a: float, b: float, tau: float, branches: Sequence[int] =
     a, b : float
         The coefficients of the undelayed and the delayed term [1/s].
     tau : float
-        The delay [s], > 0 (not checked: 0 gives NaN).
+        The delay [s], > 0.
     branches : sequence of int
         The Lambert W branches ``k`` (default -5 to 5).
 
@@ -178,6 +178,8 @@ def scalar_delay_roots(a: float, b: float, tau: float, branches: Sequence[int] =
     """
     from scipy.special import lambertw
 
+    if not real(tau, "tau") > 0.0:
+        raise ValueError(f"tau = {tau:g} s is outside the allowed range (0, inf) s (the Lambert W form divides by it)")
     return np.array([a + lambertw(b * tau * np.exp(-a * tau), k) / tau for k in branches])
 
 
@@ -354,6 +356,9 @@ def cta_accuracy(params: BogieParameters | None = None, speed_kmh: float = 350.0
     start = delayed_eigenvalues(params, speed_kmh, gains, delay_s, nodes=60)
     start = start[(np.abs(start.imag) <= band) & (start.imag >= 0)]
     start = start[np.argsort(-start.real / np.abs(start))][:roots]
+    if start.size == 0:
+        raise ValueError(f"band_hz = {band_hz:g} Hz holds no root of the delayed loop: nothing to measure the CTA "
+                         "against (the default band is 60 Hz)")
     refined = refine_roots(A0, A1, delay_s, start)
     errors = {form: np.empty(len(nodes)) for form in FORMS}
     for form in FORMS:

@@ -279,6 +279,12 @@ def delay_matrix(params: BogieParameters | None = None, speed_kmh: float = 350.0
     ((56, 56), (16, 16))
     """
     core_form = cta_form(form)
+    # One case: a batch of parameter sets, speeds, gains or delays is refused, not cut to its first.
+    if params is not None and not isinstance(params, BogieParameters):
+        raise ValueError(f"params must be one BogieParameters (one case), got {type(params).__name__}")
+    if np.ndim(speed_kmh) != 0 or np.ndim(delay_s) != 0 or (gains is not None and np.ndim(gains) != 1):
+        raise ValueError(f"delay_matrix is one case: speed_kmh and delay_s numbers, gains one set [k1, k2, k3, k4] "
+                         f"(got shapes {np.shape(speed_kmh)}, {np.shape(delay_s)}, {np.shape(gains)})")
     return _core.delay.delayed_system_matrix(core_params(params), speeds_ms(speed_kmh), gains_array(gains),
                                              delays_s(delay_s), 0, cta_nodes(nodes), _core.delay.DEFAULT_BAND,
                                              core_form)

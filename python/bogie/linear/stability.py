@@ -278,6 +278,10 @@ def modal_analysis(
     params = params or BogieParameters()
     if not real(neutral_tolerance, "neutral_tolerance") >= 0.0:
         raise ValueError(f"neutral_tolerance = {neutral_tolerance:g} is outside the allowed range [0, inf) rad/s")
+    if not isinstance(params, BogieParameters) or np.ndim(speed_kmh) != 0 or (gains is not None and np.ndim(gains) != 1):
+        raise ValueError("modal_analysis is one case: params one BogieParameters, speed_kmh a number, gains one set "
+                         f"[k1, k2, k3, k4] (got {type(params).__name__}, shapes {np.shape(speed_kmh)}, "
+                         f"{np.shape(gains)}); eigenvalues() and zeta_max() take batches")
     values, vectors = _core.linear.modes_batch(*_batch_args(params, speed_kmh, gains, configuration), 1)
     values, vectors = values[0], vectors[0]
     hunting_j = hunting_index(params, speed_kmh, values, vectors, configuration)

@@ -94,6 +94,8 @@ def classify(status: str, amplitude_m: float, previous_m: float) -> int:
         return DIVERGED
     if status == "flange_exceeded":
         return FLANGE_EXCEEDED
+    if status != "completed":
+        raise ValueError(f"status = {status!r} is not a run's status: completed, diverged or flange_exceeded")
     if amplitude_m > previous_m * (1.0 + SETTLED_TOLERANCE):
         return GROWING  # even when still small: near the linear critical speed growth is slow
     if amplitude_m < CYCLE_FLOOR_M or amplitude_m < previous_m * (1.0 - SETTLED_TOLERANCE):
