@@ -1,6 +1,6 @@
 """The Pareto front of Eq. 12 (10 kg and 850 kg, 350 km/h, faulty bogie), three ways in one run:
 
-- bogie's epsilon-constraint method (bogie.design.epsilon.epsilon_front: SLSQP on exact
+- bogie's epsilon-constraint method (bogie.design.epsilon.epsilon_front: the compiled SQP on exact
   sensitivities, continued level to level);
 - bogie's NSGA-II at the paper's budget (population 500, 1000 generations, pymoo + C++ batch);
 - what a user could write: SciPy's SLSQP over a NumPy model with finite-difference gradients of

@@ -42,17 +42,19 @@ constexpr const char* kReturns =
 void bind_design(py::module_& m) {
     py::class_<GainCondition>(m, "GainCondition",
                               "One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the "
-                              "delayed roots' CTA (nodes, band [rad/s], form), the gain box and the modes per delay.")
+                              "delayed roots' CTA (nodes, band [rad/s], form), the gain box, the modes per delay and "
+                              "whether both actuators have the same gains (k1 = k3, k2 = k4).")
         .def(py::init([](const BogieParameters& params, double speed, std::vector<double> delays, int nodes,
                          double band, CtaForm form, double neutral_tolerance, Eigen::Vector4d low,
-                         Eigen::Vector4d high, int modes) {
+                         Eigen::Vector4d high, int modes, bool symmetric) {
                  GainCondition c{params, speed, std::move(delays), DelayOptions{nodes, band, form, neutral_tolerance, 0},
-                                 low, high, modes};
+                                 low, high, modes, symmetric};
                  validate(c);
                  return c;
              }),
              py::arg("params"), py::arg("speed"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
-             py::arg("form"), py::arg("neutral_tolerance"), py::arg("low"), py::arg("high"), py::arg("modes"));
+             py::arg("form"), py::arg("neutral_tolerance"), py::arg("low"), py::arg("high"), py::arg("modes"),
+             py::arg("symmetric") = false);
     m.def("mode_set",
           [](const GainCondition& c, const Eigen::Vector4d& gains) {
               ModeSet set;

@@ -14,8 +14,33 @@
 namespace bogie {
 namespace {
 
-// The variables' scale: the box's largest magnitude per gain.
-Eigen::Vector4d box_scale(const GainCondition& c) { return c.low.cwiseAbs().cwiseMax(c.high.cwiseAbs()); }
+// The design variables v (the 4 gains, or k1 = k3 and k2 = k4) and gains = P (scale o u), u the
+// scaled variables in [low, high]; the effort sum k_j^2 = sum_j count_j (scale_j u_j)^2 over the
+// 4 gains' sum of scale^2, count_j the gains variable j sets.
+struct Variables {
+    Eigen::MatrixXd P;  // 4 x m, entries 0 or 1
+    Eigen::VectorXd scale, low, high, weight;
+
+    Eigen::Index size() const { return P.cols(); }
+    Eigen::Vector4d gains(const Eigen::VectorXd& u) const { return P * scale.cwiseProduct(u.head(size())); }
+    Eigen::VectorXd scaled(const Eigen::Vector4d& gains) const {  // least squares: the pairs' mean
+        return (P.transpose() * P).ldlt().solve(P.transpose() * gains).cwiseQuotient(scale);
+    }
+};
+
+Variables variables_of(const GainCondition& c) {
+    const Eigen::Vector4d box = c.low.cwiseAbs().cwiseMax(c.high.cwiseAbs());
+    Variables v;
+    const Eigen::Index m = c.symmetric ? 2 : 4;
+    v.P = Eigen::MatrixXd::Zero(4, m);
+    for (Eigen::Index j = 0; j < 4; ++j) v.P(j, j % m) = 1.0;
+    v.scale = box.head(m);
+    v.low = c.low.head(m).cwiseQuotient(v.scale);
+    v.high = c.high.head(m).cwiseQuotient(v.scale);
+    const Eigen::VectorXd count = v.P.colwise().sum().transpose();
+    v.weight = 2.0 * count.cwiseProduct(v.scale.cwiseAbs2()) / box.squaredNorm();
+    return v;
+}
 
 void check_starts(const Eigen::MatrixXd& starts, int max_iterations) {
     if (starts.cols() != 4) throw std::invalid_argument("starts have " + std::to_string(starts.cols()) +
@@ -33,22 +58,22 @@ std::vector<GainSolution> for_starts(const Eigen::MatrixXd& starts, int threads,
     return result;
 }
 
-// The SQP from `start` on the mode set's constraints; `objective` adds the objective to an
-// evaluation whose c and jacobian hold the modes' zeta_i and d zeta_i / du (in scaled gains), and
-// turns them into its constraints; x's first 4 entries are the scaled gains.
-GainSolution solve(const GainCondition& c, const Eigen::VectorXd& x0, const Eigen::VectorXd& lower,
-                   const Eigen::VectorXd& upper, int max_iterations,
+// The SQP from x0 on the mode set's constraints; `objective` adds the objective to an evaluation
+// whose c and jacobian hold the modes' zeta_i and d zeta_i / du, and turns them into its
+// constraints; x's first entries are the scaled design variables u.
+GainSolution solve(const GainCondition& c, const Variables& v, const Eigen::VectorXd& x0,
+                   const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int max_iterations,
                    const std::function<void(const Eigen::VectorXd&, SqpEvaluation&)>& objective,
                    const std::function<double(const Eigen::VectorXd&, const SqpEvaluation&)>& zeta_max) {
-    const Eigen::Vector4d scale = box_scale(c);
+    const Eigen::MatrixXd du = v.P * v.scale.asDiagonal();  // d gains / du
     int evaluations = 0;
     const SqpFunction function = [&](const Eigen::VectorXd& x) {
-        ModeSet modes = mode_set(c, x.head<4>().cwiseProduct(scale));
+        ModeSet modes = mode_set(c, v.gains(x));
         ++evaluations;
         SqpEvaluation e;
         e.c = std::move(modes.zeta);
         e.jacobian = Eigen::MatrixXd::Zero(e.c.size(), x.size());
-        e.jacobian.leftCols<4>() = modes.gradient * scale.asDiagonal();
+        e.jacobian.leftCols(v.size()) = modes.gradient * du;
         objective(x, e);
         return e;
     };
@@ -56,7 +81,7 @@ GainSolution solve(const GainCondition& c, const Eigen::VectorXd& x0, const Eige
     options.max_iterations = max_iterations;
     const SqpResult r = minimize_sqp(function, x0, lower, upper, options);
     GainSolution solution;
-    solution.gains = r.x.head<4>().cwiseProduct(scale).cwiseMax(c.low).cwiseMin(c.high);
+    solution.gains = v.gains(r.x).cwiseMax(c.low).cwiseMin(c.high);
     solution.zeta_max = zeta_max(r.x, r.at);
     solution.iterations = r.iterations;
     solution.evaluations = evaluations;
@@ -81,6 +106,9 @@ void validate(const GainCondition& c) {
         check_in_range(name + " (upper)", c.high(j), finite());
     }
     check_in_range("modes", c.modes, closed(1, 1000), "", " (least-damped modes per design delay)");
+    if (c.symmetric && (c.low(0) != c.low(2) || c.low(1) != c.low(3) || c.high(0) != c.high(2) || c.high(1) != c.high(3)))
+        throw std::invalid_argument("symmetric gains (k1 = k3, k2 = k4) need the same bounds for k1 and k3, and for k2 "
+                                    "and k4");
 }
 
 ModeSet mode_set(const GainCondition& c, const Eigen::Vector4d& gains) {
@@ -107,51 +135,50 @@ ModeSet mode_set(const GainCondition& c, const Eigen::Vector4d& gains) {
     return set;
 }
 
-// x = (u, t): min t s.t. t - zeta_i(s u) >= 0, t in [-1, 1] (every damping ratio's range).
+// x = (u, t): min t s.t. t - zeta_i(P s u) >= 0, t in [-1, 1] (every damping ratio's range).
 std::vector<GainSolution> least_zeta_solutions(const GainCondition& c, const Eigen::MatrixXd& starts,
                                                int max_iterations, int threads) {
     validate(c);
     check_starts(starts, max_iterations);
-    const Eigen::Vector4d scale = box_scale(c);
-    Eigen::VectorXd lower(5), upper(5);
-    lower << c.low.cwiseQuotient(scale), -1.0;
-    upper << c.high.cwiseQuotient(scale), 1.0;
-    const auto objective = [](const Eigen::VectorXd& x, SqpEvaluation& e) {
-        e.f = x(4);
-        e.gradient = Eigen::VectorXd::Unit(5, 4);
-        e.c = (x(4) - e.c.array()).matrix();
+    const Variables v = variables_of(c);
+    const Eigen::Index m = v.size();
+    Eigen::VectorXd lower(m + 1), upper(m + 1);
+    lower << v.low, -1.0;
+    upper << v.high, 1.0;
+    const auto objective = [m](const Eigen::VectorXd& x, SqpEvaluation& e) {
+        e.f = x(m);
+        e.gradient = Eigen::VectorXd::Unit(m + 1, m);
+        e.c = (x(m) - e.c.array()).matrix();
         e.jacobian = -e.jacobian;
-        e.jacobian.col(4).setOnes();
+        e.jacobian.col(m).setOnes();
     };
-    const auto zeta_max = [](const Eigen::VectorXd& x, const SqpEvaluation& e) { return x(4) - e.c.minCoeff(); };
+    const auto zeta_max = [m](const Eigen::VectorXd& x, const SqpEvaluation& e) { return x(m) - e.c.minCoeff(); };
     return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
-        Eigen::VectorXd x0(5);
-        x0 << start.cwiseQuotient(scale), std::clamp(mode_set(c, start.cwiseMax(c.low).cwiseMin(c.high)).zeta.maxCoeff(),
-                                                     -1.0, 1.0);
-        GainSolution s = solve(c, x0, lower, upper, max_iterations, objective, zeta_max);
+        Eigen::VectorXd x0(m + 1);
+        x0 << v.scaled(start).cwiseMax(v.low).cwiseMin(v.high), 0.0;
+        x0(m) = std::clamp(mode_set(c, v.gains(x0)).zeta.maxCoeff(), -1.0, 1.0);
+        GainSolution s = solve(c, v, x0, lower, upper, max_iterations, objective, zeta_max);
         ++s.evaluations;  // the start's t
         return s;
     });
 }
 
-// u: min |s u|^2 / |s|^2 s.t. zeta_set - zeta_i(s u) >= 0.
+// u: min effort(u) s.t. zeta_set - zeta_i(P s u) >= 0.
 std::vector<GainSolution> least_effort_solutions(const GainCondition& c, double zeta_set,
                                                  const Eigen::MatrixXd& starts, int max_iterations, int threads) {
     validate(c);
     check_in_range("zeta_set", zeta_set, closed(-1.0, 1.0));
     check_starts(starts, max_iterations);
-    const Eigen::Vector4d scale = box_scale(c);
-    const Eigen::Vector4d weight = 2.0 * scale.cwiseAbs2() / scale.squaredNorm();
-    const Eigen::VectorXd lower = c.low.cwiseQuotient(scale), upper = c.high.cwiseQuotient(scale);
+    const Variables v = variables_of(c);
     const auto objective = [&](const Eigen::VectorXd& u, SqpEvaluation& e) {
-        e.f = 0.5 * weight.dot(u.cwiseAbs2());
-        e.gradient = weight.cwiseProduct(u);
+        e.f = 0.5 * v.weight.dot(u.cwiseAbs2());
+        e.gradient = v.weight.cwiseProduct(u);
         e.c = (zeta_set - e.c.array()).matrix();
         e.jacobian = -e.jacobian;
     };
     const auto zeta_max = [&](const Eigen::VectorXd&, const SqpEvaluation& e) { return zeta_set - e.c.minCoeff(); };
     return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
-        return solve(c, start.cwiseQuotient(scale), lower, upper, max_iterations, objective, zeta_max);
+        return solve(c, v, v.scaled(start), v.low, v.high, max_iterations, objective, zeta_max);
     });
 }
 

@@ -133,6 +133,20 @@ TEST_CASE("gain designs: the least zeta_max is a minimum of the modes, Eq. 13 me
     CHECK(design[0].zeta_max <= -0.15 + 1e-9);
     CHECK(design[0].zeta_max == doctest::Approx(-0.15).epsilon(1e-6));
     CHECK(design[0].gains.squaredNorm() < starts.row(0).squaredNorm());
+    // Symmetric designs (k1 = k3, k2 = k4): the gains stay paired and cannot beat the free design.
+    GainCondition symmetric = c;
+    symmetric.symmetric = true;
+    const auto paired = least_zeta_solutions(symmetric, starts, 300, 1);
+    for (const GainSolution& s : paired) {
+        CHECK(s.gains(0) == s.gains(2));
+        CHECK(s.gains(1) == s.gains(3));
+        CHECK(s.zeta_max >= least[0].zeta_max - 1e-9);
+    }
+    const auto paired_design = least_effort_solutions(symmetric, -0.15, paired[0].gains.transpose(), 100, 1);
+    CHECK(paired_design[0].zeta_max <= -0.15 + 1e-9);
+    CHECK(paired_design[0].gains.squaredNorm() >= design[0].gains.squaredNorm());
+    symmetric.high(2) = 5e4;  // k3's bound unlike k1's
+    CHECK_THROWS_AS(least_zeta_solutions(symmetric, starts, 300, 1), std::invalid_argument);
     c.modes = 0;
     CHECK_THROWS_AS(least_zeta_solutions(c, starts, 300, 1), std::invalid_argument);
 }

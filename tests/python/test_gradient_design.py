@@ -100,3 +100,46 @@ def test_modes_missing_from_the_band_are_constraints_that_hold(monkeypatch):
     assert np.any(zeta == -1.0) and np.all(slope[zeta == -1.0] == 0.0) and np.all(np.isfinite(zeta))
     gains, zeta_min, _ = gradient.minimum_zeta(FAULT, 350.0, np.full(4, -1e5), np.full(4, 1e5), (0.015,))
     assert zeta_min < -0.15
+
+
+def test_symmetric_designs_share_the_gains_and_are_never_better_than_free_ones():
+    # The paper's single reported pair reads as k1 = k3, k2 = k4: two decision variables, a subset of
+    # the four-gain designs, so their least zeta_max and least effort can only be equal or worse.
+    for delays in (None, 0.015):
+        free = select_gains(FAULT, 350.0, delays_s=delays, threads=1)
+        both = select_gains(FAULT, 350.0, delays_s=delays, threads=1, symmetric=True)
+        g = np.asarray(both.gains)
+        assert g[0] == g[2] and g[1] == g[3] and np.asarray(both.gains_min)[0] == np.asarray(both.gains_min)[2]
+        assert both.zeta_min >= free.zeta_min - 1e-9
+        if both.zeta_set == free.zeta_set:
+            assert both.effort >= free.effort * (1 - 1e-9)
+    # Without delay the symmetric least effort meeting -0.15 (measured: k2 = k4 = 33,739 N s/m, with
+    # k1 = k3 = -1,704 N/m) is the one DE finds too.
+    both = select_gains(FAULT, 350.0, threads=1, symmetric=True)
+    de = select_gains(FAULT, 350.0, threads=1, symmetric=True, method="de")
+    assert both.zeta_max <= -0.15 + 1e-6 and both.effort <= 1.01 * de.effort
+    assert both.gains[1] == pytest.approx(33_739, rel=1e-3) and de.gains[1] == pytest.approx(both.gains[1], rel=1e-2)
+    # With 15 ms the symmetric designs cannot reach -0.15 (-0.0675 at best, on the k1 bound), the
+    # free ones can (-0.1597): the delayed design needs the two actuators' velocity gains unequal.
+    delayed = select_gains(FAULT, 350.0, delays_s=0.015, threads=1, symmetric=True)
+    assert delayed.zeta_min == pytest.approx(-0.0675, abs=5e-4)
+
+
+def test_symmetric_designs_refuse_an_asymmetric_box_and_nsga2():
+    with pytest.raises(ValueError, match="same bounds for k1 and k3"):
+        select_gains(FAULT, 350.0, bounds=([-1e5, -1e5, -5e4, -1e5], [1e5, 1e5, 1e5, 1e5]), symmetric=True)
+    with pytest.raises(ValueError, match="designed by de or gradient, not 'nsga2'"):
+        minimum_zeta_max(FAULT, 350.0, method="nsga2", symmetric=True)
+    with pytest.raises(ValueError, match="symmetric must be True or False"):
+        select_gains(FAULT, 350.0, symmetric="yes")
+
+
+def test_a_symmetric_design_sweep_records_paired_gains(tmp_path):
+    from bogie.design.maps import design_sweep
+    from bogie.sweep import Grid
+
+    result = design_sweep(Grid({"oscillator_mass": [10.0, 850.0]}), tmp_path / "store.jsonl", symmetric=True)
+    gains = result.array("gains")
+    assert gains.shape == (2, 4) and np.array_equal(gains[:, :2], gains[:, 2:])
+    free = design_sweep(Grid({"oscillator_mass": [10.0, 850.0]}), tmp_path / "free.jsonl")
+    assert np.all(result.array("zeta_max") >= free.array("zeta_max") - 1e-9)

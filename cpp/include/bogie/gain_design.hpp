@@ -8,7 +8,8 @@
 // constraints keep their number while modes swap ranks), for every design delay: the worst case
 // over them; a delay with fewer modes in its band fills the rest with zeta = -1 (always met). The
 // gains are scaled to the box (k = s u, s the box's largest magnitude per gain), the effort by
-// sum s_j^2, so that the SQP sees variables and values of order 1.
+// sum s_j^2, so that the SQP sees variables and values of order 1. Symmetric designs have two
+// variables, k1 = k3 and k2 = k4; a start's gains are then averaged pairwise.
 #pragma once
 
 #include <vector>
@@ -27,6 +28,8 @@ struct GainCondition {
     DelayOptions delay;          // the delayed roots' CTA (their starting guesses) and band
     Eigen::Vector4d low, high;   // the gain box: k1, k3 [N/m]; k2, k4 [N s/m]
     int modes = 4;               // least-damped modes per design delay
+    // Both actuators alike: k1 = k3, k2 = k4 (two design variables; the box must treat them alike).
+    bool symmetric = false;
 };
 
 // zeta of the condition's modes at some gains and d zeta / dk (rows: modes, all delays').

@@ -11,9 +11,9 @@ import typing
 __all__: list[str] = ['GainCondition', 'least_effort_solutions', 'least_zeta_solutions', 'mode_set']
 class GainCondition:
     """
-    One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the delayed roots' CTA (nodes, band [rad/s], form), the gain box and the modes per delay.
+    One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the delayed roots' CTA (nodes, band [rad/s], form), the gain box, the modes per delay and whether both actuators have the same gains (k1 = k3, k2 = k4).
     """
-    def __init__(self, params: bogie._core.linear.BogieParameters, speed: typing.SupportsFloat | typing.SupportsIndex, delays: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: bogie._core.delay.CtaForm, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex, low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], modes: typing.SupportsInt | typing.SupportsIndex) -> None:
+    def __init__(self, params: bogie._core.linear.BogieParameters, speed: typing.SupportsFloat | typing.SupportsIndex, delays: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: bogie._core.delay.CtaForm, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex, low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], modes: typing.SupportsInt | typing.SupportsIndex, symmetric: bool = False) -> None:
         ...
 def least_effort_solutions(condition: GainCondition, zeta_set: typing.SupportsFloat | typing.SupportsIndex, starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], max_iterations: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
     """

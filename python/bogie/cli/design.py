@@ -47,7 +47,8 @@ def design_map_settings(args):
     from bogie.studies.design_maps import DesignMapsSettings
 
     return DesignMapsSettings.preset(shared.level(args)).replace(speed_kmh=args.speed_kmh,
-                                                                 masses_kg=tuple(args.masses), method=args.method)
+                                                                 masses_kg=tuple(args.masses), method=args.method,
+                                                                 symmetric=args.symmetric)
 
 
 def cmd_design_map(args) -> None:
@@ -58,7 +59,8 @@ def cmd_design_map(args) -> None:
         result = design_maps(shared.params(args), design_map_settings(args), args.out, executor, shared.ProgressBar)
     for mass, zeta, frequency, ratio in result.best():
         print(f"m_o = {mass:g} kg: minimum zeta_max {zeta:.4f} at f_o = {frequency:g} Hz, xi_o = {ratio:g}")
-    print(f"method: {args.method}; wrote {args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
+    print(f"method: {args.method}{' (k1 = k3, k2 = k4)' if args.symmetric else ''}; wrote "
+          f"{args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
 
 
 def add_parsers(sub) -> None:
@@ -93,6 +95,8 @@ def add_parsers(sub) -> None:
     p.add_argument("--method", choices=("de", "nsga2", "gradient"), default="gradient",  # bogie.design.eq13.METHODS
                    help="gradient: the SQP on the exact sensitivities (default); de: differential evolution on "
                         "zeta_max; nsga2: the front's minimum")
+    p.add_argument("--symmetric", action="store_true",
+                   help="both actuators alike, k1 = k3 and k2 = k4 (the paper's single reported pair; gradient or de)")
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
     shared.sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map, settings=design_map_settings)

@@ -69,6 +69,7 @@ def minimum_zeta_max(
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
     warm_start: Sequence[float] | None = None,
+    symmetric: bool = False,
 ) -> MinimumZeta:
     """The least zeta_max reachable with gains in ``bounds`` at one condition.
 
@@ -104,6 +105,10 @@ def minimum_zeta_max(
         worst case over them; ``None`` (default): no delay.
     warm_start : sequence of 4 float, optional
         Gains ``[k1, k2, k3, k4]`` [N/m, N s/m, N/m, N s/m] to start the DE population around.
+    symmetric : bool
+        Both actuators alike, ``k1 = k3`` and ``k2 = k4`` (two decision variables; the reading of
+        the paper's single reported pair): ``"gradient"`` and ``"de"`` only, and the box must bound
+        k1 and k3, k2 and k4 alike.
 
     Returns
     -------
@@ -134,9 +139,11 @@ def minimum_zeta_max(
     check_speed_kmh(speed_kmh)
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
+    symmetric = check_symmetric(symmetric, low, high, method)
     if method == "gradient":
         gains, _, evaluations = gradient.minimum_zeta(params, speed_kmh, low, high, delays,
-                                                      integer(seed, "seed", 0, MAX_SEED), threads, warm_start)
+                                                      integer(seed, "seed", 0, MAX_SEED), threads, warm_start,
+                                                      symmetric)
         zeta = float(stability_index(params, speed_kmh, gains[np.newaxis], delays, threads)[0])
         return MinimumZeta(zeta, _gains(gains), method, evaluations)
     if method == "nsga2":
@@ -147,15 +154,36 @@ def minimum_zeta_max(
                            int(front.settings["evaluations"]))
     x, fun, evaluations = _differential_evolution(
         lambda gains: stability_index(params, speed_kmh, gains, delays, threads), low, high, population,
-        generations, seed, warm_start)
+        generations, seed, warm_start, symmetric)
     return MinimumZeta(fun, _gains(x), method, evaluations)
 
 
+def check_symmetric(symmetric: bool, low: np.ndarray, high: np.ndarray, method: str) -> bool:
+    """``symmetric`` as a bool; ``ValueError`` for NSGA-II or a box that bounds the two actuators'
+    gains differently."""
+    if not isinstance(symmetric, (bool, np.bool_)):
+        raise ValueError(f"symmetric must be True or False, got {symmetric!r}")
+    if symmetric and method not in DESIGN_METHODS:
+        raise ValueError(f"symmetric gains (k1 = k3, k2 = k4) are designed by {' or '.join(DESIGN_METHODS)}, "
+                         f"not {method!r}")
+    if symmetric and not (np.array_equal(low[:2], low[2:]) and np.array_equal(high[:2], high[2:])):
+        raise ValueError(f"symmetric gains (k1 = k3, k2 = k4) need the same bounds for k1 and k3, and for k2 and k4 "
+                         f"(got low {low.tolist()}, high {high.tolist()})")
+    return bool(symmetric)
+
+
 def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, population: int, generations: int,
-                            seed: int, warm_start: Sequence[float] | None) -> tuple[np.ndarray, float, int]:
+                            seed: int, warm_start: Sequence[float] | None,
+                            symmetric: bool = False) -> tuple[np.ndarray, float, int]:
     """scipy's DE over the gain box, vectorised: ``objective`` takes gains ``(n, 4)`` and returns
-    ``(n,)``. Starts from ``warm_population`` around ``warm_start`` when given. Returns the best
-    gains, their value and the number of evaluations."""
+    ``(n,)``. Starts from ``warm_population`` around ``warm_start`` when given. ``symmetric``: over
+    ``(k1, k2)`` with ``k3 = k1``, ``k4 = k2``. Returns the best gains, their value and the number
+    of evaluations."""
+    if symmetric:
+        start = None if warm_start is None else np.asarray(warm_start, dtype=float).reshape(2, 2).mean(axis=0)
+        x, fun, count = _differential_evolution(lambda pairs: objective(np.hstack([pairs, pairs])), low[:2], high[:2],
+                                                population, generations, seed, start)
+        return np.concatenate([x, x]), fun, count
     from scipy.optimize import differential_evolution
 
     seed, count = integer(seed, "seed", 0, MAX_SEED), 0
@@ -168,7 +196,7 @@ def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, popula
 
     init = "latinhypercube" if warm_start is None else warm_population(warm_start, low, high, population, seed)
     result = differential_evolution(
-        batch, list(zip(low, high)), popsize=max(1, population // 4), maxiter=generations, tol=1e-10,
+        batch, list(zip(low, high)), popsize=max(1, population // len(low)), maxiter=generations, tol=1e-10,
         seed=seed, vectorized=True, updating="deferred", polish=False, init=init,
     )
     return np.asarray(result.x, dtype=float), float(result.fun), count
@@ -236,6 +264,7 @@ def select_gains(
     delays_s: float | Sequence[float] | None = None,
     warm_start: GainDesign | None = None,
     method: str = "gradient",
+    symmetric: bool = False,
 ) -> GainDesign:
     """The Eq. 13 design without a whole Pareto front (the fast path of the studies).
 
@@ -272,6 +301,9 @@ def select_gains(
         The design at a neighbouring condition.
     method : {"gradient", "de"}
         the SQP on the exact sensitivities (default) or differential evolution.
+    symmetric : bool
+        Both actuators alike, ``k1 = k3`` and ``k2 = k4`` (two decision variables), as the paper's
+        single reported pair implies; the box must bound k1 and k3, k2 and k4 alike.
 
     Returns
     -------
@@ -283,7 +315,8 @@ def select_gains(
     ------
     ValueError
         An unknown method; a speed outside [1, 1500] km/h; gain bounds that are not finite or not
-        lower < upper; a negative or non-finite delay; a seed outside [0, 2**32 - 1].
+        lower < upper; a negative or non-finite delay; a seed outside [0, 2**32 - 1]; ``symmetric``
+        with a box that bounds the two actuators differently.
 
     Warns
     -----
@@ -302,7 +335,8 @@ def select_gains(
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
     best = minimum_zeta_max(params, speed_kmh, (low, high), method, seed, population, generations, threads,
-                            delays or None, warm_start=warm_start.gains_min if warm_start else None)
+                            delays or None, warm_start=warm_start.gains_min if warm_start else None,
+                            symmetric=symmetric)
     zeta_limit = real(zeta_limit, "zeta_limit")
     zeta_set = max(best.zeta_max, zeta_limit)
     gains, zeta, evaluations = np.asarray(best.gains), best.zeta_max, best.evaluations
@@ -314,7 +348,7 @@ def select_gains(
     def least_effort(target: float, start: np.ndarray, **options) -> tuple[np.ndarray, int]:
         if method == "gradient":
             candidate, _, count = gradient.least_effort(params, speed_kmh, low, high, target, start, delays, seed,
-                                                        threads, **options)
+                                                        threads, symmetric=symmetric, **options)
             return candidate, count
         scale = max_effort(low, high)
 
@@ -323,7 +357,7 @@ def select_gains(
             return np.sum(G**2, axis=1) / scale + 1e3 * excess
 
         candidate, _, count = _differential_evolution(penalised_effort, low, high, population, generations, seed,
-                                                      options.get("warm_start"))
+                                                      options.get("warm_start"), symmetric)
         return candidate, count
 
     if method == "gradient" and zeta_limit < best.zeta_max < zeta_limit + gradient.PROBE_MARGIN:

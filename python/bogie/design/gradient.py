@@ -56,16 +56,17 @@ PARALLEL_STARTS = 2
 
 
 def condition(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
-              delays_s: Sequence[float] = ()) -> _core.design.GainCondition:
+              delays_s: Sequence[float] = (), symmetric: bool = False) -> _core.design.GainCondition:
     """The C++ design condition: the bogie at ``speed_kmh``, the gain box, the design delays [s]
-    (their exact roots start from the CTA's of the delayed index's nodes, within its band)."""
+    (their exact roots start from the CTA's of the delayed index's nodes, within its band), and
+    whether both actuators share their gains (``k1 = k3``, ``k2 = k4``)."""
     from bogie.delay.cta import DEFAULT_BAND_HZ, DEFAULT_NODES
     from bogie.linear.stability import DEFAULT_NEUTRAL_TOLERANCE
 
     return _core.design.GainCondition(params._core, float(speed_kmh) / 3.6, [float(d) for d in delays_s],
                                       DEFAULT_NODES, 2 * np.pi * DEFAULT_BAND_HZ, _core.delay.CtaForm.reduced,
                                       DEFAULT_NEUTRAL_TOLERANCE, np.asarray(low, dtype=float),
-                                      np.asarray(high, dtype=float), MODES)
+                                      np.asarray(high, dtype=float), MODES, bool(symmetric))
 
 
 def mode_set(params: BogieParameters, speed_kmh: float, gains: Sequence[float], delays_s: Sequence[float] = (),
@@ -94,13 +95,24 @@ def _unit_sobol(count: int, seed: int) -> np.ndarray:
     return points
 
 
+def symmetric_gains(gains: np.ndarray) -> np.ndarray:
+    """Gains ``(..., 4)`` with both actuators alike: ``k3 = k1``, ``k4 = k2``."""
+    gains = np.array(gains, dtype=float)
+    gains[..., 2:] = gains[..., :2]
+    return gains
+
+
 def screened_starts(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
-                    delays_s: Sequence[float], seed: int, threads: int, count: int = SCREEN) -> np.ndarray:
+                    delays_s: Sequence[float], seed: int, threads: int, count: int = SCREEN,
+                    symmetric: bool = False) -> np.ndarray:
     """The :data:`SCREENED_STARTS` gains of least zeta_max among ``count`` quasi-random ones and the
-    paper's gains, by one batch of the index (the design's: worst case over the delays)."""
+    paper's gains, by one batch of the index (the design's: worst case over the delays); symmetric
+    ones with ``symmetric``."""
     from bogie.design.optimize import stability_index
 
     candidates = np.vstack([np.clip(PAPER_GAINS, low, high), quasi_random_starts(low, high, count, seed)])
+    if symmetric:
+        candidates = symmetric_gains(candidates)
     zeta = stability_index(params, speed_kmh, candidates, tuple(delays_s), threads)
     return candidates[np.argsort(zeta)[:SCREENED_STARTS]]
 
@@ -126,14 +138,15 @@ def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], list[tuple[np.
 
 def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
                  delays_s: Sequence[float] = (), seed: int = 1, threads: int = 0,
-                 warm_start: Sequence[float] | None = None) -> tuple[np.ndarray, float, int]:
+                 warm_start: Sequence[float] | None = None, symmetric: bool = False) -> tuple[np.ndarray, float, int]:
     """The least reachable zeta_max in the box: ``min t`` s.t. ``zeta_i(k) <= t``, from
-    ``warm_start``, the best screened gains (:func:`screened_starts`), then quasi-random ones.
+    ``warm_start``, the best screened gains (:func:`screened_starts`), then quasi-random ones;
+    ``symmetric``: over gains with ``k1 = k3``, ``k2 = k4`` (two variables).
 
     Returns the gains ``(4,)`` [N/m, N s/m, N/m, N s/m], their zeta_max [-] and the number of
     eigen-analyses spent (one per mode-set evaluation and design delay).
     """
-    problem = condition(params, speed_kmh, low, high, delays_s)
+    problem = condition(params, speed_kmh, low, high, delays_s, symmetric)
     per_evaluation = max(1, len(delays_s))
     spent = 0
 
@@ -144,7 +157,7 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
         return list(zip(gains, zeta.tolist()))
 
     count = SCREEN if warm_start is None else WARM_SCREEN
-    screened = screened_starts(params, speed_kmh, low, high, delays_s, seed, threads, count)
+    screened = screened_starts(params, speed_kmh, low, high, delays_s, seed, threads, count, symmetric)
     gains, zeta = _multistart(_starts([warm_start, *screened], low, high, seed), solve)
     return gains, zeta, spent + (count + 1) * per_evaluation
 
@@ -152,15 +165,16 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
 def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray, zeta_set: float,
                  feasible: np.ndarray, delays_s: Sequence[float] = (), seed: int = 1, threads: int = 0,
                  warm_start: Sequence[float] | None = None,
-                 multistart: bool = True) -> tuple[np.ndarray, float, int]:
+                 multistart: bool = True, symmetric: bool = False) -> tuple[np.ndarray, float, int]:
     """Eq. 13: ``min sum k_j^2`` s.t. ``zeta_i(k) <= zeta_set``, from ``feasible`` (gains that meet
     ``zeta_set``, such as the least-zeta design) and the other starts; without ``multistart``, from
-    ``feasible`` alone (a continuation: a front's next level from the last).
+    ``feasible`` alone (a continuation: a front's next level from the last); ``symmetric``: over
+    gains with ``k1 = k3``, ``k2 = k4`` (``feasible`` must be such gains).
 
     Returns the gains, their zeta_max and the eigen-analyses spent; the gains of least effort among
     the ends within :data:`FEASIBILITY` of ``zeta_set`` (``feasible`` itself when no end is better).
     """
-    problem = condition(params, speed_kmh, low, high, delays_s)
+    problem = condition(params, speed_kmh, low, high, delays_s, symmetric)
     effort_scale = float(np.sum(np.maximum(np.abs(low), np.abs(high)) ** 2))
     per_evaluation = max(1, len(delays_s))
     spent = 0
@@ -186,4 +200,4 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
 
 __all__ = ["AGREEMENT", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
            "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "condition", "least_effort",
-           "minimum_zeta", "mode_set", "quasi_random_starts", "screened_starts"]
+           "minimum_zeta", "mode_set", "quasi_random_starts", "screened_starts", "symmetric_gains"]

@@ -13,7 +13,7 @@ import numpy as np
 
 from bogie._internal.inputs import check_speed_kmh
 from bogie._internal.result import Result, new_axes
-from bogie.design.eq13 import METHODS, minimum_zeta_max
+from bogie.design.eq13 import METHODS, check_symmetric, minimum_zeta_max
 from bogie.design.optimize import DEFAULT_GAIN_BOUND, gain_bounds
 from bogie.linear.parameters import BogieParameters, check_conditions, field_names
 from bogie.sweep import Grid, Progress, run_sweep
@@ -35,7 +35,8 @@ def _design_point(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict
     speed = values.pop("speed_kmh", settings["speed_kmh"])
     params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     return minimum_zeta_max(params, speed, tuple(settings["bounds"]), settings["method"], settings["seed"],
-                            settings["population"], settings["generations"], threads=1).to_dict()
+                            settings["population"], settings["generations"], threads=1,
+                            symmetric=settings.get("symmetric", False)).to_dict()
 
 
 def design_sweep(
@@ -50,6 +51,7 @@ def design_sweep(
     generations: int = 300,
     executor=None,
     progress: Progress | None = None,
+    symmetric: bool = False,
 ):
     """The minimum zeta_max at every point of ``grid``, on the sweep engine (parallel, saved as it goes, resumable).
 
@@ -80,6 +82,8 @@ def design_sweep(
         Runs the points (default: a process pool on all cores).
     progress : callable, optional
         Called as ``progress(points done, points in the grid)``.
+    symmetric : bool
+        Both actuators alike (``k1 = k3``, ``k2 = k4``; :func:`bogie.design.eq13.minimum_zeta_max`).
 
     Returns
     -------
@@ -115,7 +119,9 @@ def design_sweep(
     settings = {"params": params.to_dict(), "speed_kmh": speed_kmh, "method": method,
                 "bounds": list(map(float, bounds)), "seed": int(seed), "population": int(population),
                 "generations": int(generations)}
-    gain_bounds(bounds)
+    low, high = gain_bounds(bounds)
+    if check_symmetric(symmetric, low, high, method):
+        settings["symmetric"] = True  # only then: stores made before the option resume unchanged
     check_conditions(params, grid.points())
     task = functools.partial(_design_point, settings=settings)
     header = {"task": "bogie.design.minimum_zeta_max", **settings}

@@ -24,6 +24,7 @@ class DesignMapsSettings(Settings):
     damping_ratios: tuple[float, ...] = tuple(maps.PAPER_DAMPING_RATIOS)  #: Fig. 2's xi_o [-]
     mass_effect_masses_kg: tuple[float, ...] = maps.MASS_EFFECT_MASSES_KG  #: Fig. 4's masses [kg]
     method: str = "gradient"  #: "gradient" (SQP on exact sensitivities), "de" (differential evolution) or "nsga2"
+    symmetric: bool = False  #: both actuators alike, k1 = k3 and k2 = k4 (gradient or de)
     population: int = 60
     generations: int = 300
 
@@ -112,7 +113,7 @@ def design_maps(
     out.mkdir(parents=True, exist_ok=True)
     bar = progress_or_silent(progress)
     options = dict(params=params, speed_kmh=settings.speed_kmh, method=settings.method, executor=executor,
-                   population=settings.population, generations=settings.generations)
+                   population=settings.population, generations=settings.generations, symmetric=settings.symmetric)
     with bar("Fig. 2 points") as callback:
         fig2 = maps.design_map(out / "fig2_store.jsonl", masses_kg=settings.masses_kg,
                                frequencies_hz=np.asarray(settings.frequencies_hz),
