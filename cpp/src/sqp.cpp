@@ -17,6 +17,8 @@ constexpr double kElasticWeight = 1e3;
 constexpr int kLineSearchSteps = 12;
 // The Armijo fraction of the merit function's predicted decrease that a step must achieve.
 constexpr double kArmijo = 0.1;
+// The largest condition number of B kept (its square root bounds the subproblem's amplification).
+constexpr double kMaxCondition = 1e8;
 
 Eigen::VectorXd violation(const Eigen::VectorXd& c) { return (-c).cwiseMax(0.0); }
 
@@ -35,7 +37,13 @@ void damped_bfgs(Eigen::MatrixXd& B, const Eigen::VectorXd& s, Eigen::VectorXd y
         sy = s.dot(y);
     }
     B += y * y.transpose() / sy - Bs * Bs.transpose() / sBs;
-    if (Eigen::LLT<Eigen::MatrixXd>(B).info() != Eigen::Success) B.setIdentity();
+    // Start afresh where B lost its positive definiteness to rounding, or became so ill-conditioned
+    // that the subproblem's reduction (by B's Cholesky factor) would lose the step's accuracy: the
+    // minimax problem's t has no curvature, and damping alone lets B's smallest eigenvalue fade.
+    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> spectrum(B, Eigen::EigenvaluesOnly);
+    const Eigen::VectorXd& values = spectrum.eigenvalues();
+    if (spectrum.info() != Eigen::Success || !(values(0) > values(values.size() - 1) / kMaxCondition))
+        B.setIdentity();
 }
 
 void check_problem(const Eigen::VectorXd& x0, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
@@ -167,7 +175,12 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
         Eigen::VectorXd bounds(m + 2 * n);
         bounds << -at.c, lower - x, x - upper;
         Eigen::VectorXd d, multipliers;
-        if (!solve_convex_qp(B, at.gradient, rows, bounds, d, multipliers)) {
+        bool consistent = solve_convex_qp(B, at.gradient, rows, bounds, d, multipliers);
+        if (!consistent && !B.isIdentity()) {  // perhaps B's conditioning, not the constraints: once more with I
+            B.setIdentity();
+            consistent = solve_convex_qp(B, at.gradient, rows, bounds, d, multipliers);
+        }
+        if (!consistent) {
             // Relaxed: one elastic variable s >= 0 added to every linearised constraint, at a cost.
             Eigen::MatrixXd G = Eigen::MatrixXd::Identity(n + 1, n + 1);
             G.topLeftCorner(n, n) = B;

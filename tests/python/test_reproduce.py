@@ -71,12 +71,16 @@ def test_the_smoke_reproduction_keeps_every_number_and_file(smoke):
     reference = json.loads((Path(__file__).parent / "data" / "smoke_reference.json").read_text(encoding="utf-8"))
     ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "agrees": r["agrees"]}
             for r in summary["headline"]}
-    # A spread of rounding (a flat curve's, below 1e-9) has no digits to keep: only its size.
+    # The verdicts exactly; the values to 1e-3 relative (a local minimum of the least zeta_max moves
+    # the 5th digit), and a spread of rounding (a flat curve's, below 1e-9) only by its size.
+    assert {k: r["agrees"] for k, r in ours.items()} == {k: r["agrees"] for k, r in reference["headline"].items()}
     for key, row in reference["headline"].items():
-        if row["ours"] is not None and abs(float(row["ours"])) < 1e-9 and key in ours:
-            assert ours[key]["ours"] is not None and abs(float(ours[key]["ours"])) < 1e-9, key
-            ours[key]["ours"] = row["ours"]
-    assert ours == reference["headline"]
+        mine = ours[key]["ours"]
+        assert (mine is None) == (row["ours"] is None), key
+        if row["ours"] is not None and abs(float(row["ours"])) < 1e-9:
+            assert abs(float(mine)) < 1e-9, (key, mine)
+        elif row["ours"] is not None:
+            assert float(mine) == pytest.approx(float(row["ours"]), rel=1e-3), (key, mine, row["ours"])
     for step, files in reference["files"].items():
         found = {f.name for f in (out / "steps" / step).iterdir() if not f.name.startswith(".")}
         assert found == set(files) | ADDED_FILES.get(step, set()), step

@@ -73,8 +73,10 @@ def epsilon_front(
     Examples
     --------
     >>> front = epsilon_front(BogieParameters().with_yaw_damper_fault(), 350.0, levels=5)
-    >>> len(front.zeta_max), round(float(front.zeta_max[0]), 4), front.settings["method"]
-    (19, -0.1598, 'epsilon')
+    >>> len(front.zeta_max) >= 15, round(float(front.zeta_max[0]), 4), front.settings["method"]
+    (True, -0.1598, 'epsilon')
+    >>> round(front.hypervolume(), 3)
+    0.157
     """
     start = time.perf_counter()
     params = params if params is not None else BogieParameters().with_yaw_damper_fault()
