@@ -143,3 +143,12 @@ def test_a_symmetric_design_sweep_records_paired_gains(tmp_path):
     assert gains.shape == (2, 4) and np.array_equal(gains[:, :2], gains[:, 2:])
     free = design_sweep(Grid({"oscillator_mass": [10.0, 850.0]}), tmp_path / "free.jsonl")
     assert np.all(result.array("zeta_max") >= free.array("zeta_max") - 1e-9)
+
+
+def test_an_eq13_end_stalled_at_a_kink_is_continued_to_a_feasible_design():
+    # 350 km/h, 15 ms, 5 Hz / 0.35: every start's SQP stalled 6e-6 to 1.6e-3 above -0.15 (the line
+    # search fails at a kink of the modes), and the design fell back to the least-zeta gains (effort
+    # 2.1e10). Continued with the limit tightened by twice the excess, it meets -0.15 at 0.56e9.
+    params = FAULT.replace(oscillator_frequency=5.0, oscillator_damping_ratio=0.35)
+    design = select_gains(params, 350.0, delays_s=0.015, threads=1)
+    assert design.zeta_max <= -0.15 + 1e-6 and design.effort < 1e9

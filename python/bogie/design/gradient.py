@@ -45,6 +45,10 @@ WARM_SCREEN = 32
 MINIMUM_ITERATIONS, EFFORT_ITERATIONS = 300, 100
 #: A design may exceed zeta_set by this much (as the DE path's).
 FEASIBILITY = 1e-6
+#: An Eq. 13 end above zeta_set by more than FEASIBILITY but at most this is continued once with a
+#: tighter limit (a stall at a kink of the modes: at 350 km/h, 15 ms, 5 Hz / 0.35 every start ended
+#: 6e-6 to 1.6e-3 above -0.15).
+BACK_OFF_WINDOW = 5e-3
 #: Two ends agree when their objectives (zeta, or effort relative to the box's largest) differ by less.
 AGREEMENT = 1e-7
 #: Eq. 13 asks whether the limit is reachable after all where the least zeta_max found lies less
@@ -179,11 +183,22 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     per_evaluation = max(1, len(delays_s))
     spent = 0
 
-    def solve(chunk):
+    def run(target, starts):
         nonlocal spent
-        gains, zeta, _, evaluations, _ = _core.design.least_effort_solutions(problem, zeta_set, chunk,
+        gains, zeta, _, evaluations, _ = _core.design.least_effort_solutions(problem, target, starts,
                                                                              EFFORT_ITERATIONS, threads)
         spent += int(evaluations.sum()) * per_evaluation
+        return gains, zeta
+
+    def solve(chunk):
+        gains, zeta = run(zeta_set, chunk)
+        # An end stalled just outside the limit (at a kink of the modes, where the line search
+        # fails) is continued once with the limit tightened by twice its excess.
+        for i in np.flatnonzero((zeta > zeta_set + FEASIBILITY) & (zeta <= zeta_set + BACK_OFF_WINDOW)):
+            tighter = max(zeta_set - 2.0 * (zeta[i] - zeta_set), -1.0)
+            retried, retried_zeta = run(tighter, gains[i][np.newaxis])
+            if retried_zeta[0] <= zeta_set + FEASIBILITY:
+                gains[i], zeta[i] = retried[0], retried_zeta[0]
         return [(g, float(np.sum(g**2)) / effort_scale) if z <= zeta_set + FEASIBILITY else None
                 for g, z in zip(gains, zeta)]
 
@@ -198,6 +213,6 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     return best, zeta, spent + per_evaluation
 
 
-__all__ = ["AGREEMENT", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
+__all__ = ["AGREEMENT", "BACK_OFF_WINDOW", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
            "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "condition", "least_effort",
            "minimum_zeta", "mode_set", "quasi_random_starts", "screened_starts", "symmetric_gains"]
