@@ -59,6 +59,8 @@ add_library(bogie_core STATIC
 target_include_directories(bogie_core PUBLIC cpp/include)
 target_link_libraries(bogie_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(bogie_core PRIVATE -Wall -Wextra -Wpedantic)
+# Eigen's headers are most of every translation unit's compile time: parsed once.
+target_precompile_headers(bogie_core PRIVATE <Eigen/Dense> <complex> <vector>)
 
 if(BOGIE_BUILD_PYTHON)
   find_package(pybind11 CONFIG REQUIRED)

@@ -37,7 +37,8 @@ build=build/ctest-sanitize
 cmake -S . -B "$build" -G Ninja -DBOGIE_BUILD_TESTS=ON -DPython_EXECUTABLE="$PWD/$venv/bin/python" \
   -DCMAKE_BUILD_TYPE=Debug -DBOGIE_SANITIZE=ON >/dev/null
 cmake --build "$build" --parallel "$jobs"
-ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure
+ASAN_OPTIONS=detect_leaks=1 UBSAN_OPTIONS=print_stacktrace=1 ctest --test-dir "$build" --output-on-failure \
+  --parallel "$jobs"
 
 echo "== Python tests"
 "$venv/bin/python" -m pytest -q

@@ -17,7 +17,8 @@ constexpr double kElasticWeight = 1e3;
 constexpr int kLineSearchSteps = 12;
 // The Armijo fraction of the merit function's predicted decrease that a step must achieve.
 constexpr double kArmijo = 0.1;
-// The largest condition number of B kept (its square root bounds the subproblem's amplification).
+// The largest condition number of B kept (1-norm estimate; its square root bounds the subproblem's
+// amplification).
 constexpr double kMaxCondition = 1e8;
 
 Eigen::VectorXd violation(const Eigen::VectorXd& c) { return (-c).cwiseMax(0.0); }
@@ -40,10 +41,8 @@ void damped_bfgs(Eigen::MatrixXd& B, const Eigen::VectorXd& s, Eigen::VectorXd y
     // Start afresh where B lost its positive definiteness to rounding, or became so ill-conditioned
     // that the subproblem's reduction (by B's Cholesky factor) would lose the step's accuracy: the
     // minimax problem's t has no curvature, and damping alone lets B's smallest eigenvalue fade.
-    const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> spectrum(B, Eigen::EigenvaluesOnly);
-    const Eigen::VectorXd& values = spectrum.eigenvalues();
-    if (spectrum.info() != Eigen::Success || !(values(0) > values(values.size() - 1) / kMaxCondition))
-        B.setIdentity();
+    const Eigen::LLT<Eigen::MatrixXd> llt(B);
+    if (llt.info() != Eigen::Success || !(llt.rcond() > 1.0 / kMaxCondition)) B.setIdentity();
 }
 
 void check_problem(const Eigen::VectorXd& x0, const Eigen::VectorXd& lower, const Eigen::VectorXd& upper) {
