@@ -40,6 +40,8 @@ constexpr const char* kReturns =
 }  // namespace
 
 void bind_design(py::module_& m) {
+    m.attr("FEASIBILITY") = kDesignFeasibility;
+    m.attr("BACK_OFF_WINDOW") = kBackOffWindow;
     py::class_<GainCondition>(m, "GainCondition",
                               "One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the "
                               "delayed roots' CTA (nodes, band [rad/s], form), the gain box, the modes per delay and "

@@ -19,12 +19,12 @@ namespace {
 // 4 gains' sum of scale^2, count_j the gains variable j sets.
 struct Variables {
     Eigen::MatrixXd P;  // 4 x m, entries 0 or 1
-    Eigen::VectorXd scale, low, high, weight;
+    Eigen::VectorXd scale, low, high, count, weight;
 
     Eigen::Index size() const { return P.cols(); }
     Eigen::Vector4d gains(const Eigen::VectorXd& u) const { return P * scale.cwiseProduct(u.head(size())); }
-    Eigen::VectorXd scaled(const Eigen::Vector4d& gains) const {  // least squares: the pairs' mean
-        return (P.transpose() * P).ldlt().solve(P.transpose() * gains).cwiseQuotient(scale);
+    Eigen::VectorXd scaled(const Eigen::Vector4d& gains) const {  // the mean of the gains a variable sets
+        return (P.transpose() * gains).cwiseQuotient(count).cwiseQuotient(scale);
     }
 };
 
@@ -37,8 +37,8 @@ Variables variables_of(const GainCondition& c) {
     v.scale = box.head(m);
     v.low = c.low.head(m).cwiseQuotient(v.scale);
     v.high = c.high.head(m).cwiseQuotient(v.scale);
-    const Eigen::VectorXd count = v.P.colwise().sum().transpose();
-    v.weight = 2.0 * count.cwiseProduct(v.scale.cwiseAbs2()) / box.squaredNorm();
+    v.count = v.P.colwise().sum().transpose();
+    v.weight = 2.0 * v.count.cwiseProduct(v.scale.cwiseAbs2()) / box.squaredNorm();
     return v;
 }
 
@@ -163,22 +163,37 @@ std::vector<GainSolution> least_zeta_solutions(const GainCondition& c, const Eig
     });
 }
 
-// u: min effort(u) s.t. zeta_set - zeta_i(P s u) >= 0.
+// u: min effort(u) s.t. target - zeta_i(P s u) >= 0. An end stalled just above zeta_set (the line
+// search fails at a kink of the modes: coalescing modes, a mode at the band's edge) is continued
+// once from where it stopped with the target tightened by twice its excess.
 std::vector<GainSolution> least_effort_solutions(const GainCondition& c, double zeta_set,
                                                  const Eigen::MatrixXd& starts, int max_iterations, int threads) {
     validate(c);
     check_in_range("zeta_set", zeta_set, closed(-1.0, 1.0));
     check_starts(starts, max_iterations);
     const Variables v = variables_of(c);
-    const auto objective = [&](const Eigen::VectorXd& u, SqpEvaluation& e) {
-        e.f = 0.5 * v.weight.dot(u.cwiseAbs2());
-        e.gradient = v.weight.cwiseProduct(u);
-        e.c = (zeta_set - e.c.array()).matrix();
-        e.jacobian = -e.jacobian;
+    const auto solve_to = [&](double target, const Eigen::VectorXd& u0) {
+        const auto objective = [&](const Eigen::VectorXd& u, SqpEvaluation& e) {
+            e.f = 0.5 * v.weight.dot(u.cwiseAbs2());
+            e.gradient = v.weight.cwiseProduct(u);
+            e.c = (target - e.c.array()).matrix();
+            e.jacobian = -e.jacobian;
+        };
+        const auto zeta_max = [&](const Eigen::VectorXd&, const SqpEvaluation& e) { return target - e.c.minCoeff(); };
+        return solve(c, v, u0, v.low, v.high, max_iterations, objective, zeta_max);
     };
-    const auto zeta_max = [&](const Eigen::VectorXd&, const SqpEvaluation& e) { return zeta_set - e.c.minCoeff(); };
     return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
-        return solve(c, v, v.scaled(start), v.low, v.high, max_iterations, objective, zeta_max);
+        GainSolution end = solve_to(zeta_set, v.scaled(start));
+        const double excess = end.zeta_max - zeta_set;
+        if (excess > kDesignFeasibility && excess <= kBackOffWindow) {
+            GainSolution retried = solve_to(std::max(zeta_set - 2.0 * excess, -1.0), v.scaled(end.gains));
+            retried.iterations += end.iterations;
+            retried.evaluations += end.evaluations;
+            if (retried.zeta_max <= zeta_set + kDesignFeasibility) return retried;
+            end.iterations = retried.iterations;
+            end.evaluations = retried.evaluations;
+        }
+        return end;
     });
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -164,6 +163,9 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
     Eigen::MatrixXd B = Eigen::MatrixXd::Identity(n, n);
     Eigen::VectorXd rho = Eigen::VectorXd::Zero(m), lambda = Eigen::VectorXd::Zero(m);
     const auto merit = [&](const SqpEvaluation& e) { return e.f + rho.dot(violation(e.c)); };
+    const auto meets_constraints = [&](const SqpEvaluation& e) {
+        return largest(violation(e.c)) <= options.feasibility;
+    };
     // The subproblem's rows: the linearised constraints, then the bounds of the step.
     Eigen::MatrixXd rows(m + 2 * n, n);
     rows.bottomRows(2 * n) << Eigen::MatrixXd::Identity(n, n), -Eigen::MatrixXd::Identity(n, n);
@@ -198,8 +200,7 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
         lambda = multipliers.head(m);
         for (Eigen::Index i = 0; i < m; ++i)
             rho(i) = std::max(std::abs(lambda(i)), 0.5 * (rho(i) + std::abs(lambda(i))));
-        const bool feasible = largest(violation(at.c)) <= options.feasibility;
-        if (d.norm() < options.tolerance && feasible) {
+        if (d.norm() < options.tolerance && meets_constraints(at)) {
             result.converged = true;
             break;
         }
@@ -231,8 +232,7 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
         x = x_trial;
         at = std::move(trial);
         damped_bfgs(B, s, y);
-        if ((change < options.tolerance || s.norm() < options.tolerance) &&
-            largest(violation(at.c)) <= options.feasibility) {
+        if ((change < options.tolerance || s.norm() < options.tolerance) && meets_constraints(at)) {
             result.converged = true;
             break;
         }

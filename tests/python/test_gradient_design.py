@@ -95,7 +95,11 @@ def test_modes_missing_from_the_band_are_constraints_that_hold(monkeypatch):
     from bogie.design import gradient
 
     monkeypatch.setattr(gradient, "MODES", 40)  # more than the 60 Hz band holds
-    zeta, slope = gradient.mode_set(FAULT, 350.0, [1858.0, 40630.0, 1858.0, 40630.0], (0.015,))
+    from bogie import _core
+
+    box = np.full(4, 1e5)
+    zeta, slope = _core.design.mode_set(gradient.condition(FAULT, 350.0, -box, box, (0.015,)),
+                                        np.array([1858.0, 40630.0, 1858.0, 40630.0]))
     assert zeta.shape == (40,) and slope.shape == (40, 4)
     assert np.any(zeta == -1.0) and np.all(slope[zeta == -1.0] == 0.0) and np.all(np.isfinite(zeta))
     gains, zeta_min, _ = gradient.minimum_zeta(FAULT, 350.0, np.full(4, -1e5), np.full(4, 1e5), (0.015,))
@@ -152,3 +156,18 @@ def test_an_eq13_end_stalled_at_a_kink_is_continued_to_a_feasible_design():
     params = FAULT.replace(oscillator_frequency=5.0, oscillator_damping_ratio=0.35)
     design = select_gains(params, 350.0, delays_s=0.015, threads=1)
     assert design.zeta_max <= -0.15 + 1e-6 and design.effort < 1e9
+
+
+def test_the_core_continues_stalled_eq13_ends():
+    # The same condition in the core: from no gains, the least-zeta gains and the paper's, every
+    # end stalled above -0.15 before the continuation; now the one from no gains meets it.
+    from bogie import PAPER_GAINS, _core
+    from bogie.design import gradient
+
+    box = np.full(4, 1e5)
+    problem = gradient.condition(FAULT.replace(oscillator_frequency=5.0, oscillator_damping_ratio=0.35), 350.0,
+                                 -box, box, (0.015,))
+    least_zeta = [99999.99999999999, -7323.022442834862, -99999.99999999987, 37455.96538374353]
+    _, zeta, _, _, _ = _core.design.least_effort_solutions(problem, -0.15, np.array([np.zeros(4), least_zeta,
+                                                                                     PAPER_GAINS]), 100, 1)
+    assert zeta[0] <= -0.15 + gradient.FEASIBILITY  # was -0.14994 without the continuation

@@ -21,6 +21,14 @@
 
 namespace bogie {
 
+// An Eq. 13 design may exceed zeta_set by this much (the SQP's ends are judged by it, as the DE
+// path's designs).
+inline constexpr double kDesignFeasibility = 1e-6;
+// An Eq. 13 end above zeta_set by more than kDesignFeasibility and at most this is continued once
+// with a tighter target (at 350 km/h, 15 ms, 5 Hz / 0.35 every start had stalled 6e-6 to 1.6e-3
+// above -0.15, and the design fell back to the least-zeta gains).
+inline constexpr double kBackOffWindow = 5e-3;
+
 struct GainCondition {
     BogieParameters params;
     double speed = 0.0;          // [m/s]

@@ -8,7 +8,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['GainCondition', 'least_effort_solutions', 'least_zeta_solutions', 'mode_set']
+__all__: list[str] = ['BACK_OFF_WINDOW', 'FEASIBILITY', 'GainCondition', 'least_effort_solutions', 'least_zeta_solutions', 'mode_set']
 class GainCondition:
     """
     One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the delayed roots' CTA (nodes, band [rad/s], form), the gain box, the modes per delay and whether both actuators have the same gains (k1 = k3, k2 = k4).
@@ -27,3 +27,5 @@ def mode_set(condition: GainCondition, gains: typing.Annotated[numpy.typing.Arra
     """
     The condition's mode set at gains: (zeta (m,), d zeta / dk (m, 4)), every design delay's modes.
     """
+BACK_OFF_WINDOW: float = 0.005
+FEASIBILITY: float = 1e-06

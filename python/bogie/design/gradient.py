@@ -22,7 +22,7 @@ number while modes swap ranks); a delay with fewer in its band fills the rest wi
 from __future__ import annotations
 
 import functools
-from typing import Callable, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -43,12 +43,12 @@ SCREENED_STARTS = 3
 WARM_SCREEN = 32
 #: SQP iterations per start: the least zeta_max (a minimax problem, slower), the least effort.
 MINIMUM_ITERATIONS, EFFORT_ITERATIONS = 300, 100
-#: A design may exceed zeta_set by this much (as the DE path's).
-FEASIBILITY = 1e-6
-#: An Eq. 13 end above zeta_set by more than FEASIBILITY but at most this is continued once with a
-#: tighter limit (a stall at a kink of the modes: at 350 km/h, 15 ms, 5 Hz / 0.35 every start ended
-#: 6e-6 to 1.6e-3 above -0.15).
-BACK_OFF_WINDOW = 5e-3
+#: A design may exceed zeta_set by this much (as the DE path's); the core's constant.
+FEASIBILITY: float = _core.design.FEASIBILITY
+#: An Eq. 13 end above zeta_set by more than FEASIBILITY but at most this is continued once, in the
+#: core, with a tighter limit (a stall at a kink of the modes: at 350 km/h, 15 ms, 5 Hz / 0.35 every
+#: start had ended 6e-6 to 1.6e-3 above -0.15).
+BACK_OFF_WINDOW: float = _core.design.BACK_OFF_WINDOW
 #: Two ends agree when their objectives (zeta, or effort relative to the box's largest) differ by less.
 AGREEMENT = 1e-7
 #: Eq. 13 asks whether the limit is reachable after all where the least zeta_max found lies less
@@ -71,14 +71,6 @@ def condition(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: 
                                       DEFAULT_NODES, 2 * np.pi * DEFAULT_BAND_HZ, _core.delay.CtaForm.reduced,
                                       DEFAULT_NEUTRAL_TOLERANCE, np.asarray(low, dtype=float),
                                       np.asarray(high, dtype=float), MODES, bool(symmetric))
-
-
-def mode_set(params: BogieParameters, speed_kmh: float, gains: Sequence[float], delays_s: Sequence[float] = (),
-             bound: float = 1e5) -> tuple[np.ndarray, np.ndarray]:
-    """The constraints' modes at ``gains``: zeta ``(m,)`` and d zeta / dk ``(m, 4)`` of the
-    :data:`MODES` least damped per design delay (missing ones: ``zeta = -1``, no gradient)."""
-    box = np.full(4, float(bound))
-    return _core.design.mode_set(condition(params, speed_kmh, -box, box, delays_s), np.asarray(gains, dtype=float))
 
 
 def quasi_random_starts(low: np.ndarray, high: np.ndarray, count: int, seed: int) -> np.ndarray:
@@ -126,11 +118,11 @@ def _starts(named: Sequence[Sequence[float] | None], low: np.ndarray, high: np.n
     return np.vstack(rows + [quasi_random_starts(low, high, RANDOM_STARTS, seed)])
 
 
-def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], list[tuple[np.ndarray, float] | None]]):
+def _multistart(starts: np.ndarray, solve: Callable[[np.ndarray], list[tuple[Any, float] | None]]):
     """The best of ``solve(chunk)`` (per start an end and its objective, or None when infeasible)
     over the starts :data:`PARALLEL_STARTS` at a time, stopping once two ends agree with the best
     to :data:`AGREEMENT`."""
-    ends: list[tuple[np.ndarray, float]] = []
+    ends: list[tuple[Any, float]] = []
     for first in range(0, len(starts), PARALLEL_STARTS):
         ends += [end for end in solve(starts[first:first + PARALLEL_STARTS]) if end is not None]
         if ends:
@@ -183,36 +175,25 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     per_evaluation = max(1, len(delays_s))
     spent = 0
 
-    def run(target, starts):
+    def solve(chunk):
         nonlocal spent
-        gains, zeta, _, evaluations, _ = _core.design.least_effort_solutions(problem, target, starts,
+        gains, zeta, _, evaluations, _ = _core.design.least_effort_solutions(problem, zeta_set, chunk,
                                                                              EFFORT_ITERATIONS, threads)
         spent += int(evaluations.sum()) * per_evaluation
-        return gains, zeta
-
-    def solve(chunk):
-        gains, zeta = run(zeta_set, chunk)
-        # An end stalled just outside the limit (at a kink of the modes, where the line search
-        # fails) is continued once with the limit tightened by twice its excess.
-        for i in np.flatnonzero((zeta > zeta_set + FEASIBILITY) & (zeta <= zeta_set + BACK_OFF_WINDOW)):
-            tighter = max(zeta_set - 2.0 * (zeta[i] - zeta_set), -1.0)
-            retried, retried_zeta = run(tighter, gains[i][np.newaxis])
-            if retried_zeta[0] <= zeta_set + FEASIBILITY:
-                gains[i], zeta[i] = retried[0], retried_zeta[0]
-        return [(g, float(np.sum(g**2)) / effort_scale) if z <= zeta_set + FEASIBILITY else None
-                for g, z in zip(gains, zeta)]
+        return [((g, z), float(np.sum(g**2)) / effort_scale) if z <= zeta_set + FEASIBILITY else None
+                for g, z in zip(gains, zeta.tolist())]
 
     # No gains first: where the bogie without feedback already meets zeta_set, that is the design.
     starts = (_starts([np.zeros(4), warm_start, feasible, PAPER_GAINS], low, high, seed) if multistart
               else np.asarray(feasible, dtype=float)[np.newaxis])
     found = _multistart(starts, solve)
-    best = np.asarray(feasible, dtype=float)
-    if found is not None and found[1] * effort_scale < float(np.sum(best**2)):
-        best = found[0]
-    zeta = float(np.max(_core.design.mode_set(problem, best)[0]))
-    return best, zeta, spent + per_evaluation
+    start = np.asarray(feasible, dtype=float)
+    if found is not None and found[1] * effort_scale < float(np.sum(start**2)):
+        (gains, zeta), _ = found
+        return gains, zeta, spent
+    return start, float(np.max(_core.design.mode_set(problem, start)[0])), spent + per_evaluation
 
 
 __all__ = ["AGREEMENT", "BACK_OFF_WINDOW", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
            "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "condition", "least_effort",
-           "minimum_zeta", "mode_set", "quasi_random_starts", "screened_starts", "symmetric_gains"]
+           "minimum_zeta", "quasi_random_starts", "screened_starts", "symmetric_gains"]
