@@ -3,9 +3,10 @@ import json
 import numpy as np
 import pytest
 
-from bogie import BogieParameters
+from bogie import PAPER_GAINS, BogieParameters
 from bogie.cli import main
 from bogie.delay import delayed_zeta_max
+from bogie.linear.stability import zeta_max
 from bogie.studies.delay_sweeps import delay_map, delay_study, robustness
 from bogie.design import select_gains
 
@@ -20,6 +21,17 @@ def test_warm_started_delay_row_matches_cold_selection(tmp_path):
     assert np.allclose(study.zeta_max[0, 0], cold, atol=1e-3)
     # The paper: with gains chosen for the delay, delays up to 20 ms hardly change zeta_max at 350 km/h.
     assert np.ptp(study.zeta_max[0, 0]) < 0.01
+    # The other readings: the uncapped least zeta_max is never above the capped Eq. 13 design, and
+    # each is what its definition says (a cold search; the paper's gains evaluated directly).
+    assert np.all(study.zeta_least <= study.zeta_max + 1e-9)
+    assert np.all(study.zeta_least[0, 0] < -0.15 - 1e-3)  # reachable below zeta_set: capped differs
+    assert np.allclose(study.zeta_least[0, 0], [select_gains(FAULT, 350.0, delays_s=d or None).zeta_min
+                                                for d in delays], atol=1e-3)
+    assert np.allclose(study.zeta_max[0, 0], -0.15, atol=1e-5)
+    paper = [delayed_zeta_max(FAULT, 350.0, PAPER_GAINS, d) if d else zeta_max(FAULT, 350.0, PAPER_GAINS)
+             for d in delays]
+    assert study.zeta_paper_gains[0, 0] == pytest.approx(paper, abs=1e-6)
+    assert study.gains_least.shape == (1, 1, 3, 4)
 
 
 def test_undelayed_gains_lose_their_margin_with_delay(tmp_path):
@@ -28,6 +40,9 @@ def test_undelayed_gains_lose_their_margin_with_delay(tmp_path):
     design = select_gains(FAULT, 350.0, method="gradient")  # the study's method
     assert study.zeta_max[0, 0, 1] == pytest.approx(delayed_zeta_max(FAULT, 350.0, design.gains, 0.015), abs=1e-9)
     assert study.zeta_max[0, 0, 1] > study.zeta_max[0, 0, 0] + 0.03
+    # The least zeta_max is still searched at each delay (it does not follow the fixed gains).
+    assert study.zeta_least[0, 0, 1] < study.zeta_max[0, 0, 1] - 0.03
+    assert study.zeta_least[0, 0, 1] == pytest.approx(select_gains(FAULT, 350.0, delays_s=0.015).zeta_min, abs=1e-3)
 
 
 def test_delay_study_bad_input(tmp_path):
@@ -70,6 +85,10 @@ def test_fig_7_map_rows_and_trend(tmp_path):
     # zeta_set = -0.15 exactly, to 1e-12, when both can); with 15 ms it is harmful.
     assert result.zeta_max[0, 0, 0, 1] <= result.zeta_max[0, 0, 0, 0] + 1e-9
     assert result.zeta_max[0, 1, 0, 1] > result.zeta_max[0, 0, 0, 1] + 0.01
+    assert np.all(result.zeta_least <= result.zeta_max + 1e-9)
+    fixed = [delayed_zeta_max(FAULT.replace(oscillator_frequency=f, oscillator_damping_ratio=0.9), 350.0,
+                              PAPER_GAINS, 0.015) for f in (2.0, 9.0)]
+    assert result.zeta_paper_gains[0, 1, 0] == pytest.approx(fixed, abs=1e-9)
 
 
 def test_fig_8_robustness_evaluates_one_design(tmp_path):

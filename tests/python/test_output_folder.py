@@ -89,3 +89,21 @@ def test_a_refused_rerun_says_which_setting_differs(tmp_path):
     (tmp_path / "reproduce.json").write_text("{", encoding="utf-8")
     with pytest.raises(ValueError, match="reproduce.json cannot be read"):
         reproduce(tmp_path, level="smoke", only=["linear"], runner=_failing)
+
+
+def test_a_step_of_an_older_results_version_is_rerun_with_its_stores_set_aside(tmp_path):
+    from bogie.reproduce import RESULTS_VERSION, steps
+
+    fig5 = next(s for s in steps("smoke") if s.name == "fig5")
+    folder = tmp_path / "steps" / "fig5"
+    folder.mkdir(parents=True)
+    old = '{"sweep": {"task": "an older layout"}}\n{"point": {}, "result": {}}\n'
+    (folder / "fig5_store.jsonl").write_text(old)
+    (folder / "done.json").write_text(json.dumps({"command": fig5.shown(), "seconds": 1.0,
+                                                  "results_version": RESULTS_VERSION - 1}))
+    seen = []
+    reproduce(tmp_path, level="smoke", only=["fig5"],
+              runner=lambda step, params, out: seen.append(sorted(p.name for p in out.iterdir())))
+    # The step ran again, without the old store in its way, and the old store is kept.
+    assert seen == [["done.json", f"fig5_store.v{RESULTS_VERSION - 1}.jsonl"]]
+    assert (folder / f"fig5_store.v{RESULTS_VERSION - 1}.jsonl").read_text() == old

@@ -19,12 +19,13 @@ COMMAND = [sys.executable, "-m", "bogie.cli", "reproduce", "--smoke"]
 #: Every headline number the reproduction states (a missing one fails).
 HEADLINE_KEYS = {
     "critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "fig2-best-suspension", "fig4-mass",
-    "front-min-10kg", "front-min-850kg", "eq13-zeta", "eq13-k1", "eq13-k2", "fig5-mass-500", "fig5-350-flat",
+    "front-min-10kg", "front-min-850kg", "eq13-k1", "eq13-k2", "fig5-mass-500", "fig5-350-flat",
     "fig5-long-delays-500", "worst-delay", "fig6-20-40ms", "fig7-best-f-200", "fig7-best-f-350", "fig7-best-f-500", "fig8-best-speed", "fig8-best-conicity",
     "fig8-yaw-damping", "fig9-9hz-15ms", "critical-5hz-15ms", "fig10-fault-hunts", "fig10-5hz-converges",
     "fig10-15ms-worse", "fig10-9hz-unstable", "fig11-passive-nofault", "fig11-passive-fault", "fig11-5hz-0.5-0ms",
     "fig11-5hz-0.5-15ms", "fig11-7hz-0.5-0ms", "fig11-7hz-0.5-15ms", "fig11-9hz-0.5-0ms", "fig11-9hz-0.5-15ms",
-    "fig11-offsets-passive-nofault", "fig11-offsets-passive-fault",
+    "fig11-offsets-passive-nofault", "fig11-offsets-passive-fault", "fig11-brute-passive-nofault",
+    "fig11-brute-passive-fault",
 }
 
 
@@ -51,7 +52,11 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
     assert {r["key"] for r in rows} == HEADLINE_KEYS and len(rows) == len(HEADLINE_KEYS)
     for r in rows:
         assert r["ours"] is not None and math.isfinite(r["ours"]), r
-        assert r["agrees"] or r["reason"], f"{r['key']} differs without a reason"
+        assert r["verdict"] != "differs" or r["reason"], f"{r['key']} differs without a reason"
+        assert r["verdict"] != "not testable" or r["note"], f"{r['key']} is not testable without saying why"
+        if r["alternatives"]:  # the verdict is that of the reading it names
+            used = {a["name"]: a for a in r["alternatives"]}[r["reading"]]
+            assert (used["ours"], used["verdict"]) == (r["ours"], r["verdict"]), r["key"]
         if r["paper"] is not None:
             assert r["difference"] == pytest.approx(r["ours"] - r["paper"])
     # The linear numbers do not depend on the grids: the default bogie's, as in docs/paper-comparison.md.
@@ -60,20 +65,16 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
     assert by_key["critical-5hz-15ms"]["ours"] == pytest.approx(401.5, abs=0.1)
 
 
-#: Files the result protocol added to a step (a result's JSON file where the study wrote none before).
-ADDED_FILES = {"cta-accuracy": {"cta_accuracy.json"}}
-
-
 def test_the_smoke_reproduction_keeps_every_number_and_file(smoke):
     # tests/python/data/smoke_reference.json: the smoke reproduction before the redesign of issue 13,
     # its headline values since the gradient designs of issue 14 (its "about" says what changed).
     out, summary = smoke
     reference = json.loads((Path(__file__).parent / "data" / "smoke_reference.json").read_text(encoding="utf-8"))
-    ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "agrees": r["agrees"]}
+    ours = {r["key"]: {"ours": None if r["ours"] is None else f"{r['ours']:.4g}", "verdict": r["verdict"]}
             for r in summary["headline"]}
     # The verdicts exactly; the values to 1e-3 relative (a local minimum of the least zeta_max moves
     # the 5th digit), and a spread of rounding (a flat curve's, below 1e-9) only by its size.
-    assert {k: r["agrees"] for k, r in ours.items()} == {k: r["agrees"] for k, r in reference["headline"].items()}
+    assert {k: r["verdict"] for k, r in ours.items()} == {k: r["verdict"] for k, r in reference["headline"].items()}
     for key, row in reference["headline"].items():
         mine = ours[key]["ours"]
         assert (mine is None) == (row["ours"] is None), key
@@ -83,7 +84,7 @@ def test_the_smoke_reproduction_keeps_every_number_and_file(smoke):
             assert float(mine) == pytest.approx(float(row["ours"]), rel=1e-3), (key, mine, row["ours"])
     for step, files in reference["files"].items():
         found = {f.name for f in (out / "steps" / step).iterdir() if not f.name.startswith(".")}
-        assert found == set(files) | ADDED_FILES.get(step, set()), step
+        assert found == set(files), step
 
 
 def test_the_html_report_is_self_contained_and_complete(smoke):
@@ -155,13 +156,14 @@ def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
     params.write_text("equivalent_conicity = 0.25\n", encoding="utf-8")
     refused = _run("--params", str(params), "--out", str(out))
     assert refused.returncode == 2 and "other parameters" in refused.stderr
-    other = _run("--params", str(params), "--only", "linear", "critical-15ms", "--out", str(tmp_path / "c"))
+    other = _run("--params", str(params), "--only", "linear", "gain-choices", "--out", str(tmp_path / "c"))
     assert other.returncode == 0, other.stderr[-3000:]
     summary = json.loads((tmp_path / "c" / "summary.json").read_text(encoding="utf-8"))
     assert summary["parameters"]["equivalent_conicity"] == 0.25
     ours = {r["key"]: r["ours"] for r in summary["headline"]}
     theirs = {r["key"]: r["ours"] for r in reference["headline"]}
-    assert set(ours) == {"critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "critical-5hz-15ms"}
+    assert set(ours) == {"critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "critical-5hz-15ms", "eq13-k1",
+                         "eq13-k2", "fig9-9hz-15ms"}
     assert all(abs(ours[k] - theirs[k]) > 1e-3 * abs(theirs[k]) for k in ours)
     unknown = _run("--only", "fig99", "--out", str(tmp_path / "d"))
     assert unknown.returncode == 2 and "unknown steps" in unknown.stderr
@@ -193,3 +195,20 @@ def test_a_failed_step_is_reported_and_retried(tmp_path):
     errors = {s.name: s.error or "" for s in summary.steps}
     assert "ZeroDivisionError: a bug (a bug in bogie" in errors["linear"]
     assert errors["critical-15ms"].startswith("reading the results")  # it ran (and wrote nothing) after the bug
+
+
+#: Numbers a reason may cite that are names or settings, not values of ours: Eq. 13, reference [21],
+#: the design speed of 350 km/h, zeta_set = -0.15.
+NAMED_NUMBERS = {"13", "21", "350", "-0.15"}
+NUMBER = re.compile(r"(?<![\w.])[-+]?\d+(?:[.,]\d+)*(?:e[-+]?\d+)?")
+
+
+def test_no_reason_cites_a_number_that_is_not_the_rows_own(smoke):
+    # A reason says why a row differs; a value of ours in it would be one the row does not show
+    # (the old "near 2-4 Hz" against a row's 6.5 Hz). Values belong to the row's note, made from its data.
+    _, summary = smoke
+    for r in summary["headline"]:
+        own = set(NUMBER.findall(r["claim"] + " " + r["paper_text"])) | NAMED_NUMBERS
+        assert set(NUMBER.findall(r["reason"])) <= own, (r["key"], r["reason"])
+        if r["alternatives"] and r["note"]:  # a read row's note is the note of the reading it uses
+            assert r["note"] == {a["name"]: a["note"] for a in r["alternatives"]}[r["reading"]], r["key"]

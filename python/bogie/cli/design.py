@@ -1,4 +1,5 @@
-"""The design commands of ``bogie``: ``optimize`` (Fig. 3, Eq. 13) and ``design-map`` (Figs. 2 and 4)."""
+"""The design commands of ``bogie``: ``optimize`` (Fig. 3, Eq. 13), ``design-map`` (Figs. 2 and 4) and
+``gain-choices`` (the paper's numbers under each choice of gains)."""
 
 from __future__ import annotations
 
@@ -63,6 +64,24 @@ def cmd_design_map(args) -> None:
           f"{args.out}/fig2_design_map.(png|json), fig4_mass_effect.(png|json)")
 
 
+def gain_choices_settings(args):
+    """The settings of ``bogie gain-choices``'s options."""
+    from bogie.studies.gain_choices import GainChoicesSettings
+
+    return GainChoicesSettings(speed_kmh=args.speed_kmh, delay_s=args.delay_s)
+
+
+def cmd_gain_choices(args) -> None:
+    """`bogie gain-choices`: the paper's gain-dependent numbers under each choice of gains."""
+    from bogie.studies.gain_choices import gain_choices
+
+    result = gain_choices(shared.params(args), gain_choices_settings(args), args.out)
+    for label, text in result.rows():
+        print(f"{label:<36} {text}")
+    print(f"k1's influence at 5 Hz / 0.5: zeta_max of the paper's pair minus with k1 = k3 = 0: {result.k1_influence:.2g}")
+    print(f"wrote {args.out / result.FILE} and {result.FIGURE}")
+
+
 def add_parsers(sub) -> None:
     """The design subcommands on the ``bogie`` parser."""
     p = sub.add_parser("optimize", help="optimal gains by NSGA-II (Eq. 12), the Eq. 13 design, a Fig. 3 front")
@@ -100,3 +119,12 @@ def add_parsers(sub) -> None:
     p.add_argument("--quick", action="store_true", help="6 x 6 grid and 3 masses for Fig. 4")
     shared.sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map, settings=design_map_settings)
+
+    p = sub.add_parser("gain-choices", help="the paper's gain-dependent numbers (critical speeds, Fig. 9 e-f) under "
+                                             "each choice of gains: least effort, least zeta_max, symmetric")
+    shared.common(p, fault_by_default=True)
+    p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
+    p.add_argument("--delay-ms", dest="delay_s", type=shared.milliseconds, default=0.015, metavar="MS",
+                   help="delay of the delayed numbers [ms] (default 15)")
+    p.add_argument("--out", type=shared.output_folder, default=Path("gain-choices"), help="output folder")
+    p.set_defaults(run=cmd_gain_choices, settings=gain_choices_settings)

@@ -18,8 +18,8 @@ def cmd_reproduce(args) -> None:
     for r in rows:
         ours = "-" if r.ours is None else f"{r.ours:.4g}"
         print(f"{r.claim[:90]:<{min(width, 90)}}  {r.paper_text[:22]:>22}  {ours:>12}  "
-              f"{'agrees' if r.agrees else 'differs'}")
-    print(f"{summary.agreeing} of {len(rows)} agree; {summary.seconds / 60:.1f} min; "
+              f"{r.verdict}")
+    print(f"{len(rows)} statements: {summary.tally()}; {summary.seconds / 60:.1f} min; "
           f"wrote {args.out}/report.html, summary.json and steps/")
     if summary.failed:
         raise ValueError(f"steps failed: {', '.join(summary.failed)}; rerun the same command to retry them")

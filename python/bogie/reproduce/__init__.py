@@ -34,8 +34,9 @@ from bogie.studies.settings import ProgressFactory, check_level
 from bogie.sweep import SweepInterrupted
 
 SETTINGS_FILE = "reproduce.json"
-#: The layout of the studies' result files; a step finished under another is run again.
-RESULTS_VERSION = 2
+#: The layout of the studies' result files; a step finished under another is run again (3: the
+#: delay studies record the least zeta_max and the paper's gains beside the Eq. 13 designs).
+RESULTS_VERSION = 3
 
 
 def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:
@@ -87,19 +88,41 @@ def _finished(step: Step, folder: Path) -> dict[str, Any] | None:
     return finished if finished.get("command") == step.shown() else None
 
 
+def _set_aside_older_stores(folder: Path) -> None:
+    """A step finished under an older results version: its sweep stores (of another layout, which
+    the sweep would refuse) are renamed ``*.v<version>.jsonl``, kept but no longer resumed."""
+    try:
+        version = json.loads((folder / "done.json").read_text(encoding="utf-8")).get("results_version")
+    except (OSError, ValueError, AttributeError):
+        return
+    if version == RESULTS_VERSION:
+        return
+    for store in folder.glob("*_store.jsonl"):
+        store.replace(store.with_name(f"{store.stem}.v{version}.jsonl"))
+
+
 def _record(step: Step, seconds: float, error: str | None = None) -> StepRecord:
     """A step's record: its command, what its settings change, its figures and time."""
     return StepRecord(step.name, step.title, step.shown(), step.differs, step.figures, seconds, error=error)
 
 
-def _with_numbers(record: StepRecord, step: Step, folder: Path) -> StepRecord:
-    """``record`` with the headline numbers of the step's result (or the error of reading it)."""
-    from bogie.reproduce.numbers import headline_numbers
+def _with_numbers(record: StepRecord, step: Step, folder: Path, every: Sequence[Step] = ()) -> StepRecord:
+    """``record`` with the headline numbers of the step's result (or the error of reading it); a
+    step whose rows also read other steps' (:data:`bogie.reproduce.numbers.NEEDS`) gets those of
+    ``every`` that finished."""
+    from bogie.reproduce.numbers import NEEDS, headline_numbers
 
     try:
-        return dataclasses.replace(record, numbers=tuple(headline_numbers(step.name, step.load(folder))))
+        others = {other.name: _finished_result(other, folder.parent / other.name) for other in every
+                  if other.name in NEEDS.get(step.name, ())}
+        return dataclasses.replace(record, numbers=tuple(headline_numbers(step.name, step.load(folder), others)))
     except (OSError, ValueError, KeyError, IndexError) as error:  # an output missing or malformed
         return dataclasses.replace(record, error=f"reading the results: {type(error).__name__}: {error}")
+
+
+def _finished_result(step: Step, folder: Path):
+    """The result of a step that finished in ``folder``, else None."""
+    return step.load(folder) if folder.is_dir() and _finished(step, folder) is not None else None
 
 
 def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
@@ -111,17 +134,20 @@ def _step_folder(out: Path, step: Step, create: bool = True) -> Path:
 Runner = Callable[[Step, BogieParameters, Path], Any]
 
 
-def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> StepRecord:
+def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner, every: Sequence[Step] = ()
+             ) -> StepRecord:
     """Run one step unless it is done; returns its record (command, seconds, numbers or error).
 
     ``done.json`` records that the study finished (and its time); the numbers are computed from
     the step's result files each time, so a better reader serves runs made before it. A study
     that fails (on its input, its files, or a bug) gives a record with the error, and the step is
-    run again next time; an interruption (Ctrl-C, :class:`bogie.sweep.SweepInterrupted`) propagates."""
+    run again next time; an interruption (Ctrl-C, :class:`bogie.sweep.SweepInterrupted`) propagates.
+    ``every``: the level's steps, whose finished results the rows of some steps also read."""
     folder = _step_folder(out, step)
     finished = _finished(step, folder)
     if finished is not None:
-        return _with_numbers(_record(step, finished["seconds"]), step, folder)
+        return _with_numbers(_record(step, finished["seconds"]), step, folder, every)
+    _set_aside_older_stores(folder)
     start = time.perf_counter()
     try:
         runner(step, params, folder)
@@ -133,7 +159,7 @@ def run_step(step: Step, out: Path, params: BogieParameters, runner: Runner) -> 
     seconds = time.perf_counter() - start
     write_atomically(folder / "done.json", dumps({"command": step.shown(), "seconds": seconds,
                                                   "results_version": RESULTS_VERSION}))
-    return _with_numbers(_record(step, seconds), step, folder)
+    return _with_numbers(_record(step, seconds), step, folder, every)
 
 
 def reproduce(
@@ -207,14 +233,14 @@ def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[S
     records = {}
     for i, step in enumerate(chosen, 1):
         say(f"[{i}/{len(chosen)}] {step.title}\n    {step.shown()}")
-        records[step.name] = run_step(step, out, params, runner)
+        records[step.name] = run_step(step, out, params, runner, every)
         if records[step.name].failed:
             say(f"    failed: {records[step.name].error}")
     for step in every:  # the steps not run now that finished before
         folder = _step_folder(out, step, create=False)
         finished = _finished(step, folder) if step.name not in records else None
         if finished is not None:
-            records[step.name] = _with_numbers(_record(step, finished["seconds"]), step, folder)
+            records[step.name] = _with_numbers(_record(step, finished["seconds"]), step, folder, every)
     ordered = tuple(records[s.name] for s in every if s.name in records)
     summary = Reproduction(level, params.to_dict(), ordered, tuple(row for r in ordered for row in r.numbers),
                            sum(r.seconds for r in ordered))

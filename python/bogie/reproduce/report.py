@@ -14,7 +14,9 @@ from typing import Any, Sequence
 
 from bogie._internal.atomic import write_atomically
 from bogie.linear.parameters import PARAMETER_SPECS
+from bogie.reproduce.numbers import READING_RULE
 from bogie.reproduce.summary import HeadlineRow, Reproduction, StepRecord
+from bogie.reproduce.verdicts import BAND, DESIGN_NOISE, FIXED_NOISE
 
 STYLE = """
 body { font-family: system-ui, sans-serif; max-width: 1200px; margin: 2em auto; padding: 0 1em; color: #222; }
@@ -26,6 +28,9 @@ td.paper { text-align: right; min-width: 6em; }
 td.claim { min-width: 18em; }
 tr.agrees td.verdict { color: #1a7f37; font-weight: bold; }
 tr.differs td.verdict { color: #b35900; font-weight: bold; }
+tr.not-testable td.verdict { color: #555; font-weight: bold; }
+td.readings { font-size: 0.85em; min-width: 16em; }
+td.readings .used { font-weight: bold; }
 code { background: #f5f5f5; padding: 0.1em 0.3em; }
 img { max-width: 100%; border: 1px solid #ddd; margin: 0.5em 0; }
 .error { color: #b00020; font-weight: bold; }
@@ -39,19 +44,34 @@ def _number(value: float | None, unit: str) -> str:
     return f"{text} {unit}" if unit not in ("-", "") else text
 
 
+def _readings(r: HeadlineRow) -> str:
+    """The readings of a row, the one its verdict uses in bold; the interval of an argmin row."""
+    parts = [f'<div class="{"used" if a.name == r.reading else ""}">{html.escape(a.name)}: '
+             f"{_number(a.ours, r.unit)}, {html.escape(a.verdict)}"
+             + (f" ({html.escape(a.note)})" if a.note else "") + "</div>"
+             for a in r.alternatives]
+    if not parts and r.reading:
+        parts.append(f'<div class="used">{html.escape(r.reading)}</div>')
+    if r.interval is not None:
+        parts.append(f"<div>as good as the best: {_number(r.interval[0], r.unit)} to {_number(r.interval[1], r.unit)}"
+                     "</div>")
+    return "".join(parts)
+
+
 def _headline_table(rows: Sequence[HeadlineRow]) -> str:
     head = ("<tr><th>where</th><th>claim</th><th>paper</th><th>ours</th><th>difference</th><th>verdict</th>"
-            "<th>reason where they differ</th></tr>")
+            "<th>readings</th><th>what decided it; the reason where they differ</th></tr>")
     body = []
     for r in rows:
-        verdict = "agrees" if r.agrees else "differs"
         tolerance = f" (within {_number(r.tolerance, r.unit)})" if r.agrees and r.tolerance else ""
         body.append(
-            f'<tr class="{verdict}" id="{html.escape(r.key)}"><td>{html.escape(r.where)}</td>'
+            f'<tr class="{r.verdict.replace(" ", "-")}" id="{html.escape(r.key)}"><td>{html.escape(r.where)}</td>'
             f"<td class=\"claim\">{html.escape(r.claim)}</td><td class=\"paper\">{html.escape(r.paper_text)}</td>"
             f"<td class=\"number\">{_number(r.ours, r.unit)}</td>"
             f"<td class=\"number\">{_number(r.difference, r.unit)}</td>"
-            f"<td class=\"verdict\">{verdict}{html.escape(tolerance)}</td><td>{html.escape(r.reason)}</td></tr>")
+            f"<td class=\"verdict\">{r.verdict}{html.escape(tolerance)}</td>"
+            f"<td class=\"readings\">{_readings(r)}</td>"
+            f"<td>{html.escape('; '.join(t for t in (r.note, r.reason) if t))}</td></tr>")
     return f"<table>{head}{''.join(body)}</table>"
 
 
@@ -93,7 +113,7 @@ def write_report(summary: Reproduction, out: str | Path) -> Path:
     """Write ``report.html`` into ``out`` from the summary of :func:`bogie.reproduce.reproduce`."""
     out = Path(out)
     rows = summary.headline
-    agree, failed = summary.agreeing, summary.failed
+    failed = summary.failed
     setting = {"paper": "the paper's settings",
                "quick": "quick settings (reduced grids and budgets; each step says what it reduces)",
                "smoke": "smoke settings (minimal grids to check the pipeline: the numbers are too coarse to judge)"}[
@@ -106,8 +126,15 @@ def write_report(summary: Reproduction, out: str | Path) -> Path:
         "<code>parameters.toml</code> (table at the end), in "
         f"{summary.seconds / 60:.1f} min of computing. Every figure names the command that made it; "
         "run it in this folder to make it again.</p>",
-        f"<h2>Headline numbers</h2><p>{len(rows)} statements of the paper: {agree} agree with ours, "
-        f"{len(rows) - agree} differ (with the reason).</p>",
+        f"<h2>Headline numbers</h2><p>{len(rows)} statements of the paper: {summary.tally()} (each with "
+        "the reason).</p>",
+        f"<p>A row is not testable when what it compares is below the noise of what produced it (zeta_max of "
+        f"optimised designs: {DESIGN_NOISE:g}; of fixed gains: {FIXED_NOISE:g}), when it holds by construction, or "
+        f"when an argmin or argmax is as good as the best (within {BAND:g} in zeta_max) over the whole grid. "
+        f"{html.escape(READING_RULE)} Rows whose gains the paper does not give show the value under each choice "
+        "of gains (the paper's pair, the Eq. 13 least effort and the least zeta_max, with free and with "
+        "symmetric gains); their verdict uses the Eq. 13 least effort, and the reason says which choices "
+        "reproduce the paper.</p>",
     ]
     if failed:
         page.append(f'<p class="error">Steps that failed: {html.escape(", ".join(failed))} (rerun to retry).</p>')

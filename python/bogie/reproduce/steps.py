@@ -24,6 +24,7 @@ from bogie.studies.bifurcation_results import BifurcationStudy, ContinuationStud
 from bogie.studies.critical_speeds import CriticalSpeeds, CriticalSpeedSettings, critical_speeds
 from bogie.studies.cta_accuracy import CtaAccuracySettings, cta_accuracy_study
 from bogie.studies.design_maps import DesignMaps, DesignMapsSettings, design_maps
+from bogie.studies.gain_choices import GainChoices, GainChoicesSettings, gain_choices
 from bogie.studies.linear_report import LinearReport, LinearReportSettings, linear_report
 from bogie.studies.pareto_fronts import ParetoFronts, ParetoFrontsSettings, pareto_fronts
 from bogie.studies.root_loci import RootLocusSettings, RootLocusStudy, root_loci
@@ -162,6 +163,10 @@ def steps(level: str = "paper") -> tuple[Step, ...]:
         Step("critical-15ms", "Linear critical speeds with 15 ms delay, the paper's gains",
              _plain(critical_speeds), CriticalSpeedSettings(control=fifteen_ms, fault_only=True), CriticalSpeeds,
              ("critical-speed", "--fault", "--paper-gains", "--delay-ms", "15"), (), fault=True, output="--json"),
+        Step("gain-choices", "Which gains: the paper's gain-dependent numbers under each choice of gains (Fig. 9 d-f, "
+             "section 4.1)", _plain(gain_choices), GainChoicesSettings(), GainChoices, ("gain-choices",),
+             ("gain_choices.png",), "the paper gives gains for 5 Hz / 0.5 only; ours are designed at 350 km/h",
+             fault=True),
         Step("cta-accuracy", "The CTA's root error against Newton-refined roots, by number of nodes",
              _plain(cta_accuracy_study), CtaAccuracySettings(), CtaAccuracy, ("delay-accuracy",),
              ("cta_accuracy.png",), fault=True),

@@ -9,9 +9,25 @@ from typing import Any
 from bogie._internal.result import Result
 
 
+#: What a row can say: the paper's value is reproduced, it is not, or the comparison cannot decide
+#: (a spread below the measured noise, an interval that spans the whole grid, true by construction).
+VERDICTS = ("agrees", "differs", "not testable")
+
+
+@dataclasses.dataclass(frozen=True)
+class Reading:
+    """One reading of a statement where the paper is ambiguous (which gains, which definition):
+    our value under it, its verdict, and what decided it."""
+
+    name: str  #: the reading, as the report's column names it
+    ours: float | None
+    verdict: str  #: one of :data:`VERDICTS`
+    note: str  #: the interval, spread or construction that decided the verdict
+
+
 @dataclasses.dataclass(frozen=True)
 class HeadlineRow:
-    """A number (or statement) of the paper against ours, and whether they agree."""
+    """A number (or statement) of the paper against ours, and the verdict."""
 
     key: str  #: a short stable name of the row
     where: str  #: where the paper states it
@@ -22,8 +38,20 @@ class HeadlineRow:
     ours: float | None  #: None when it could not be measured
     difference: float | None  #: ours - paper
     tolerance: float | None  #: |difference| within this agrees
-    agrees: bool
-    reason: str  #: why they differ ("" when they agree)
+    verdict: str  #: one of :data:`VERDICTS`
+    reason: str  #: why they differ ("" unless they do): a cause, never a value of ours
+    note: str = ""  #: what decided the verdict, from the row's own data (a spread, an interval, a construction)
+    reading: str = ""  #: the reading the verdict uses (which gains, index or definition), when there are several
+    interval: tuple[float, float] | None = None  #: an argmin/argmax row: the values as good as the best
+    alternatives: tuple[Reading, ...] = ()  #: every reading, the one used included
+
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+
+    @property
+    def agrees(self) -> bool:
+        return self.verdict == "agrees"
 
 
 @dataclasses.dataclass(frozen=True)
@@ -70,11 +98,21 @@ class Reproduction(Result):
         """The names of the steps that failed."""
         return [step.name for step in self.steps if step.failed]
 
+    def count(self, verdict: str) -> int:
+        """How many headline rows have ``verdict`` (one of :data:`VERDICTS`)."""
+        if verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS}, got {verdict!r}")
+        return sum(row.verdict == verdict for row in self.headline)
+
     @property
     def agreeing(self) -> int:
         """How many headline rows agree."""
-        return sum(row.agrees for row in self.headline)
+        return self.count("agrees")
+
+    def tally(self) -> str:
+        """``"18 agree, 12 differ, 7 not testable"``."""
+        return (f"{self.count('agrees')} agree, {self.count('differs')} differ, "
+                f"{self.count('not testable')} not testable")
 
     def rows(self) -> list[tuple[str, str]]:
-        return [(row.claim, f"paper {row.paper_text}, ours {row.ours}: {'agrees' if row.agrees else 'differs'}")
-                for row in self.headline]
+        return [(row.claim, f"paper {row.paper_text}, ours {row.ours}: {row.verdict}") for row in self.headline]

@@ -12,6 +12,11 @@ delay ("zeta_max calculated by MOOP versus time delay") or once without delay; b
   (:func:`bogie.design.select_gains`), warm-started from the previous delay;
 - ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
 
+Besides the chosen gains, every row records two other readings of the paper's figures, at no
+extra design cost (the paper is ambiguous between them, docs/reproduction.md): the least reachable
+zeta_max at each delay (the uncapped end of the Pareto front, which the Eq. 13 design computes on
+its way), and the paper's own gains (1858 N/m, 40,630 N s/m on both actuators) held fixed.
+
 Every design is made by ``method``: ``"gradient"`` (default: the SQP on the exact sensitivities,
 :mod:`bogie.design.gradient`) or ``"de"`` (differential evolution at the paper's budget, a smaller
 one where a neighbour's design starts it), kept to check the other.
@@ -31,8 +36,9 @@ import numpy as np
 
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import delayed_index
-from bogie.design.eq13 import DESIGN_METHODS, select_gains
+from bogie.design.eq13 import DESIGN_METHODS, minimum_zeta_max, select_gains
 from bogie.design.optimize import delays_tuple
+from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters, check_conditions
 from bogie.sweep import Grid, Progress, run_sweep
 
@@ -42,6 +48,8 @@ PAPER_DELAYS_S = tuple(np.round(np.linspace(0.0, 0.1, 21), 6))
 FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
 FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
+#: What a row of Figs. 5-7 records besides zeta_max (part of the stores' headers: an older store is refused).
+READINGS = ("zeta_least", "zeta_paper_gains")
 
 
 def check_method(method: str) -> None:
@@ -67,16 +75,27 @@ def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[st
     params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     delays = settings["delays_s"]
     design = _design(params, speed, settings)
-    if settings["gains"] == "undelayed":
+    paper = [float(z) for z in delayed_index(params, speed, PAPER_GAINS, np.asarray(delays), threads=1).zeta_max]
+    if settings["gains"] == "undelayed":  # the least zeta_max per delay still needs a search at each delay
         zeta = delayed_index(params, speed, design.gains, np.asarray(delays), threads=1).zeta_max
-        return {"zeta_max": [float(z) for z in zeta], "gains": [list(design.gains)] * len(delays)}
-    zetas, gains, previous = [], [], design
+        least, previous = [], (design.zeta_min, design.gains_min)
+        for tau in delays:
+            if tau > 0:
+                found = minimum_zeta_max(params, speed, method=settings["method"], threads=1, delays_s=tau,
+                                         warm_start=previous[1])
+                previous = (found.zeta_max, found.gains)
+            least.append(previous if tau > 0 else (design.zeta_min, design.gains_min))
+        return {"zeta_max": [float(z) for z in zeta], "gains": [list(design.gains)] * len(delays),
+                "zeta_least": [z for z, _ in least], "gains_least": [list(g) for _, g in least],
+                "zeta_paper_gains": paper}
+    designs, previous = [], design
     for tau in delays:
         if tau > 0:
             previous = _design(params, speed, settings, tau, previous)
-        zetas.append(previous.zeta_max)
-        gains.append(list(previous.gains))
-    return {"zeta_max": zetas, "gains": gains}
+        designs.append(previous)
+    return {"zeta_max": [d.zeta_max for d in designs], "gains": [list(d.gains) for d in designs],
+            "zeta_least": [d.zeta_min for d in designs], "gains_least": [list(d.gains_min) for d in designs],
+            "zeta_paper_gains": paper}
 
 
 def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
@@ -85,11 +104,14 @@ def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str,
     values = dict(point)
     speed, tau = values.pop("speed_kmh"), values.pop("delay_s")
     base = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
-    zetas, previous = [], None
-    for frequency in settings["frequencies_hz"]:
-        previous = _design(base.replace(oscillator_frequency=frequency), speed, settings, tau, previous, (20, 60))
-        zetas.append(previous.zeta_max)
-    return {"zeta_max": zetas}
+    designs, previous = [], None
+    cases = [base.replace(oscillator_frequency=frequency) for frequency in settings["frequencies_hz"]]
+    for params in cases:
+        previous = _design(params, speed, settings, tau, previous, (20, 60))
+        designs.append(previous)
+    paper = delayed_index(cases, speed, PAPER_GAINS, tau, threads=1).zeta_max
+    return {"zeta_max": [d.zeta_max for d in designs], "zeta_least": [d.zeta_min for d in designs],
+            "zeta_paper_gains": [float(z) for z in paper]}
 
 
 def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
@@ -109,7 +131,8 @@ def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> di
 
 @dataclasses.dataclass(frozen=True)
 class DelayMap(Result):
-    """Fig. 7: zeta_max (speeds, delays, damping ratios, frequencies) with gains by Eq. 13 at each point."""
+    """Fig. 7: zeta_max (speeds, delays, damping ratios, frequencies) with gains by Eq. 13 at each
+    point; the same maps for the least reachable zeta_max and for the paper's gains held fixed."""
 
     FILE = "fig7.json"
     FIGURE = "fig7.png"
@@ -119,6 +142,8 @@ class DelayMap(Result):
     damping_ratios: np.ndarray
     frequencies_hz: np.ndarray
     zeta_max: np.ndarray
+    zeta_least: np.ndarray  #: the least reachable zeta_max at each point (uncapped) [-]
+    zeta_paper_gains: np.ndarray  #: zeta_max with the paper's gains held fixed [-]
 
     def plot(self, ax=None):
         """One panel per (speed, delay): zeta_max over f_o and xi_o (lines when one axis has one value); returns the figure."""
@@ -163,9 +188,10 @@ def delay_map(
     check_conditions(params, [{**p, "oscillator_frequency": f} for p in grid.points() for f in frequencies])
     settings = {"params": params.to_dict(), "frequencies_hz": frequencies, "method": method}
     result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
-                       header={"task": "bogie.delay_study.map_row", **settings}, executor=executor, progress=progress)
+                       header={"task": "bogie.delay_study.map_row", "readings": list(READINGS), **settings},
+                       executor=executor, progress=progress)
     return DelayMap(np.asarray(speeds_kmh, float), np.asarray(delays_s, float), np.asarray(damping_ratios, float),
-                    np.asarray(frequencies), result.array("zeta_max"))
+                    np.asarray(frequencies), *(result.array(name) for name in ("zeta_max", *READINGS)))
 
 
 #: Fig. 8: the varied parameter and its values (the design is made at the nominal condition).
@@ -243,13 +269,16 @@ class Robustness(Result):
 @dataclasses.dataclass(frozen=True)
 class DelayStudy(Result):
     """zeta_max against delay: ``zeta_max`` has the grid's shape followed by the delays
-    (``fig<figure>.json``, ``.png``)."""
+    (``fig<figure>.json``, ``.png``); the other readings have the same shape."""
 
     axes: dict[str, list[float]]  #: speed_kmh first, then the oscillator axes
     delays_s: np.ndarray
     zeta_max: np.ndarray
     gains: str
     figure: str
+    zeta_least: np.ndarray  #: the least reachable zeta_max at each delay (NaN with ``gains="undelayed"``) [-]
+    gains_least: np.ndarray  #: its gains, the delays' axis followed by 4 [N/m, N s/m, N/m, N s/m]
+    zeta_paper_gains: np.ndarray  #: zeta_max with the paper's gains held fixed [-]
 
     def file_name(self) -> str:
         return f"fig{self.figure}.json"
@@ -314,7 +343,8 @@ def delay_study(
     check_conditions(params, grid.points())
     settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains, "method": method}
     result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
-                       header={"task": "bogie.delay_study.delay_row", **settings}, executor=executor,
-                       progress=progress)
+                       header={"task": "bogie.delay_study.delay_row", "readings": list(READINGS), **settings},
+                       executor=executor, progress=progress)
     return DelayStudy({k: [float(v) for v in vals] for k, vals in grid.axes.items()}, np.asarray(delays),
-                      result.array("zeta_max"), gains, figure)
+                      result.array("zeta_max"), gains, figure, result.array("zeta_least"),
+                      result.array("gains_least"), result.array("zeta_paper_gains"))
