@@ -61,6 +61,10 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
             assert r["difference"] == pytest.approx(r["ours"] - r["paper"])
     # The linear numbers do not depend on the grids: the default bogie's, as in docs/paper-comparison.md.
     by_key = {r["key"]: r for r in rows}
+    # The gain choices reach the nonlinear rows: at smoke settings the symmetric design of 9 Hz / 0.5
+    # with 15 ms (its continuation once stepped beyond the model's speeds and was lost as an error).
+    spread = {a["name"]: a["ours"] for a in by_key["fig11-9hz-0.5-15ms"]["alternatives"]}
+    assert spread["symmetric"] == pytest.approx(500.0, abs=5.0)
     assert by_key["critical-5hz-0ms"]["ours"] == pytest.approx(517.0, abs=0.1)
     assert by_key["critical-5hz-15ms"]["ours"] == pytest.approx(401.5, abs=0.1)
 

@@ -7,6 +7,9 @@ from pathlib import Path
 
 from bogie.cli import options as shared
 
+#: bogie.studies.gain_choices.CHOICES (the parser is built without importing the studies)
+CHOICE_KEYS = ("paper", "least-effort", "least-zeta", "symmetric", "symmetric-least-zeta")
+
 
 def optimize_settings(args):
     """The settings of ``bogie optimize``'s options: the preset's (``--quick`` or the paper's),
@@ -65,19 +68,26 @@ def cmd_design_map(args) -> None:
 
 
 def gain_choices_settings(args):
-    """The settings of ``bogie gain-choices``'s options."""
+    """The settings of ``bogie gain-choices``'s options: the preset's, with the cases given."""
     from bogie.studies.gain_choices import GainChoicesSettings
 
-    return GainChoicesSettings(speed_kmh=args.speed_kmh, delay_s=args.delay_s)
+    settings = GainChoicesSettings.preset(shared.level(args)).replace(speed_kmh=args.speed_kmh, delay_s=args.delay_s)
+    chosen = {"nonlinear_hz": args.nonlinear_hz, "nonlinear_delays_s": args.nonlinear_delays_s,
+              "nonlinear_choices": args.nonlinear_choices}
+    return settings.replace(**{name: tuple(value) for name, value in chosen.items() if value is not None})
 
 
 def cmd_gain_choices(args) -> None:
     """`bogie gain-choices`: the paper's gain-dependent numbers under each choice of gains."""
     from bogie.studies.gain_choices import gain_choices
 
-    result = gain_choices(shared.params(args), gain_choices_settings(args), args.out)
+    with shared.executor(args) as executor:
+        result = gain_choices(shared.params(args), gain_choices_settings(args), args.out, executor,
+                              progress=shared.ProgressBar)
     for label, text in result.rows():
         print(f"{label:<36} {text}")
+    for run in result.histories:
+        print(f"{run.case:<36} {run.end}" + ("" if run.growth_rate_per_s is None else f", growth {run.growth_rate_per_s:.3g} 1/s"))
     print(f"k1's influence at 5 Hz / 0.5: zeta_max of the paper's pair minus with k1 = k3 = 0: {result.k1_influence:.2g}")
     print(f"wrote {args.out / result.FILE} and {result.FIGURE}")
 
@@ -120,11 +130,19 @@ def add_parsers(sub) -> None:
     shared.sweep_options(p, "design-map")
     p.set_defaults(run=cmd_design_map, settings=design_map_settings)
 
-    p = sub.add_parser("gain-choices", help="the paper's gain-dependent numbers (critical speeds, Fig. 9 e-f) under "
-                                             "each choice of gains: least effort, least zeta_max, symmetric")
+    p = sub.add_parser("gain-choices", help="the paper's gain-dependent numbers (critical speeds, Fig. 9 d-f, "
+                                             "Fig. 10 c, Fig. 11 e-f) under each choice of gains; resumable")
     shared.common(p, fault_by_default=True)
+    p.add_argument("--quick", action="store_true", help="Fig. 11 e-f at 9 Hz only")
     p.add_argument("--speed-kmh", type=float, default=350.0, help="design speed [km/h] (default 350)")
     p.add_argument("--delay-ms", dest="delay_s", type=shared.milliseconds, default=0.015, metavar="MS",
                    help="delay of the delayed numbers [ms] (default 15)")
-    p.add_argument("--out", type=shared.output_folder, default=Path("gain-choices"), help="output folder")
+    p.add_argument("--nonlinear-hz", type=float, nargs="+", metavar="HZ",
+                   help="the harder oscillators of Fig. 11 e-f, at xi_o 0.5 (default 7 9)")
+    p.add_argument("--nonlinear-delays-ms", dest="nonlinear_delays_s", type=shared.milliseconds, nargs="+",
+                   metavar="MS", help="their delays [ms] (default 0 15)")
+    p.add_argument("--nonlinear-choices", nargs="+", choices=CHOICE_KEYS, metavar="CHOICE",
+                   help="the choices whose nonlinear numbers are computed (default every one but least-effort, "
+                        "which bogie continuation and bogie simulate give); of: " + ", ".join(CHOICE_KEYS))
+    shared.sweep_options(p, "gain-choices")
     p.set_defaults(run=cmd_gain_choices, settings=gain_choices_settings)

@@ -33,6 +33,7 @@ from typing import Any, Sequence
 
 import numpy as np
 
+from bogie._internal.inputs import MAX_SPEED_KMH, MIN_SPEED_KMH
 from bogie._internal.result import Result, new_axes
 from bogie.linear.model import LinearModel, state_names
 from bogie.nonlinear.simulation import Simulation, SimulationSettings, history_nodes, simulate_many
@@ -520,8 +521,8 @@ def continue_branch(
     def correct(z_pred, t, max_iterations=8):
         z_new = z_pred.copy()
         for iteration in range(1, max_iterations + 1):
-            if not (z_new[n] > 0 and z_new[n + 1] > 0):  # a period or speed gone non-physical: step too long
-                return None
+            if not (z_new[n] > 0 and MIN_SPEED_KMH <= z_new[n + 1] <= MAX_SPEED_KMH):
+                return None  # a period gone non-physical or a speed beyond the model's: the step was too long
             residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
             arclength = (scale * (z_new - z_pred)) @ t
             size = _residual(problem, residual, z_new[:n])

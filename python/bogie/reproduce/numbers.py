@@ -18,7 +18,7 @@ from bogie.design.optimize import PAPER_ZETA_LIMIT
 from bogie.reproduce.summary import HeadlineRow, Reading
 from bogie.reproduce.verdicts import (BAND, DESIGN_NOISE, FIXED_NOISE, best_interval, by_construction,
                                       chosen_reading, interval_verdict, sign_verdict, spread_verdict)
-from bogie.studies.gain_choices import CHOICES
+from bogie.studies.gain_choices import CHOICES, DESIGNED, LABELS
 
 #: Why a number may differ, by cause.
 REPRESENTATIVE = ("the default bogie is representative: the paper's parameter table is incomplete "
@@ -251,10 +251,6 @@ def _fig8_yaw(study) -> list[HeadlineRow]:
                  paper_text="< 0", verdict=verdict, note=note, reason=REPRESENTATIVE)]
 
 
-#: The gains of the gain-dependent rows where the paper gives none: the Eq. 13 design it describes.
-DESIGNED = "least effort"
-
-
 def _reproduced_by(readings: Sequence[Reading]) -> str:
     """``"reproduced by: symmetric least zeta_max"`` (or by none), for a row's reason."""
     which = [r.name for r in readings if r.verdict == "agrees"]
@@ -266,7 +262,7 @@ def _choice_readings(result, oscillator: str, value, verdict) -> list[Reading]:
     readings = []
     for name in CHOICES:
         ours = value(result.choice(oscillator, name))
-        readings.append(Reading(name, ours, *verdict(ours)))
+        readings.append(Reading(LABELS[name], ours, *verdict(ours)))
     return readings
 
 
@@ -274,13 +270,13 @@ def _within(paper: float, tolerance: float):
     """The verdict of a value against ``paper`` to ``tolerance`` (None: not measured)."""
     def verdict(ours: float | None) -> tuple[str, str]:
         if ours is None:
-            return "differs", "stable throughout"
+            return "differs", "none found"
         return ("agrees" if abs(ours - paper) <= tolerance else "differs"), f"{ours:.5g}"
     return verdict
 
 
 def _gain_choices(result) -> list[HeadlineRow]:
-    symmetric, free = result.choice("5hz-0.5", "symmetric"), result.choice("5hz-0.5", "least effort")
+    symmetric, free = result.choice("5hz-0.5", "symmetric"), result.choice("5hz-0.5", "least-effort")
     k2_verdict = _within(40630.0, 4063.0)
     k2 = [Reading("symmetric Eq. 13 (k1 = k3, k2 = k4)", symmetric.gains[1], *k2_verdict(symmetric.gains[1])),
           Reading("least effort, free gains: k2", free.gains[1], *k2_verdict(free.gains[1])),
@@ -307,14 +303,30 @@ def _gain_choices(result) -> list[HeadlineRow]:
               "350 km/h (the control is unstable)", "-", nine, CHOICES.index(DESIGNED), "> 0 (unstable)",
               UNKNOWN_GAINS + "; " + _reproduced_by(nine)),
         _read("critical-5hz-15ms", "Fig. 9 d, section 5", f"linear critical speed, 5 Hz / 0.5, {delayed} delay (CTA)",
-              "km/h", critical, CHOICES.index("paper's gains"), "460 km/h",
+              "km/h", critical, CHOICES.index("paper"), "460 km/h",
               "the paper's gains were designed without delay; on this bogie 15 ms costs more speed (the CTA is "
               "checked against Newton-refined roots, docs/delay.md); " + REPRESENTATIVE + "; "
               + _reproduced_by(critical), paper=460.0),
     ]
 
 
-def _fig10(histories) -> list[HeadlineRow]:
+def _growth(run) -> float | None:
+    """A run's envelope growth rate [1/s]: None when it stopped at a limit, -inf when it died out."""
+    if run.stopped:
+        return None
+    return -np.inf if run.growth_rate_per_s is None else run.growth_rate_per_s
+
+
+def _grows(run) -> bool:
+    return run.stopped or _growth(run) > 0
+
+
+def _under_choices(designed: Reading, others: Sequence[tuple[str, Any]], read) -> list[Reading]:
+    """The designed gains' reading first (the row's own step), then each other choice's ``read(value)``."""
+    return [designed, *(Reading(LABELS[name], *read(value)) for name, value in others if value is not None)]
+
+
+def _fig10(histories, choices=None) -> list[HeadlineRow]:
     def stopped(name: str) -> bool:  # diverged or beyond the flange: it grew, with no amplitude or rate measured
         return histories.case(name).stopped
 
@@ -322,18 +334,21 @@ def _fig10(histories) -> list[HeadlineRow]:
         return None if stopped(name) else histories.case(name).final_amplitude_m * 1e3
 
     def rate(name: str) -> float | None:  # None: stopped at a limit; -inf: died out
-        row = histories.case(name)
-        if stopped(name):
-            return None
-        return -np.inf if row.growth_rate_per_s is None else row.growth_rate_per_s
+        return _growth(histories.case(name))
 
     def grows(name: str) -> bool:
-        return stopped(name) or rate(name) > 0
+        return _grows(histories.case(name))
 
     def slower(a: str, b: str) -> float | None:
         return None if stopped(a) or stopped(b) else rate(a) - rate(b)
 
     fault = amplitude("passive-fault")
+    run = histories.case("9hz-0.9-15ms")
+    others = [(name, choices.history("9hz-0.9-15ms", name)) for name in CHOICES if name != DESIGNED] if choices else []
+
+    def read(run) -> tuple[float | None, str, str]:
+        return _growth(run), _holds(_grows(run)), run.end
+    nine = _under_choices(Reading(LABELS[DESIGNED], *read(run)), others, read)
     return [
         _row("fig10-fault-hunts", "Fig. 10 a, section 6", "350 km/h, no control, with fault: hunts (last 2 s "
              "amplitude; none when the run left the flange limit)", "mm", fault, paper_text="hunts",
@@ -346,13 +361,13 @@ def _fig10(histories) -> list[HeadlineRow]:
              verdict=_holds((stopped("5hz-0.5-15ms") and not stopped("5hz-0.5-0ms"))
                             or (not stopped("5hz-0.5-0ms") and rate("5hz-0.5-15ms") > rate("5hz-0.5-0ms"))),
              reason=REPRESENTATIVE),
-        _row("fig10-9hz-unstable", "Fig. 10 c, section 6", "9 Hz / 0.9 with 15 ms is unstable (envelope growth "
-             "rate)", "1/s", rate("9hz-0.9-15ms"), paper_text="> 0", verdict=_holds(grows("9hz-0.9-15ms")),
-             reason=UNKNOWN_GAINS + "; with them the loop is stable (Fig. 9 e, f row)"),
+        _read("fig10-9hz-unstable", "Fig. 10 c, section 6", "9 Hz / 0.9 with 15 ms is unstable (envelope growth "
+              "rate; none when the run left the flange limit)", "1/s", nine, 0, "> 0",
+              UNKNOWN_GAINS + "; " + _reproduced_by(nine)),
     ]
 
 
-def _fig11(study) -> list[HeadlineRow]:
+def _fig11(study, choices=None) -> list[HeadlineRow]:
     reasons = {
         "passive-fault": "continuation follows the cycle down to its fold, below the speeds at which a run from "
                          "a lateral offset hunts (the fig11-offsets rows)",
@@ -365,10 +380,20 @@ def _fig11(study) -> list[HeadlineRow]:
         paper = case.paper_nonlinear_critical_kmh
         if paper is None:
             continue
-        rows.append(_row(f"fig11-{case.case}", f"Fig. 11 {case.title.split(')')[0]})",
-                         f"nonlinear critical speed, {_subject(case.title)} (continuation: the lowest fold, "
-                         "or the Hopf point)", "km/h", case.nonlinear_critical_kmh, paper, 0.05 * paper,
-                         reason=reasons.get(case.case, CONTACT)))
+        key, where = f"fig11-{case.case}", f"Fig. 11 {case.title.split(')')[0]})"
+        claim = (f"nonlinear critical speed, {_subject(case.title)} (continuation: the lowest fold, or the Hopf "
+                 "point)")
+        within = _within(paper, 0.05 * paper)
+        others = [(name, choices.nonlinear(case.case, name)) for name in CHOICES if name != DESIGNED] if choices else []
+        if not any(value is not None for _, value in others):  # the paper's gains, or no other choice computed
+            rows.append(_row(key, where, claim, "km/h", case.nonlinear_critical_kmh, paper, 0.05 * paper,
+                             reason=reasons.get(case.case, CONTACT)))
+            continue
+        speeds = _under_choices(Reading(LABELS[DESIGNED], case.nonlinear_critical_kmh,
+                                        *within(case.nonlinear_critical_kmh)), others,
+                                lambda row: (row.nonlinear_critical_kmh, *within(row.nonlinear_critical_kmh)))
+        rows.append(_read(key, where, claim, "km/h", speeds, 0, f"{paper:g} km/h",
+                          reasons.get(case.case, CONTACT) + "; " + _reproduced_by(speeds), paper=paper))
     for diagram in study.diagrams:  # the paper's brute force: runs from approximate periodic solutions
         found = diagram.summary()
         paper = found["paper_nonlinear_critical_kmh"]
@@ -424,7 +449,8 @@ READERS: dict[str, Callable[[Any], list[HeadlineRow]]] = {
 
 
 #: Steps whose rows also read other steps' results, by name.
-NEEDS: dict[str, tuple[str, ...]] = {"fig11-offsets": ("fig11",)}
+NEEDS: dict[str, tuple[str, ...]] = {"fig10": ("gain-choices",), "fig11": ("gain-choices",),
+                                     "fig11-offsets": ("fig11",)}
 
 
 def headline_numbers(step: str, result: Result, others: Mapping[str, Result | None] | None = None

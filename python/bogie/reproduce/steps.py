@@ -116,6 +116,10 @@ def steps(level: str = "paper") -> tuple[Step, ...]:
         fig6 = fig6.replace(speeds_kmh=(200.0,), frequencies_hz=(5.0,))
         fig7 = fig7.replace(frequencies_hz=(2.0, 5.0, 8.0), damping_ratios=(0.5,))
     one_suspension = ["--frequencies-hz", "5"] if smoke else []
+    gain_choice_settings = GainChoicesSettings.preset(preset)
+    gain_choice_options = ["--nonlinear-delays-ms", "15", "--nonlinear-choices", "symmetric"] if smoke else []
+    if smoke:
+        gain_choice_settings = gain_choice_settings.replace(nonlinear_delays_s=(0.015,), nonlinear_choices=("symmetric",))
     return (
         Step("linear", "Linear critical speeds, modes at 350 km/h, root loci without delay (Fig. 9 a, b)",
              _plain(linear_report), LinearReportSettings(), LinearReport, ("report",),
@@ -164,9 +168,10 @@ def steps(level: str = "paper") -> tuple[Step, ...]:
              _plain(critical_speeds), CriticalSpeedSettings(control=fifteen_ms, fault_only=True), CriticalSpeeds,
              ("critical-speed", "--fault", "--paper-gains", "--delay-ms", "15"), (), fault=True, output="--json"),
         Step("gain-choices", "Which gains: the paper's gain-dependent numbers under each choice of gains (Fig. 9 d-f, "
-             "section 4.1)", _plain(gain_choices), GainChoicesSettings(), GainChoices, ("gain-choices",),
-             ("gain_choices.png",), "the paper gives gains for 5 Hz / 0.5 only; ours are designed at 350 km/h",
-             fault=True),
+             "Fig. 10 c, Fig. 11 e-f, section 4.1)", _swept(gain_choices), gain_choice_settings, GainChoices,
+             ("gain-choices", *q, *gain_choice_options), ("gain_choices.png",),
+             pick("the paper gives gains for 5 Hz / 0.5 only; ours are designed at 350 km/h",
+                  "Fig. 11 e-f at 9 Hz only", "Fig. 11 e-f at 9 Hz / 15 ms, the symmetric design only"), fault=True),
         Step("cta-accuracy", "The CTA's root error against Newton-refined roots, by number of nodes",
              _plain(cta_accuracy_study), CtaAccuracySettings(), CtaAccuracy, ("delay-accuracy",),
              ("cta_accuracy.png",), fault=True),
