@@ -129,3 +129,22 @@ def test_warm_started_fig_7_row_matches_cold_selection(tmp_path):
     matplotlib.use("Agg")
     line = result.plot().axes[0].get_lines()[0]
     assert np.allclose(line.get_ydata(), result.zeta_max[0, 0, 0])
+
+
+def test_a_wider_gain_box_is_never_worse_and_is_respected(tmp_path, capsys):
+    delays = (0.0, 0.015)
+    default = delay_study(tmp_path / "a.jsonl", "5", speeds_kmh=(200.0,), delays_s=delays, masses_kg=(10.0,))
+    wide = delay_study(tmp_path / "b.jsonl", "5", speeds_kmh=(200.0,), delays_s=delays, masses_kg=(10.0,),
+                       bounds=(-3e5, 3e5))
+    assert wide.bounds == (-3e5, 3e5) and default.bounds == (-1e5, 1e5)
+    assert np.all(np.abs(wide.gains_least) <= 3e5 * (1 + 1e-12))
+    assert np.all(wide.zeta_least <= default.zeta_least + 1e-3)  # a larger box: as good or better (to the noise)
+    # At 200 km/h the default box binds (docs/reproduction.md): the wider one reaches lower.
+    assert np.max(np.abs(default.gains_least)) == pytest.approx(1e5)
+    assert wide.zeta_least[0, 0, 0] < default.zeta_least[0, 0, 0] - 1e-3
+    with pytest.raises(ValueError, match="bounds"):
+        delay_study(tmp_path / "c.jsonl", "5", delays_s=delays, bounds=(1.0, -1.0))
+    assert main(["delay-study", "--figure", "7", "--bounds", "-3e5", "3e5", "--out", str(tmp_path / "d")]) == 2
+    assert "--bounds" in capsys.readouterr().err
+    assert main(["delay-study", "--figure", "6", "--masses", "10", "--out", str(tmp_path / "e")]) == 2
+    assert "--masses" in capsys.readouterr().err

@@ -129,7 +129,7 @@ def test_a_rerun_after_an_interruption_gives_the_same_summary(smoke, tmp_path):
     # Two steps, interrupted in the second's sweep: what a kill can cost is the same for every step,
     # and the rerun of the whole reproduction was most of this file's time.
     _, reference = smoke
-    out, only = tmp_path / "b", ["--only", "linear", "fig5"]
+    out, only = tmp_path / "b", ["--only", "linear", "fig5", "fig5-wide-box"]  # fig5's rows read the wide box
     process = subprocess.Popen([*COMMAND, *only, "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE,
                                text=True)
     store = out / "steps" / "fig5" / "fig5_store.jsonl"

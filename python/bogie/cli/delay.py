@@ -23,12 +23,18 @@ def delay_study_settings(args):
                          "use --set oscillator_damping_ratio=X")
     speeds = tuple(args.speeds_kmh) if args.speeds_kmh else None
     ratios = tuple(args.damping_ratios) if args.damping_ratios else None
+    if args.bounds is not None and args.figure not in ("5", "6"):
+        raise ValueError(f"--bounds: Fig. {args.figure} designs in the default box (Figs. 5 and 6 take it)")
+    if args.masses is not None and args.figure != "5":
+        raise ValueError(f"--masses: Fig. {args.figure} has no mass axis; use --set oscillator_mass=KG")
+    box = tuple(args.bounds) if args.bounds is not None else None
     if args.figure == "5":
         return figures.MassDelaySettings.preset(level).replace(
-            speeds_kmh=speeds, delays_s=common["delays_s"], gains=args.gains, method=args.method)
+            speeds_kmh=speeds, delays_s=common["delays_s"], gains=args.gains, method=args.method,
+            masses_kg=tuple(args.masses) if args.masses else None, bounds=box)
     if args.figure == "6":
         return figures.SuspensionDelaySettings.preset(level).replace(
-            speeds_kmh=speeds, damping_ratios=ratios, gains=args.gains, method=args.method, **common)
+            speeds_kmh=speeds, damping_ratios=ratios, gains=args.gains, method=args.method, bounds=box, **common)
     if args.figure == "7":
         return figures.DelayMapSettings.preset(level).replace(
             speeds_kmh=speeds, damping_ratios=ratios, method=args.method, **common)
@@ -90,6 +96,10 @@ def add_parsers(sub) -> None:
                    help="delays [ms] (default 0 to 100 in steps of 5)")
     p.add_argument("--frequencies-hz", type=float, nargs="+", help="Figs. 6-8: oscillator frequencies f_o [Hz]")
     p.add_argument("--damping-ratios", type=float, nargs="+", help="Figs. 6, 7: oscillator damping ratios xi_o [-]")
+    p.add_argument("--masses", type=float, nargs="+", metavar="KG", help="Fig. 5: oscillator masses [kg] "
+                   "(default 10 100 300 850)")
+    p.add_argument("--bounds", type=float, nargs=2, metavar=("LOW", "HIGH"),
+                   help="Figs. 5, 6: the box of every gain [N/m, N s/m] (default -1e5 1e5)")
     shared.sweep_options(p, "delay-study")
     p.set_defaults(run=cmd_delay_study, settings=delay_study_settings)
 

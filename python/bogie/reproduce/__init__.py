@@ -228,6 +228,7 @@ def reproduce(
 def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[Step], chosen: Sequence[Step],
                say: Callable[[str], None], runner: Runner) -> Reproduction:
     """Run the ``chosen`` steps; write the summary and the report of every finished step."""
+    from bogie.reproduce.numbers import NEEDS
     from bogie.reproduce.report import write_report
 
     records = {}
@@ -236,9 +237,14 @@ def _run_steps(out: Path, level: str, params: BogieParameters, every: Sequence[S
         records[step.name] = run_step(step, out, params, runner, every)
         if records[step.name].failed:
             say(f"    failed: {records[step.name].error}")
-    for step in every:  # the steps not run now that finished before
+    for step in every:
         folder = _step_folder(out, step, create=False)
-        finished = _finished(step, folder) if step.name not in records else None
+        if step.name in records:  # run now: a step whose rows read others' is read again, after all of them ran
+            if step.name in NEEDS and not records[step.name].failed:
+                records[step.name] = _with_numbers(dataclasses.replace(records[step.name], numbers=()), step, folder,
+                                                   every)
+            continue
+        finished = _finished(step, folder)  # not run now, finished before
         if finished is not None:
             records[step.name] = _with_numbers(_record(step, finished["seconds"]), step, folder, every)
     ordered = tuple(records[s.name] for s in every if s.name in records)

@@ -124,37 +124,62 @@ READING_RULE = ("Where the paper leaves open which gains a figure uses, each row
                 "whether a row agrees.")
 
 
-def _delay_readings(study) -> list[tuple[str, np.ndarray, float, bool]]:
-    """(name, zeta_max of the grid's shape + delays, its noise, capped at zeta_set) per reading."""
+def _delay_readings(study) -> list[tuple[str, np.ndarray, float, bool, np.ndarray | None]]:
+    """(name, zeta_max of the grid's shape + delays, its noise, capped at zeta_set, the gains of an
+    uncapped least zeta_max or None) per reading."""
     first = EQ13_READING if study.gains == "per-delay" else "Eq. 13 gains without delay, held fixed"
-    return [(first, study.zeta_max, DESIGN_NOISE, study.gains == "per-delay"),
-            (LEAST_READING, study.zeta_least, DESIGN_NOISE, False),
-            (PAPER_GAINS_READING, study.zeta_paper_gains, FIXED_NOISE, False)]
+    return [(first, study.zeta_max, DESIGN_NOISE, study.gains == "per-delay", None),
+            (LEAST_READING, study.zeta_least, DESIGN_NOISE, False, study.gains_least),
+            (PAPER_GAINS_READING, study.zeta_paper_gains, FIXED_NOISE, False, None)]
+
+
+def _wide_reading(study) -> tuple[str, np.ndarray, float, bool, np.ndarray]:
+    """The least zeta_max of a study made in a wider box: a check of the box, not a reading to choose."""
+    return (f"least zeta_max per delay (gain box +-{study.bounds[1]:.3g})", study.zeta_least, DESIGN_NOISE, False,
+            study.gains_least)
+
+
+def _on_bound(gains: np.ndarray | None, bound: float, delays_s: np.ndarray) -> str:
+    """Where an uncapped design sits on its box (``gains``: delays x 4): the reading depends on the box."""
+    if gains is None:
+        return ""
+    on = np.max(np.abs(gains), axis=-1) >= bound * (1 - 1e-6)
+    where = ", ".join(f"{tau * 1e3:g}" for tau in delays_s[on])
+    return f"; a gain on the +-{bound:.3g} bound at {on.sum()} of {on.size} delays" + (f" ({where} ms)" if where else "")
 
 
 def _nearest(values, target: float) -> int:
     return int(np.argmin(np.abs(np.asarray(values, float) - target)))
 
 
-def _fig5(study) -> list[HeadlineRow]:
-    axes, delays = study.axes, study.delays_s
-    speeds, masses = np.asarray(axes["speed_kmh"]), np.asarray(axes["oscillator_mass"])
+def _fig5_readings(study, name: str, zeta: np.ndarray, noise: float, capped: bool, gains) -> list[Reading]:
+    """The three Fig. 5 rows under one reading."""
+    speeds, masses, delays = np.asarray(study.axes["speed_kmh"]), np.asarray(study.axes["oscillator_mass"]), study.delays_s
     small, large = _nearest(masses, masses.min()), _nearest(masses, masses.max())
-    early = delays < 0.020 - 1e-12  # "below 20 ms"
     fast, mid = _nearest(speeds, 500), _nearest(speeds, 350)
-    reachable = bool(np.all(study.zeta_least[mid, small][early] <= PAPER_ZETA_LIMIT + DESIGN_NOISE))
-    rows: list[list[Reading]] = [[], [], []]
-    for name, zeta, noise, capped in _delay_readings(study):
-        better = float(np.mean(zeta[fast, large] - zeta[fast, small]))
-        rows[0].append(Reading(name, better, *sign_verdict(better, "< 0", noise)))
-        spread, verdict, note = spread_verdict(zeta[mid, small][early], 0.01, noise)
-        if capped and reachable:
-            verdict, note = by_construction("the Eq. 13 design meets zeta_set = -0.15 at every delay below "
-                                            "20 ms, where the least zeta_max is below it")
-        rows[1].append(Reading(name, spread, verdict, note))
-        later = float(np.mean(zeta[fast, small][~early]) - np.mean(zeta[fast, small][early]))
-        rows[2].append(Reading(name, later, *sign_verdict(later, "> 0", noise)))
-    k = chosen_reading(rows)
+    early = delays < 0.020 - 1e-12  # "below 20 ms"
+    bound = study.bounds[1]
+    better = float(np.mean(zeta[fast, large] - zeta[fast, small]))
+    spread, verdict, note = spread_verdict(zeta[mid, small][early], 0.01, noise)
+    if capped and np.all(study.zeta_least[mid, small][early] <= PAPER_ZETA_LIMIT + DESIGN_NOISE):
+        verdict, note = by_construction("the Eq. 13 design meets zeta_set = -0.15 at every delay below 20 ms, "
+                                        "where the least zeta_max is below it")
+    later = float(np.mean(zeta[fast, small][~early]) - np.mean(zeta[fast, small][early]))
+    at = (lambda i, j: _on_bound(gains[i, j], bound, delays)) if gains is not None else (lambda i, j: "")
+    first, third = sign_verdict(better, "< 0", noise), sign_verdict(later, "> 0", noise)
+    return [Reading(name, better, first[0], first[1] + at(fast, small)),
+            Reading(name, spread, verdict, note + (at(mid, small) if not capped else "")),
+            Reading(name, later, third[0], third[1] + at(fast, small))]
+
+
+def _fig5(study, wide=None) -> list[HeadlineRow]:
+    delays, masses = study.delays_s, np.asarray(study.axes["oscillator_mass"])
+    early = delays < 0.020 - 1e-12
+    readings = [_fig5_readings(study, *reading) for reading in _delay_readings(study)]
+    k = chosen_reading(list(zip(*readings)))
+    if wide is not None:
+        readings.append(_fig5_readings(wide, *_wide_reading(wide)))
+    rows = list(zip(*readings))  # rows[r][k]: row r under reading k
     return [
         _read("fig5-mass-500", "Fig. 5, section 4.1", f"at 500 km/h a large mass is much better: mean zeta_max "
               f"difference {masses.max():g} kg minus {masses.min():g} kg over 0-100 ms", "-", rows[0], k, "< 0",
@@ -168,24 +193,33 @@ def _fig5(study) -> list[HeadlineRow]:
     ]
 
 
-def _fig6(study) -> list[HeadlineRow]:
+def _fig6_readings(delays: np.ndarray, name: str, curve: np.ndarray, noise: float, gains,
+                   bound: float) -> tuple[list[Reading], tuple[float, float]]:
+    """The two Fig. 6 rows under one reading (``curve``: zeta_max against ``delays`` at 200 km/h, 5 Hz / 0.5,
+    10 kg), and the worst delay's interval."""
+    window = (delays > 0) & (delays <= 0.040 + 1e-12)
+    longer = (delays > 0.020 + 1e-12) & window
+    bounded = _on_bound(gains, bound, delays) if gains is not None else ""
+    worst, low, high, whole = best_interval(delays[window] * 1e3, curve[window], maximise=True)
+    verdict, note = interval_verdict(low, high, whole, 15.0, spread=float(np.ptp(curve[window])), noise=noise)
+    gain = float(np.min(curve[longer]) - curve[_nearest(delays, 0.015)]) if longer.any() else float("nan")
+    second = sign_verdict(gain, "< 0", noise)
+    return [Reading(name, worst, verdict, note + bounded), Reading(name, gain, second[0], second[1] + bounded)], (low, high)
+
+
+def _fig6(study, wide=None) -> list[HeadlineRow]:
     axes, delays = study.axes, study.delays_s
     at = (_nearest(axes["speed_kmh"], 200), _nearest(axes["oscillator_frequency"], 5),
           _nearest(axes["oscillator_damping_ratio"], 0.5))
-    window = (delays > 0) & (delays <= 0.040 + 1e-12)
-    longer = (delays > 0.020 + 1e-12) & window
-    fifteen = _nearest(delays, 0.015)
-    rows: list[list[Reading]] = [[], []]
-    intervals = []
-    for name, zeta, noise, _ in _delay_readings(study):
-        curve = zeta[at]
-        worst, low, high, whole = best_interval(delays[window] * 1e3, curve[window], maximise=True)
-        rows[0].append(Reading(name, worst, *interval_verdict(low, high, whole, 15.0,
-                                                              spread=float(np.ptp(curve[window])), noise=noise)))
-        intervals.append((low, high))
-        gain = float(np.min(curve[longer]) - curve[fifteen]) if longer.any() else float("nan")
-        rows[1].append(Reading(name, gain, *sign_verdict(gain, "< 0", noise)))
-    k = chosen_reading(rows)
+    found = [_fig6_readings(delays, name, zeta[at], noise, None if gains is None else gains[at], study.bounds[1])
+             for name, zeta, noise, _, gains in _delay_readings(study)]
+    k = chosen_reading(list(zip(*(readings for readings, _ in found))))
+    if wide is not None:  # Fig. 5's 10 kg at 200 km/h is Fig. 6's condition
+        name, zeta, noise, _, gains = _wide_reading(wide)
+        ten = (_nearest(wide.axes["speed_kmh"], 200), _nearest(wide.axes["oscillator_mass"], 10.0))
+        found.append(_fig6_readings(wide.delays_s, name, zeta[ten], noise, gains[ten], wide.bounds[1]))
+    rows = list(zip(*(readings for readings, _ in found)))
+    intervals = [interval for _, interval in found]
     return [_read("worst-delay", "Fig. 7, section 4.2", "the most unfavourable delay (200 km/h, 5 Hz / 0.5, "
                   "delays up to 40 ms)", "ms", rows[0], k, "15 ms", REPRESENTATIVE, paper=15.0, intervals=intervals),
             _read("fig6-20-40ms", "Fig. 6, section 4.1", "delays of 20-40 ms can improve stability below 350 km/h: "
@@ -449,7 +483,8 @@ READERS: dict[str, Callable[[Any], list[HeadlineRow]]] = {
 
 
 #: Steps whose rows also read other steps' results, by name.
-NEEDS: dict[str, tuple[str, ...]] = {"fig10": ("gain-choices",), "fig11": ("gain-choices",),
+NEEDS: dict[str, tuple[str, ...]] = {"fig5": ("fig5-wide-box",), "fig6": ("fig5-wide-box",),
+                                     "fig10": ("gain-choices",), "fig11": ("gain-choices",),
                                      "fig11-offsets": ("fig11",)}
 
 

@@ -33,6 +33,8 @@ from bogie.studies.settings import LEVELS, ProgressFactory, check_level
 from bogie.studies.time_histories import TimeHistories
 
 PARAMETERS_FILE = "parameters.toml"
+#: The wider gain box of the least-zeta_max reading's check [N/m, N s/m]: the default's three times.
+WIDE_BOX = 3e5
 #: A study of a step: (parameters, settings, output folder, executor, progress) -> result.
 Study = Callable[[BogieParameters, Any, Path, Any, "ProgressFactory | None"], Result]
 
@@ -137,6 +139,13 @@ def steps(level: str = "paper") -> tuple[Step, ...]:
              _swept(delay.mass_delay), fig5, DelayStudy, ("delay-study", "--figure", "5", *q, *delays),
              ("fig5.png",), pick("", "9 delays from 0 to 100 ms (paper 21)", "3 delays (paper 21)"), fault=True,
              result_file="fig5.json"),
+        Step("fig5-wide-box", "Figs. 5 and 6 in a wider gain box: the least zeta_max at each delay with every gain "
+             f"within +-{WIDE_BOX:g}", _swept(delay.mass_delay), fig5.replace(masses_kg=(10.0, 850.0),
+                                                                           bounds=(-WIDE_BOX, WIDE_BOX)),
+             DelayStudy, ("delay-study", "--figure", "5", *q, *delays, "--masses", "10", "850", "--bounds",
+                          f"{-WIDE_BOX:g}", f"{WIDE_BOX:g}"), ("fig5.png",),
+             pick("10 and 850 kg, gains within +-3e5 (the paper gives no box)", "10 and 850 kg, gains within +-3e5, "
+                  "9 delays", "10 and 850 kg, gains within +-3e5, 3 delays"), fault=True, result_file="fig5.json"),
         Step("fig6", "Fig. 6: zeta_max against the delay for several oscillator suspensions",
              _swept(delay.suspension_delay), fig6, DelayStudy,
              ("delay-study", "--figure", "6", *q, *delays, *(["--speeds-kmh", "200"] + one_suspension if smoke else [])),

@@ -12,6 +12,7 @@ from pathlib import Path
 
 import numpy as np
 
+from bogie.design.optimize import DEFAULT_GAIN_BOUND
 from bogie.linear.parameters import BogieParameters
 from bogie.studies import delay_sweeps as sweeps
 from bogie.studies.delay_sweeps import DelayMap, DelayStudy, Robustness
@@ -30,6 +31,7 @@ class MassDelaySettings(Settings):
     masses_kg: tuple[float, ...] = sweeps.FIG5_MASSES_KG  #: [kg]
     gains: str = "per-delay"  #: "per-delay" (Eq. 13 at each delay) or "undelayed" (once, without delay)
     method: str = "gradient"  #: how the Eq. 13 designs are made: "gradient" or "de"
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)  #: every gain's box [N/m, N s/m]
 
     @classmethod
     def quick(cls) -> "MassDelaySettings":
@@ -47,6 +49,7 @@ class SuspensionDelaySettings(Settings):
     damping_ratios: tuple[float, ...] = sweeps.FIG6_DAMPING_RATIOS  #: xi_o [-]
     gains: str = "per-delay"  #: as :class:`MassDelaySettings`
     method: str = "gradient"  #: as :class:`MassDelaySettings`
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)  #: as :class:`MassDelaySettings`
 
     @classmethod
     def quick(cls) -> "SuspensionDelaySettings":
@@ -103,7 +106,7 @@ def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | 
     params : BogieParameters
         The bogie (the paper's delay studies use the faulty one).
     settings : MassDelaySettings
-        Speeds [km/h], delays [s], oscillator masses [kg], and how the gains follow Eq. 13.
+        Speeds [km/h], delays [s], oscillator masses [kg], how the gains follow Eq. 13, their box.
     out : str or Path
         Folder of the sweep store ``fig5_store.jsonl`` (an interrupted run resumes from it), of
         ``fig5.json`` and ``fig5.png``.
@@ -124,7 +127,7 @@ def mass_delay(params: BogieParameters, settings: MassDelaySettings, out: str | 
     """
     return _run("5", out, progress, lambda store, callback: sweeps.delay_study(
         store, "5", settings.speeds_kmh, settings.delays_s, masses_kg=settings.masses_kg, params=params,
-        gains=settings.gains, executor=executor, progress=callback, method=settings.method))
+        gains=settings.gains, executor=executor, progress=callback, method=settings.method, bounds=settings.bounds))
 
 
 def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings, out: str | Path, executor=None,
@@ -136,7 +139,7 @@ def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings,
     params : BogieParameters
         The bogie (the paper's delay studies use the faulty one).
     settings : SuspensionDelaySettings
-        Speeds [km/h], delays [s], f_o [Hz] and xi_o, and how the gains follow Eq. 13.
+        Speeds [km/h], delays [s], f_o [Hz] and xi_o, how the gains follow Eq. 13, their box.
     out : str or Path
         Folder of the sweep store ``fig6_store.jsonl`` (an interrupted run resumes from it), of
         ``fig6.json`` and ``fig6.png``.
@@ -158,8 +161,7 @@ def suspension_delay(params: BogieParameters, settings: SuspensionDelaySettings,
     return _run("6", out, progress, lambda store, callback: sweeps.delay_study(
         store, "6", settings.speeds_kmh, settings.delays_s, frequencies_hz=settings.frequencies_hz,
         damping_ratios=settings.damping_ratios, params=params, gains=settings.gains, method=settings.method,
-        executor=executor,
-        progress=callback))
+        executor=executor, progress=callback, bounds=settings.bounds))
 
 
 def delay_map(params: BogieParameters, settings: DelayMapSettings, out: str | Path, executor=None,

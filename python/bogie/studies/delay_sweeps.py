@@ -37,7 +37,7 @@ import numpy as np
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import delayed_index
 from bogie.design.eq13 import DESIGN_METHODS, minimum_zeta_max, select_gains
-from bogie.design.optimize import delays_tuple
+from bogie.design.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters, check_conditions
 from bogie.sweep import Grid, Progress, run_sweep
@@ -62,7 +62,8 @@ def _design(params: BogieParameters, speed_kmh: float, settings: Mapping[str, An
             warm_start=None, warm_budget: tuple[int, int] = (32, 100)):
     """The Eq. 13 design of one condition by the sweep's method (DE: the paper's budget, or
     ``warm_budget`` (population, generations) when a neighbour's design starts it)."""
-    options = {"delays_s": delay_s or None, "warm_start": warm_start, "threads": 1, "method": settings["method"]}
+    options = {"delays_s": delay_s or None, "warm_start": warm_start, "threads": 1, "method": settings["method"],
+               "bounds": tuple(settings.get("bounds", (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)))}
     if settings["method"] == "de" and warm_start is not None:
         options.update(population=warm_budget[0], generations=warm_budget[1])
     return select_gains(params, speed_kmh, **options)
@@ -81,8 +82,8 @@ def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[st
         least, previous = [], (design.zeta_min, design.gains_min)
         for tau in delays:
             if tau > 0:
-                found = minimum_zeta_max(params, speed, method=settings["method"], threads=1, delays_s=tau,
-                                         warm_start=previous[1])
+                found = minimum_zeta_max(params, speed, tuple(settings["bounds"]), settings["method"], threads=1,
+                                         delays_s=tau, warm_start=previous[1])
                 previous = (found.zeta_max, found.gains)
             least.append(previous if tau > 0 else (design.zeta_min, design.gains_min))
         return {"zeta_max": [float(z) for z in zeta], "gains": [list(design.gains)] * len(delays),
@@ -279,6 +280,7 @@ class DelayStudy(Result):
     zeta_least: np.ndarray  #: the least reachable zeta_max at each delay (NaN with ``gains="undelayed"``) [-]
     gains_least: np.ndarray  #: its gains, the delays' axis followed by 4 [N/m, N s/m, N/m, N s/m]
     zeta_paper_gains: np.ndarray  #: zeta_max with the paper's gains held fixed [-]
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)  #: every gain's box [N/m, N s/m]
 
     def file_name(self) -> str:
         return f"fig{self.figure}.json"
@@ -325,8 +327,10 @@ def delay_study(
     executor=None,
     progress: Progress | None = None,
     method: str = "gradient",
+    bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND),
 ) -> DelayStudy:
-    """Fig. 5 (masses; 5 Hz, 0.5) or Fig. 6 (frequencies and damping ratios; 10 kg) on the sweep engine."""
+    """Fig. 5 (masses; 5 Hz, 0.5) or Fig. 6 (frequencies and damping ratios; 10 kg) on the sweep
+    engine; every design's gains within ``bounds`` [N/m, N s/m]."""
     if figure not in ("5", "6"):
         raise ValueError(f"figure must be '5' or '6', got {figure!r}")
     if gains not in GAIN_CHOICES:
@@ -341,10 +345,14 @@ def delay_study(
                 "oscillator_damping_ratio": list(damping_ratios or FIG6_DAMPING_RATIOS)}
     grid = Grid(axes)
     check_conditions(params, grid.points())
-    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains, "method": method}
+    low, high = gain_bounds(bounds)  # checked before any work
+    if np.ptp(low) or np.ptp(high):
+        raise ValueError(f"bounds must be one (low, high) pair for every gain, got {bounds!r}")
+    settings = {"params": params.to_dict(), "delays_s": delays, "gains": gains, "method": method,
+                "bounds": [float(low[0]), float(high[0])]}
     result = run_sweep(functools.partial(_delay_row, settings=settings), grid, store,
                        header={"task": "bogie.delay_study.delay_row", "readings": list(READINGS), **settings},
                        executor=executor, progress=progress)
     return DelayStudy({k: [float(v) for v in vals] for k, vals in grid.axes.items()}, np.asarray(delays),
                       result.array("zeta_max"), gains, figure, result.array("zeta_least"),
-                      result.array("gains_least"), result.array("zeta_paper_gains"))
+                      result.array("gains_least"), result.array("zeta_paper_gains"), tuple(settings["bounds"]))
