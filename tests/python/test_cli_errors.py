@@ -36,7 +36,6 @@ def assert_one_line_error(code, err, *fragments):
 @pytest.mark.parametrize("argv, fragments", [
     (["critical-speed", "--paper-gains", "--range-kmh", "1e-9", "800"], ["speed_range_kmh = 1e-09 km/h", "[1, 1500]"]),
     (["stability", "--speed-kmh", "1e-300"], ["speed_kmh = 1e-300 km/h", "[1, 1500] km/h"]),
-    (["design-map", "--quick", "--symmetric", "--method", "nsga2"], ["symmetric gains", "not 'nsga2'"]),
     (["stability", "--set", "primary_lateral_stiffness=1e300"], ["primary_lateral_stiffness = 1e+300", "[0, 1e+13]"]),
     (["stability", "--set", "semi_wheelbase=1e300"], ["semi_wheelbase = 1e+300", "[0.1, 5]"]),
     (["simulate", "--cases", "passive-fault", "--duration-s", "1", "--step-ms", "1000"], ["step"]),

@@ -14,7 +14,8 @@ from bogie import BogieParameters
 from bogie.cli import build_parser
 from bogie.design.eq13 import METHODS, minimum_zeta_max, select_gains
 from bogie.design.gradient import quasi_random_starts
-from bogie.design.optimize import stability_index
+from bogie.design.epsilon import epsilon_front
+from bogie.design.optimize import optimize_gains, stability_index
 
 FAULT = BogieParameters().with_yaw_damper_fault()
 
@@ -129,13 +130,33 @@ def test_symmetric_designs_share_the_gains_and_are_never_better_than_free_ones()
     assert delayed.zeta_min == pytest.approx(-0.0675, abs=5e-4)
 
 
-def test_symmetric_designs_refuse_an_asymmetric_box_and_nsga2():
+def test_symmetric_designs_refuse_an_asymmetric_box():
+    box = ([-1e5, -1e5, -5e4, -1e5], [1e5, 1e5, 1e5, 1e5])
     with pytest.raises(ValueError, match="same bounds for k1 and k3"):
-        select_gains(FAULT, 350.0, bounds=([-1e5, -1e5, -5e4, -1e5], [1e5, 1e5, 1e5, 1e5]), symmetric=True)
-    with pytest.raises(ValueError, match="designed by de or gradient, not 'nsga2'"):
-        minimum_zeta_max(FAULT, 350.0, method="nsga2", symmetric=True)
+        select_gains(FAULT, 350.0, bounds=box, symmetric=True)
+    for front in (epsilon_front, optimize_gains):
+        with pytest.raises(ValueError, match="same bounds for k1 and k3"):
+            front(FAULT, 350.0, box, symmetric=True)
     with pytest.raises(ValueError, match="symmetric must be True or False"):
         select_gains(FAULT, 350.0, symmetric="yes")
+
+
+def test_symmetric_fronts_pair_the_gains_and_never_beat_the_free_front():
+    # The epsilon-constraint front and NSGA-II over two variables (k1 = k3, k2 = k4).
+    free = epsilon_front(FAULT, 350.0, levels=10)
+    alike = epsilon_front(FAULT, 350.0, levels=10, symmetric=True)
+    nsga2 = optimize_gains(FAULT, 350.0, population=24, generations=20, symmetric=True)
+    for front in (alike, nsga2):
+        assert np.array_equal(front.gains[:, :2], front.gains[:, 2:])
+        assert front.settings["symmetric"] is True
+        assert front.zeta_max.min() >= free.zeta_max.min() - 1e-9
+        assert front.hypervolume() <= free.hypervolume() + 1e-9
+    # The symmetric front ends where the symmetric least zeta_max is, and meets the Eq. 13 design.
+    assert alike.zeta_max.min() == pytest.approx(minimum_zeta_max(FAULT, 350.0, symmetric=True).zeta_max, abs=1e-4)
+    assert nsga2.zeta_max.min() >= alike.zeta_max.min() - 1e-4  # NSGA-II's is no better than the exact one
+    assert minimum_zeta_max(FAULT, 350.0, method="nsga2", population=24, generations=10,
+                            symmetric=True).gains[:2] == minimum_zeta_max(FAULT, 350.0, method="nsga2", population=24,
+                                                                          generations=10, symmetric=True).gains[2:]
 
 
 def test_a_symmetric_design_sweep_records_paired_gains(tmp_path):

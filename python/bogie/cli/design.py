@@ -20,7 +20,7 @@ def optimize_settings(args):
         speed_kmh=args.speed_kmh, masses_kg=tuple(args.masses) if args.masses else None, seed=args.seed,
         bounds=tuple(args.bounds), zeta_limit=args.zeta_limit, driver=args.driver,
         delays_s=tuple(args.delays_s) if args.delays_s else None, population=args.population,
-        generations=args.generations, method=args.method)
+        generations=args.generations, method=args.method, symmetric=args.symmetric)
 
 
 def cmd_optimize(args) -> None:
@@ -111,6 +111,8 @@ def add_parsers(sub) -> None:
     p.add_argument("--method", choices=("nsga2", "epsilon", "both"), default="nsga2",  # pareto_fronts.METHODS
                    help="nsga2: the paper's NSGA-II (default); epsilon: the epsilon-constraint front on exact "
                         "sensitivities (the same files, seconds); both: NSGA-II's, the epsilon fronts overlaid")
+    p.add_argument("--symmetric", action="store_true",
+                   help="both actuators alike (k1 = k3, k2 = k4): two decision variables, as the paper's one pair")
     p.add_argument("--driver", choices=("pymoo", "pygmo"), default="pymoo",
                    help="NSGA-II implementation: pymoo (default) or pygmo (bogie[pygmo]; less overhead per generation)")
     p.add_argument("--out", type=shared.output_folder, default=Path("optimize"), help="output folder (a checkpoint lives there "

@@ -18,8 +18,8 @@ import numpy as np
 
 from bogie._internal.inputs import check_speed_kmh, integer
 from bogie.design import gradient
-from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, ParetoFront, delays_tuple, gain_bounds, max_effort,
-                                   stability_index)
+from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, ParetoFront, check_symmetric, delays_tuple,
+                                   gain_bounds, max_effort, stability_index)
 from bogie.linear.parameters import BogieParameters
 
 #: Levels of zeta_set of a front (the issue's peer traces 29).
@@ -37,6 +37,7 @@ def epsilon_front(
     seed: int = 1,
     threads: int = 0,
     delays_s: float | Sequence[float] | None = None,
+    symmetric: bool = False,
 ) -> ParetoFront:
     """The Pareto front of ``zeta_max`` and effort by the epsilon-constraint method.
 
@@ -58,6 +59,9 @@ def epsilon_front(
         Threads of the batch calls; 0 (default): all cores.
     delays_s : float or sequence of float, optional
         Design delays [s] (the worst case over them); ``None``: no delay.
+    symmetric : bool
+        Both actuators alike, ``k1 = k3`` and ``k2 = k4`` (two decision variables); the box must
+        bound them alike.
 
     Returns
     -------
@@ -68,7 +72,8 @@ def epsilon_front(
     Raises
     ------
     ValueError
-        A speed, bound, level count, seed or delay out of its range.
+        A speed, bound, level count, seed or delay out of its range; ``symmetric`` with a box that
+        bounds the two actuators differently.
 
     Examples
     --------
@@ -84,14 +89,16 @@ def epsilon_front(
     low, high = gain_bounds(bounds)
     levels, seed = integer(levels, "levels", 2, 10_000), integer(seed, "seed", 0, MAX_SEED)
     delays = delays_tuple(delays_s)
-    gains_min, _, evaluations = gradient.minimum_zeta(params, speed_kmh, low, high, delays, seed, threads)
+    symmetric = check_symmetric(symmetric, low, high)
+    gains_min, _, evaluations = gradient.minimum_zeta(params, speed_kmh, low, high, delays, seed, threads,
+                                                      symmetric=symmetric)
     zeta_min = float(stability_index(params, speed_kmh, gains_min[np.newaxis], delays, threads)[0])
     scale = max_effort(low, high)
 
     def solve(zeta_set: float, start: np.ndarray) -> np.ndarray:
         nonlocal evaluations
         design, _, count = gradient.least_effort(params, speed_kmh, low, high, zeta_set, start, delays, seed, threads,
-                                                 multistart=False)
+                                                 multistart=False, symmetric=symmetric)
         evaluations += count
         return design
 
@@ -119,6 +126,7 @@ def epsilon_front(
         "params": params.to_dict(), "speed_kmh": float(speed_kmh), "bounds": [low.tolist(), high.tolist()],
         "max_effort": max_effort(low, high), "levels": levels, "seed": seed, "delays_s": list(delays),
         "evaluations": int(evaluations), "seconds": time.perf_counter() - start,
+        **({"symmetric": True} if symmetric else {}),
     }
     return ParetoFront(gains=gains[order], zeta_max=zeta[order], effort=effort[order], settings=settings)
 

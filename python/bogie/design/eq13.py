@@ -27,8 +27,8 @@ from bogie._internal.result import Result
 from bogie.delay.cta import delayed_index
 from bogie.design import gradient
 from bogie.design.gradient import FEASIBILITY
-from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, delays_tuple, gain_bounds, max_effort,
-                                   optimize_gains, stability_index)
+from bogie.design.optimize import (DEFAULT_GAIN_BOUND, MAX_SEED, PAPER_ZETA_LIMIT, check_symmetric, delays_tuple,
+                                   gain_bounds, max_effort, optimize_gains, stability_index)
 from bogie.linear.parameters import BogieParameters
 
 METHODS = ("de", "nsga2", "gradient")
@@ -139,7 +139,7 @@ def minimum_zeta_max(
     check_speed_kmh(speed_kmh)
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
-    symmetric = check_symmetric(symmetric, low, high, method)
+    symmetric = check_symmetric(symmetric, low, high)
     if method == "gradient":
         gains, _, evaluations = gradient.minimum_zeta(params, speed_kmh, low, high, delays,
                                                       integer(seed, "seed", 0, MAX_SEED), threads, warm_start,
@@ -148,7 +148,7 @@ def minimum_zeta_max(
         return MinimumZeta(zeta, _gains(gains), method, evaluations)
     if method == "nsga2":
         front = optimize_gains(params, speed_kmh, (low, high), population, generations, seed, threads=threads,
-                               delays_s=delays or None)
+                               delays_s=delays or None, symmetric=symmetric)
         best = int(np.argmin(front.zeta_max))
         return MinimumZeta(float(front.zeta_max[best]), _gains(front.gains[best]), method,
                            int(front.settings["evaluations"]))
@@ -156,20 +156,6 @@ def minimum_zeta_max(
         lambda gains: stability_index(params, speed_kmh, gains, delays, threads), low, high, population,
         generations, seed, warm_start, symmetric)
     return MinimumZeta(fun, _gains(x), method, evaluations)
-
-
-def check_symmetric(symmetric: bool, low: np.ndarray, high: np.ndarray, method: str) -> bool:
-    """``symmetric`` as a bool; ``ValueError`` for NSGA-II or a box that bounds the two actuators'
-    gains differently."""
-    if not isinstance(symmetric, (bool, np.bool_)):
-        raise ValueError(f"symmetric must be True or False, got {symmetric!r}")
-    if symmetric and method not in DESIGN_METHODS:
-        raise ValueError(f"symmetric gains (k1 = k3, k2 = k4) are designed by {' or '.join(DESIGN_METHODS)}, "
-                         f"not {method!r}")
-    if symmetric and not (np.array_equal(low[:2], low[2:]) and np.array_equal(high[:2], high[2:])):
-        raise ValueError(f"symmetric gains (k1 = k3, k2 = k4) need the same bounds for k1 and k3, and for k2 and k4 "
-                         f"(got low {low.tolist()}, high {high.tolist()})")
-    return bool(symmetric)
 
 
 def _differential_evolution(objective, low: np.ndarray, high: np.ndarray, population: int, generations: int,

@@ -13,8 +13,8 @@ import numpy as np
 
 from bogie._internal.inputs import check_speed_kmh
 from bogie._internal.result import Result, new_axes
-from bogie.design.eq13 import METHODS, check_symmetric, minimum_zeta_max
-from bogie.design.optimize import DEFAULT_GAIN_BOUND, gain_bounds
+from bogie.design.eq13 import METHODS, minimum_zeta_max
+from bogie.design.optimize import DEFAULT_GAIN_BOUND, check_symmetric, gain_bounds
 from bogie.linear.parameters import BogieParameters, check_conditions, field_names
 from bogie.sweep import Grid, Progress, run_sweep
 
@@ -120,7 +120,7 @@ def design_sweep(
                 "bounds": list(map(float, bounds)), "seed": int(seed), "population": int(population),
                 "generations": int(generations)}
     low, high = gain_bounds(bounds)
-    if check_symmetric(symmetric, low, high, method):
+    if check_symmetric(symmetric, low, high):
         settings["symmetric"] = True  # only then: stores made before the option resume unchanged
     check_conditions(params, grid.points())
     task = functools.partial(_design_point, settings=settings)

@@ -60,6 +60,16 @@ def gain_bounds(bounds: tuple[float, float] | Sequence[Sequence[float]] = (-DEFA
     return low, high
 
 
+def check_symmetric(symmetric: bool, low: np.ndarray, high: np.ndarray) -> bool:
+    """``symmetric`` as a bool; ``ValueError`` for a box that bounds the two actuators' gains differently."""
+    if not isinstance(symmetric, (bool, np.bool_)):
+        raise ValueError(f"symmetric must be True or False, got {symmetric!r}")
+    if symmetric and not (np.array_equal(low[:2], low[2:]) and np.array_equal(high[:2], high[2:])):
+        raise ValueError(f"symmetric gains (k1 = k3, k2 = k4) need the same bounds for k1 and k3, and for k2 and k4 "
+                         f"(got low {low.tolist()}, high {high.tolist()})")
+    return bool(symmetric)
+
+
 def max_effort(low: np.ndarray, high: np.ndarray) -> float:
     """The largest effort ``sum k_i^2`` in the gain box, the scale of the normalised effort."""
     return float(np.sum(np.maximum(low**2, high**2)))
@@ -92,15 +102,22 @@ class GainDesignProblem(Problem):
     (zeta_max of the delayed loop, worst case over ``delays_s``, when delays are given)."""
 
     def __init__(self, params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
-                 threads: int = 0, delays_s: Sequence[float] = ()) -> None:
-        super().__init__(n_var=4, n_obj=2, xl=low, xu=high)
+                 threads: int = 0, delays_s: Sequence[float] = (), symmetric: bool = False) -> None:
+        variables = 2 if symmetric else 4  # symmetric: (k1, k2), and k3 = k1, k4 = k2
+        super().__init__(n_var=variables, n_obj=2, xl=low[:variables], xu=high[:variables])
         self.params, self.speed_kmh, self.threads, self.delays_s = params, float(speed_kmh), threads, tuple(delays_s)
+        self.symmetric = symmetric
         self.evaluations, self.seconds = 0, 0.0  # count and wall time of the evaluations
+
+    def gains(self, X: np.ndarray) -> np.ndarray:
+        """The gains ``(n, 4)`` of decision vectors ``(n, n_var)``."""
+        return np.hstack([X, X]) if self.symmetric else X
 
     def _evaluate(self, X, out, *args, **kwargs):
         start = time.perf_counter()
-        zeta = stability_index(self.params, self.speed_kmh, X, self.delays_s, self.threads)
-        out["F"] = np.column_stack([zeta, np.sum(X**2, axis=1)])
+        G = self.gains(np.asarray(X, dtype=float))
+        zeta = stability_index(self.params, self.speed_kmh, G, self.delays_s, self.threads)
+        out["F"] = np.column_stack([zeta, np.sum(G**2, axis=1)])
         self.evaluations += X.shape[0]
         self.seconds += time.perf_counter() - start
 
@@ -243,6 +260,7 @@ def optimize_gains(
     threads: int = 0,
     driver: str = "pymoo",
     delays_s: float | Sequence[float] | None = None,
+    symmetric: bool = False,
 ) -> ParetoFront:
     """Solve Eq. 12 by NSGA-II (the library's defaults but population and generations, as the paper).
 
@@ -285,6 +303,9 @@ def optimize_gains(
         The NSGA-II implementation.
     delays_s : float or sequence of float, optional
         Design delays [s], each >= 0 (worst case over them); ``None`` (default): no delay.
+    symmetric : bool
+        Both actuators alike, ``k1 = k3`` and ``k2 = k4``: NSGA-II over two variables (the box must
+        bound them alike).
 
     Returns
     -------
@@ -297,8 +318,9 @@ def optimize_gains(
     ValueError
         A speed outside [1, 1500] km/h; a population below 4 (or, with pygmo, not a multiple of 4);
         ``generations`` or ``checkpoint_every`` below 1; a seed outside [0, 2**32 - 1]; an unknown
-        driver; gain bounds that are not finite or not lower < upper; a negative or non-finite delay;
-        a checkpoint that cannot be read or was written for other settings;
+        driver; gain bounds that are not finite or not lower < upper (or, with ``symmetric``, not
+        alike for both actuators); a negative or non-finite delay; a checkpoint that cannot be read
+        or was written for other settings;
         :class:`bogie._internal.lock.FolderInUseError` (a ``ValueError``) for a checkpoint in use.
     ImportError
         ``driver="pygmo"`` without pygmo installed.
@@ -321,18 +343,21 @@ def optimize_gains(
         raise ValueError(f"population = {population} is not allowed by pygmo's NSGA-II: a multiple of 4")
     low, high = gain_bounds(bounds)
     delays = delays_tuple(delays_s)
+    symmetric = check_symmetric(symmetric, low, high)
     settings = {
         "speed_kmh": float(speed_kmh), "params": params.to_dict(), "lower": low.tolist(), "upper": high.tolist(),
         "population": int(population), "generations": int(generations), "seed": int(seed),
         "max_effort": max_effort(low, high), "algorithm": f"{driver} NSGA-II (defaults)",
         "checkpoint_every": int(checkpoint_every), "delays_s": list(delays),
+        **({"symmetric": True} if symmetric else {}),  # a checkpoint of the other kind is refused
     }
-    problem = GainDesignProblem(params, speed_kmh, low, high, threads, delays)
+    problem = GainDesignProblem(params, speed_kmh, low, high, threads, delays, symmetric)
     start = time.perf_counter()
     run = _run_pymoo if driver == "pymoo" else _run_pygmo
     checkpoint = Path(checkpoint) if checkpoint is not None else None
     with _checkpoint_lock(checkpoint):
         X, F = run(problem, settings, progress, checkpoint)
+        X = problem.gains(X)
         if checkpoint is not None and checkpoint.exists():
             checkpoint.unlink()
     order = np.argsort(F[:, 0], kind="stable")
@@ -398,7 +423,7 @@ class _PygmoProblem:
         return self.batch_fitness(np.asarray(x))
 
     def batch_fitness(self, dvs):
-        X = np.asarray(dvs, dtype=float).reshape(-1, 4)
+        X = np.asarray(dvs, dtype=float).reshape(-1, self.problem.n_var)
         out: dict[str, np.ndarray] = {}
         self.problem._evaluate(X, out)
         return out["F"].ravel()

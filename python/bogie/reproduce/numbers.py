@@ -84,7 +84,7 @@ def _design_maps(maps) -> list[HeadlineRow]:
     else:
         corner = _holds(bool(near[-1, -1]))
         note = (f"the corner {frequencies[-1]:g} Hz / {ratios[-1]:g} is "
-                f"{zeta[-1, -1] - zeta.min():.3g} above the best ({BAND:g} counts as as good)")
+                f"{zeta[-1, -1] - zeta.min():.3g} above the best (within {BAND:g} counts as the best)")
     masses, mass_zeta = fig4.masses_kg, fig4.zeta_max[..., 0]
     five = int(np.argmin(np.abs(fig4.frequencies_hz - 5.0)))
     gain = float(mass_zeta[np.argmax(masses), five] - mass_zeta[np.argmin(masses), five])
@@ -144,8 +144,12 @@ def _on_bound(gains: np.ndarray | None, bound: float, delays_s: np.ndarray) -> s
     if gains is None:
         return ""
     on = np.max(np.abs(gains), axis=-1) >= bound * (1 - 1e-6)
+    if not on.any():
+        return ""
+    if on.all():
+        return f"; a gain on the +-{bound:.3g} bound at every delay"
     where = ", ".join(f"{tau * 1e3:g}" for tau in delays_s[on])
-    return f"; a gain on the +-{bound:.3g} bound at {on.sum()} of {on.size} delays" + (f" ({where} ms)" if where else "")
+    return f"; a gain on the +-{bound:.3g} bound at {on.sum()} of {on.size} delays ({where} ms)"
 
 
 def _nearest(values, target: float) -> int:
@@ -300,11 +304,11 @@ def _choice_readings(result, oscillator: str, value, verdict) -> list[Reading]:
     return readings
 
 
-def _within(paper: float, tolerance: float):
-    """The verdict of a value against ``paper`` to ``tolerance`` (None: not measured)."""
+def _within(paper: float, tolerance: float, missing: tuple[str, str] = ("not testable", "not measured")):
+    """The verdict of a value against ``paper`` to ``tolerance``; ``missing`` (verdict, note) for None."""
     def verdict(ours: float | None) -> tuple[str, str]:
         if ours is None:
-            return "differs", "none found"
+            return missing
         return ("agrees" if abs(ours - paper) <= tolerance else "differs"), f"{ours:.5g}"
     return verdict
 
@@ -323,7 +327,9 @@ def _gain_choices(result) -> list[HeadlineRow]:
     delayed = f"{result.delay_s * 1e3:g} ms"
     nine = _choice_readings(result, "9hz-0.9", lambda c: c.worst_low_speed_delayed,
                             lambda v: sign_verdict(v, "> 0", FIXED_NOISE))
-    critical = _choice_readings(result, "5hz-0.5", lambda c: c.critical_delayed_kmh, _within(460.0, 23.0))
+    # No critical speed is a definite answer here: stable up to the search's 800 km/h, not 460.
+    critical = _choice_readings(result, "5hz-0.5", lambda c: c.critical_delayed_kmh,
+                                _within(460.0, 23.0, ("differs", "stable up to 800 km/h")))
     flat = ("the front is flat near zeta_max = -0.15: many gain vectors meet Eq. 13 with about the same effort "
             "(docs/optimization.md); " + REPRESENTATIVE)
     return [
@@ -423,9 +429,10 @@ def _fig11(study, choices=None) -> list[HeadlineRow]:
             rows.append(_row(key, where, claim, "km/h", case.nonlinear_critical_kmh, paper, 0.05 * paper,
                              reason=reasons.get(case.case, CONTACT)))
             continue
-        speeds = _under_choices(Reading(LABELS[DESIGNED], case.nonlinear_critical_kmh,
-                                        *within(case.nonlinear_critical_kmh)), others,
-                                lambda row: (row.nonlinear_critical_kmh, *within(row.nonlinear_critical_kmh)))
+        def read(speed: float | None, why: str) -> tuple[float | None, str, str]:  # no branch: nothing to compare
+            return (speed, *(within(speed) if speed is not None else ("not testable", f"no branch: {why}")))
+        speeds = _under_choices(Reading(LABELS[DESIGNED], *read(case.nonlinear_critical_kmh, case.note or case.status)),
+                                others, lambda row: read(row.nonlinear_critical_kmh, row.note))
         rows.append(_read(key, where, claim, "km/h", speeds, 0, f"{paper:g} km/h",
                           reasons.get(case.case, CONTACT) + "; " + _reproduced_by(speeds), paper=paper))
     for diagram in study.diagrams:  # the paper's brute force: runs from approximate periodic solutions

@@ -48,7 +48,7 @@ def _readings(r: HeadlineRow) -> str:
     """The readings of a row, the one its verdict uses in bold; the interval of an argmin row."""
     parts = [f'<div class="{"used" if a.name == r.reading else ""}">{html.escape(a.name)}: '
              f"{_number(a.ours, r.unit)}, {html.escape(a.verdict)}"
-             + (f" ({html.escape(a.note)})" if a.note else "") + "</div>"
+             + (f" ({html.escape(a.note)})" if a.note and a.name != r.reading else "") + "</div>"  # its own: beside
              for a in r.alternatives]
     if not parts and r.reading:
         parts.append(f'<div class="used">{html.escape(r.reading)}</div>')

@@ -35,6 +35,7 @@ class ParetoFrontsSettings(Settings):
     #: "nsga2" (the paper's), "epsilon" (the epsilon-constraint front, the same files), or "both"
     #: (NSGA-II's fronts, and the epsilon fronts overlaid in the figure and saved in ``epsilon/``)
     method: str = "nsga2"
+    symmetric: bool = False  #: both actuators alike, k1 = k3 and k2 = k4 (two decision variables)
 
     @classmethod
     def quick(cls) -> "ParetoFrontsSettings":
@@ -132,7 +133,7 @@ def pareto_fronts(
         The bogie; each front replaces its oscillator mass.
     settings : ParetoFrontsSettings
         Speed [km/h], masses [kg], NSGA-II's population, generations, seed and driver, the gain box,
-        the zeta limit of Eq. 13, delays [s].
+        the zeta limit of Eq. 13, delays [s], the method, symmetric gains.
     out : str or Path
         Folder of the fronts (``pareto_front_m<mass>kg.npz|csv|json``), the figure, and while it runs
         a checkpoint per mass (an interrupted run resumes from it).
@@ -157,7 +158,7 @@ def pareto_fronts(
     masses = settings.masses_kg or (params.oscillator_mass,)
     delays = list(settings.delays_s) if settings.delays_s else None
     epsilon = tuple(epsilon_front(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
-                                  seed=settings.seed, delays_s=delays)
+                                  seed=settings.seed, delays_s=delays, symmetric=settings.symmetric)
                     for mass in masses) if settings.method != "nsga2" else ()
     if settings.method == "epsilon":
         result = ParetoFronts(tuple(float(m) for m in masses), epsilon, float(settings.zeta_limit))
@@ -169,7 +170,7 @@ def pareto_fronts(
             fronts.append(optimize_gains(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
                                          settings.population, settings.generations, settings.seed, progress=callback,
                                          checkpoint=out / f"checkpoint_{_tag(mass)}.npz", driver=settings.driver,
-                                         delays_s=delays))
+                                         delays_s=delays, symmetric=settings.symmetric))
     result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit), epsilon)
     result.save(out)
     return result
