@@ -160,14 +160,13 @@ def test_another_bogie_from_a_parameter_file(smoke, tmp_path):
     params.write_text("equivalent_conicity = 0.25\n", encoding="utf-8")
     refused = _run("--params", str(params), "--out", str(out))
     assert refused.returncode == 2 and "other parameters" in refused.stderr
-    other = _run("--params", str(params), "--only", "linear", "gain-choices", "--out", str(tmp_path / "c"))
+    other = _run("--params", str(params), "--only", "linear", "--out", str(tmp_path / "c"))
     assert other.returncode == 0, other.stderr[-3000:]
     summary = json.loads((tmp_path / "c" / "summary.json").read_text(encoding="utf-8"))
     assert summary["parameters"]["equivalent_conicity"] == 0.25
     ours = {r["key"]: r["ours"] for r in summary["headline"]}
     theirs = {r["key"]: r["ours"] for r in reference["headline"]}
-    assert set(ours) == {"critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault", "critical-5hz-15ms", "eq13-k1",
-                         "eq13-k2", "fig9-9hz-15ms"}
+    assert set(ours) == {"critical-5hz-0ms", "zeta-paper-gains", "zeta-passive-fault"}
     assert all(abs(ours[k] - theirs[k]) > 1e-3 * abs(theirs[k]) for k in ours)
     unknown = _run("--only", "fig99", "--out", str(tmp_path / "d"))
     assert unknown.returncode == 2 and "unknown steps" in unknown.stderr

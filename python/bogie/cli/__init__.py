@@ -2,7 +2,7 @@
 
 Each command parses its options, calls one function of the library and prints; the commands are
 grouped in :mod:`bogie.cli.linear`, :mod:`bogie.cli.design`, :mod:`bogie.cli.delay`,
-:mod:`bogie.cli.nonlinear` and :mod:`bogie.cli.reproduce`, their shared options in
+:mod:`bogie.cli.nonlinear`, :mod:`bogie.cli.reproduce` and :mod:`bogie.cli.calibrate`, their shared options in
 :mod:`bogie.cli.options`. Here: the parser and :func:`main`, which turns errors into one line.
 """
 
@@ -15,7 +15,7 @@ import traceback
 import warnings
 from typing import Sequence
 
-from bogie.cli import delay, design, linear, nonlinear, reproduce
+from bogie.cli import calibrate, delay, design, linear, nonlinear, reproduce
 from bogie.cli import options as shared
 
 
@@ -47,6 +47,7 @@ def build_parser() -> argparse.ArgumentParser:
     delay.add_parsers(sub)
     nonlinear.add_parsers(sub)
     reproduce.add_parsers(sub)
+    calibrate.add_parsers(sub)
     return parser
 
 

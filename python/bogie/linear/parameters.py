@@ -9,7 +9,6 @@ from __future__ import annotations
 
 import dataclasses
 import math
-import sys
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -19,11 +18,7 @@ import tomli_w
 from bogie import _core
 from bogie._internal.atomic import write_atomically
 from bogie._internal.inputs import check_speed_kmh, real
-
-if sys.version_info >= (3, 11):
-    import tomllib
-else:  # pragma: no cover - exercised on Python < 3.11 only
-    import tomli as tomllib
+from bogie._internal.toml import read_toml
 
 _SPEC_FIELDS = ("name", "symbol", "unit", "meaning", "default", "lower", "upper", "lower_inclusive", "upper_inclusive",
                 "range")
@@ -155,19 +150,7 @@ class BogieParameters:
     def from_toml(cls, path: str | Path) -> "BogieParameters":
         """Read a TOML file of ``name = value`` lines; names not given keep the defaults."""
         path = Path(path)
-        try:
-            values = tomllib.loads(path.read_text(encoding="utf-8"))
-        except FileNotFoundError:
-            raise ValueError(f"parameter file {path} does not exist") from None
-        except IsADirectoryError:
-            raise ValueError(f"parameter file {path} is a folder, not a TOML file") from None
-        except PermissionError:
-            raise ValueError(f"parameter file {path} cannot be read (permission denied)") from None
-        except UnicodeDecodeError as error:
-            raise ValueError(f"parameter file {path} is not UTF-8 text (byte {error.start}): "
-                             "save it as UTF-8 TOML") from None
-        except tomllib.TOMLDecodeError as error:
-            raise ValueError(f"parameter file {path}: {error}") from None
+        values = read_toml(path, "parameter file")
         try:
             return cls.from_dict(values)
         except ValueError as error:

@@ -1,0 +1,259 @@
+"""The calibration: the free parameters that make a bogie meet its targets, within bounds, and
+what the fit says about them.
+
+Bounded nonlinear least squares (SciPy's ``least_squares``, trust-region reflective) on the
+fitted targets' residuals ``(model - value) / tolerance``, with the exact Jacobian of
+:func:`bogie.calibration.targets.evaluate`, from the bogie's own values and from quasi-random
+starts in the box (the best end is kept). At the end, the weighted Jacobian ``J`` gives the
+parameters' covariance ``(J^T J)^-1`` (the tolerances taken as one standard deviation of each
+target): a parameter whose standard deviation exceeds its box, or that the targets do not move,
+is *unidentifiable* and reported without a value. One the targets do not move at all keeps its
+start value; one they fix only in combination with others keeps the fit's value in the calibrated
+bogie, which must still meet its targets. The held-out targets are then predicted with the
+calibrated bogie.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+from scipy.optimize import least_squares
+from scipy.stats import qmc
+
+from bogie._internal.result import Result, new_axes
+from bogie.calibration.targets import Target, evaluate
+from bogie.linear.parameters import PARAMETER_SPECS, BogieParameters
+
+_SPECS = {spec["name"]: spec for spec in PARAMETER_SPECS}
+#: Without bounds given, a free parameter may move by this factor either way from its value
+#: (within the table's allowed range).
+DEFAULT_FACTOR = 2.0
+#: A target whose quantity has no value (no critical speed up to 800 km/h) costs this residual.
+MISSING_RESIDUAL = 1e3
+
+
+@dataclasses.dataclass(frozen=True)
+class FreeParameter:
+    """A parameter the fit may move, its box, and what the fit found."""
+
+    name: str
+    unit: str
+    low: float  #: [unit]
+    high: float  #: [unit]
+    start: float  #: the bogie's own value [unit]
+    value: float | None = None  #: fitted; None when unidentifiable
+    std: float | None = None  #: one standard deviation from the Jacobian [unit]
+    identifiable: bool = True
+    #: the targets depend on it; an unidentifiable one that does is fixed only in combination with
+    #: others (the calibrated bogie keeps the fit's value), one that does not keeps its start
+    influential: bool = True
+
+
+def free_parameter(text: str, params: BogieParameters) -> FreeParameter:
+    """``NAME`` or ``NAME:LOW:HIGH`` (SI units); ``ValueError`` naming the parameter and its range."""
+    name, *box = text.split(":")
+    if name not in _SPECS:
+        raise ValueError(f"unknown parameter {name!r} to calibrate; names: bogie params")
+    spec, start = _SPECS[name], float(getattr(params, name))
+    if box and len(box) != 2:
+        raise ValueError(f"free parameter {text!r}: give NAME or NAME:LOW:HIGH")
+    try:
+        low, high = (float(box[0]), float(box[1])) if box else (start / DEFAULT_FACTOR, start * DEFAULT_FACTOR)
+    except ValueError:
+        raise ValueError(f"free parameter {text!r}: LOW and HIGH must be numbers") from None
+    if not box:
+        low, high = (min(low, high), max(low, high)) if start else (spec["lower"], spec["upper"])
+        low, high = max(low, spec["lower"]), min(high, spec["upper"])
+    if not (np.isfinite(low) and np.isfinite(high) and low < high):
+        raise ValueError(f"free parameter {name}: bounds {low:g} to {high:g} must be finite with low < high")
+    if low < spec["lower"] or high > spec["upper"]:
+        raise ValueError(f"free parameter {name}: bounds {low:g} to {high:g} leave its range {spec['range']} {spec['unit']}")
+    return FreeParameter(name, spec["unit"], low, high, start)
+
+
+@dataclasses.dataclass(frozen=True)
+class TargetResult:
+    """A target, what the bogie gave before the fit and after it, and the residual."""
+
+    target: Target
+    before: float | None  #: the quantity on the starting bogie [its unit]
+    after: float | None  #: on the calibrated bogie
+    residual: float | None  #: (after - value) / tolerance; None when it has no value
+
+
+@dataclasses.dataclass(frozen=True)
+class Calibration(Result):
+    """A calibration (``calibration.json``, ``calibrated.toml``, ``calibration.png``)."""
+
+    FILE = "calibration.json"
+    FIGURE = "calibration.png"
+    TOML = "calibrated.toml"
+
+    free: tuple[FreeParameter, ...]
+    targets: tuple[TargetResult, ...]
+    correlated: tuple[str, ...]  #: the identifiable parameters, in the order of ``correlation``
+    correlation: np.ndarray  #: (identifiable, identifiable) correlations of their estimates
+    cost: float  #: half the sum of the squared fitted residuals
+    starts: int
+    message: str  #: the best end's, from least_squares
+    parameters: dict[str, Any]  #: the calibrated bogie (SI)
+
+    def calibrated(self) -> BogieParameters:
+        """The calibrated bogie."""
+        return BogieParameters.from_dict(self.parameters)
+
+    def write_files(self, folder: Path) -> None:
+        """The calibrated bogie as a parameter file, usable everywhere as ``--params``."""
+        self.calibrated().to_toml(folder / self.TOML)
+
+    def plot(self, ax=None):
+        """Residuals (model - value) / tolerance before and after, fitted and held-out targets; returns the figure."""
+        fig, axes = new_axes(ax, size=(max(6.0, 0.6 * len(self.targets)), 4))
+        ax = axes[0, 0]
+        x = np.arange(len(self.targets))
+        for shift, when in ((-0.2, "before"), (0.2, "after")):
+            values = [np.nan if getattr(t, when) is None else (getattr(t, when) - t.target.value) / t.target.tolerance
+                      for t in self.targets]
+            colours = ["tab:blue" if t.target.use == "fit" else "tab:orange" for t in self.targets]
+            ax.bar(x + shift, values, width=0.4, color=colours, alpha=0.45 if when == "before" else 1.0,
+                   edgecolor="black" if when == "after" else "none")
+        ax.axhspan(-1, 1, color="tab:green", alpha=0.1, label="within the tolerance")
+        ax.set_xticks(x, [t.target.name for t in self.targets], rotation=60, ha="right", fontsize=7)
+        ax.set_ylabel("(model - target) / tolerance")
+        ax.set_title("before (faint) and after (solid); blue fitted, orange held out")
+        ax.legend(fontsize=7)
+        fig.tight_layout()
+        return fig
+
+    def rows(self) -> list[tuple[str, str]]:
+        rows = [(p.name, f"{p.value:.6g} +- {p.std:.2g} {p.unit} (from {p.start:.6g})" if p.identifiable
+                 else f"unidentifiable (kept at {p.start:.6g} {p.unit})") for p in self.free]
+        return rows + [(t.target.name, f"{t.target.use}: target {t.target.value:g}, before {t.before}, after {t.after}")
+                       for t in self.targets]
+
+
+def _values(targets: Sequence[Target], params: BogieParameters, names: Sequence[str] = ()):
+    """Each target's value on ``params`` and its derivatives by ``names``."""
+    found = [evaluate(t, params, names) for t in targets]
+    return [v for v, _ in found], np.array([g for _, g in found]).reshape(len(targets), len(names))
+
+
+def calibrate(
+    params: BogieParameters,
+    targets: Sequence[Target],
+    free: Sequence[FreeParameter],
+    starts: int = 4,
+    seed: int = 1,
+    out: str | Path | None = None,
+) -> Calibration:
+    """Fit the ``free`` parameters of ``params`` to the targets marked ``fit``; predict the others.
+
+    Parameters
+    ----------
+    params : BogieParameters
+        The bogie to start from (its values are the first start and the fit's reference).
+    targets : sequence of Target
+        What to fit (``use="fit"``) and to predict (``use="predict"``).
+    free : sequence of FreeParameter
+        The parameters the fit may move, with their boxes (:func:`free_parameter`).
+    starts : int
+        Starts of the local fit: the bogie's own values and ``starts - 1`` quasi-random points in the box.
+    seed : int
+        Seed of the quasi-random starts.
+    out : str or Path, optional
+        Folder for ``calibration.json``, ``calibrated.toml`` and ``calibration.png``.
+
+    Returns
+    -------
+    Calibration
+        The fitted parameters with their standard deviations (or unidentifiable), every target
+        before and after, the correlations, the calibrated bogie.
+
+    Raises
+    ------
+    ValueError
+        No fitted target, no free parameter or one named twice, a start count below 1, free
+        parameters none of which the fitted targets depend on.
+    """
+    fitted = [t for t in targets if t.use == "fit"]
+    names = [p.name for p in free]
+    if not fitted or not free:
+        raise ValueError("a calibration needs at least one target with use = \"fit\" and one free parameter")
+    if len(set(names)) != len(names):
+        raise ValueError(f"free parameters named twice: {sorted({n for n in names if names.count(n) > 1})}")
+    if not (isinstance(starts, int) and starts >= 1):
+        raise ValueError(f"starts must be an integer >= 1, got {starts!r}")
+    low, high = np.array([p.low for p in free]), np.array([p.high for p in free])
+    tolerance = np.array([t.tolerance for t in fitted])
+    value = np.array([t.value for t in fitted])
+
+    def bogie(x: np.ndarray) -> BogieParameters:
+        return params.replace(**dict(zip(names, map(float, x))))
+
+    def residuals(x):
+        found, _ = _values(fitted, bogie(x))
+        return np.array([MISSING_RESIDUAL if v is None else (v - t) / s for v, t, s in zip(found, value, tolerance)])
+
+    def jacobian(x):
+        return _values(fitted, bogie(x), names)[1] / tolerance[:, None]
+
+    first = np.clip([p.start for p in free], low, high)
+    # A parameter the targets do not depend on at all (a zero column: the flange in a linear
+    # target) stays at its value: a trust region over an unseen direction wanders (400 evaluations
+    # without converging instead of 9, measured).
+    seen = _influential(jacobian(first) * (high - low)[None, :])
+    if not seen.any():
+        raise ValueError(f"the fitted targets do not depend on any free parameter ({', '.join(names)}): free others")
+    sobol = qmc.Sobol(int(seen.sum()), seed=seed).random_base2(max(0, int(np.ceil(np.log2(max(starts - 1, 1))))))
+    points = [first[seen]] + list(low[seen] + (high - low)[seen] * sobol[:starts - 1])
+
+    def full(y: np.ndarray) -> np.ndarray:
+        x = first.copy()
+        x[seen] = y
+        return x
+
+    ends = [least_squares(lambda y: residuals(full(y)), y0, jac=lambda y: jacobian(full(y))[:, seen],
+                          bounds=(low[seen], high[seen]), x_scale=(high - low)[seen], method="trf") for y0 in points]
+    best = min(ends, key=lambda end: end.cost)
+    best_x = full(best.x)
+    J = jacobian(best_x) * (high - low)[None, :]  # in units of each box: comparable columns
+    std, correlation = _uncertainty(J, high - low)
+    moves = seen & _influential(J)  # the targets see it at all
+    identifiable = moves & (std <= (high - low))  # and pin it down within its box
+    chosen = np.where(moves, best_x, first)  # one the targets do not see keeps its own value
+    calibrated = bogie(chosen)
+    before, _ = _values(targets, params)
+    after, _ = _values(targets, calibrated)
+    results = tuple(TargetResult(t, b, a, None if a is None else (a - t.value) / t.tolerance)
+                    for t, b, a in zip(targets, before, after))
+    found = tuple(dataclasses.replace(p, value=float(x) if ok else None, std=float(s) if ok else None,
+                                      identifiable=bool(ok), influential=bool(seen))
+                  for p, x, s, ok, seen in zip(free, chosen, std, identifiable, moves))
+    kept = np.flatnonzero(identifiable)
+    result = Calibration(found, results, tuple(names[i] for i in kept), correlation[np.ix_(kept, kept)],
+                         float(best.cost), len(points), str(best.message), calibrated.to_dict())
+    if out is not None:
+        result.save(out)
+    return result
+
+
+def _influential(J: np.ndarray) -> np.ndarray:
+    """The columns of ``J`` (per box width) that are not zero against the largest."""
+    column = np.linalg.norm(J, axis=0)
+    return column > 1e-12 * max(float(column.max()), 1e-300)
+
+
+def _uncertainty(J: np.ndarray, widths: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Standard deviations [unit] and correlations of the parameters from the weighted Jacobian
+    ``J`` (columns per box width). Directions the targets do not see (singular values below 1e-12
+    of the largest, or missing: fewer targets than parameters) get the variance of that floor, far
+    beyond any box."""
+    _, s, Vt = np.linalg.svd(J, full_matrices=True)
+    s = np.concatenate([s, np.zeros(Vt.shape[0] - len(s))])
+    floor = 1e-12 * max(float(s.max()), 1e-300)
+    covariance = (Vt.T * (1.0 / np.maximum(s, floor) ** 2)) @ Vt
+    scale = np.sqrt(np.diag(covariance))
+    return scale * widths, covariance / np.outer(scale, scale)

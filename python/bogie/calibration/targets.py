@@ -1,0 +1,191 @@
+"""What a calibration fits and predicts: target statements about a bogie, read from TOML.
+
+A target is a quantity the package computes at stated conditions, the value it should have, a
+tolerance (the residual's unit: ``(model - value) / tolerance``) and whether it is fitted or held
+out to check the fit::
+
+    [[target]]
+    name = "critical-5hz-0ms"        # unique
+    quantity = "critical_speed"      # or "zeta_max"
+    value = 520.0                    # km/h for critical_speed, - for zeta_max
+    tolerance = 26.0                 # same unit, > 0
+    use = "fit"                      # or "predict" (default "fit")
+    fault = true                     # the paper's yaw-damper fault (default false)
+    control = "paper"                # "passive", "open-loop", "paper" (its gains), or gains = [k1, k2, k3, k4]
+    delay_ms = 0.0                   # the feedback's delay (default 0)
+    speed_kmh = 350.0                # zeta_max only: where
+
+Each quantity has its value and its exact derivatives with respect to named parameters:
+``zeta_max`` from the least-damped mode's sensitivities (:mod:`bogie.linear.sensitivity`,
+:mod:`bogie.delay.sensitivity`), the critical speed by the implicit function theorem at the
+crossing, ``dv/dp = -(dzeta/dp) / (dzeta/dv)``, ``dzeta/dv`` by a central difference in speed.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from pathlib import Path
+from typing import Any, Mapping, Sequence
+
+import numpy as np
+
+from bogie._internal.inputs import MAX_SPEED_KMH, MIN_SPEED_KMH
+from bogie._internal.toml import read_toml
+from bogie.delay.cta import delayed_index
+from bogie.delay.sensitivity import delayed_mode_sensitivities
+from bogie.linear.control import Control
+from bogie.linear.model import PAPER_GAINS
+from bogie.linear.parameters import BogieParameters
+from bogie.linear.sensitivity import mode_sensitivities
+from bogie.linear.stability import critical_speed, zeta_max
+
+#: The quantities a target may name, with their units.
+QUANTITIES = {"critical_speed": "km/h", "zeta_max": "-"}
+USES = ("fit", "predict")
+CONTROLS = ("passive", "open-loop", "paper")
+#: The critical speed is searched here [km/h]; outside it a target has no value.
+SPEED_RANGE_KMH = (20.0, 800.0)
+#: The critical speed to this [km/h]: far below any tolerance, so that a fit sees no bisection noise.
+SPEED_TOLERANCE_KMH = 1e-6
+#: Half the speed step of dzeta/dv at a crossing [km/h].
+SPEED_STEP_KMH = 0.01
+_FIELDS = {"name", "quantity", "value", "tolerance", "use", "fault", "control", "gains", "delay_ms", "speed_kmh"}
+
+
+@dataclasses.dataclass(frozen=True)
+class Target:
+    """One statement about the bogie: a quantity at conditions, its value and tolerance."""
+
+    name: str
+    quantity: str  #: one of :data:`QUANTITIES`
+    value: float  #: in the quantity's unit (km/h, -)
+    tolerance: float  #: > 0, same unit
+    use: str = "fit"  #: "fit" or "predict"
+    fault: bool = False  #: the paper's yaw-damper fault
+    control: str = "passive"  #: one of :data:`CONTROLS`, or "gains" with :attr:`gains`
+    gains: tuple[float, float, float, float] | None = None  #: k1, k3 [N/m]; k2, k4 [N s/m]
+    delay_ms: float = 0.0  #: the feedback's delay [ms]
+    speed_kmh: float | None = None  #: zeta_max's speed [km/h]
+
+    @property
+    def unit(self) -> str:
+        return QUANTITIES[self.quantity]
+
+    def feedback(self) -> Control:
+        """The target's loop: passive, the oscillators without feedback, or the feedback with its gains and delay."""
+        if self.control == "passive":
+            return Control.passive()
+        if self.control == "open-loop":
+            return Control.open_loop()
+        return Control.feedback(PAPER_GAINS if self.control == "paper" else self.gains, self.delay_ms * 1e-3)
+
+    def describe(self) -> str:
+        """``"critical_speed, fault, paper gains, 15 ms"``."""
+        where = f" at {self.speed_kmh:g} km/h" if self.speed_kmh is not None else ""
+        gains = "paper gains" if self.control == "paper" else (
+            f"gains {list(self.gains)}" if self.control == "gains" else self.control)
+        delay = f", {self.delay_ms:g} ms" if self.delay_ms else ""
+        return f"{self.quantity}{where}, {'fault' if self.fault else 'design'}, {gains}{delay}"
+
+
+def _number(entry: Mapping[str, Any], field: str, where: str, positive: bool = False) -> float:
+    value = entry.get(field)
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ValueError(f"{where}: {field} must be a finite number, got {value!r}")
+    if positive and not value > 0:
+        raise ValueError(f"{where}: {field} = {value} must be > 0")
+    return float(value)
+
+
+def target_from(entry: Mapping[str, Any], index: int) -> Target:
+    """A :class:`Target` from one ``[[target]]`` table; ``ValueError`` naming the target and field."""
+    where = f"target {index + 1} ({entry.get('name', 'unnamed')})"
+    unknown = sorted(set(entry) - _FIELDS)
+    if unknown:
+        raise ValueError(f"{where}: unknown fields {unknown}; fields: {', '.join(sorted(_FIELDS))}")
+    name = entry.get("name")
+    if not isinstance(name, str) or not name:
+        raise ValueError(f"{where}: name must be a non-empty string")
+    quantity = entry.get("quantity")
+    if quantity not in QUANTITIES:
+        raise ValueError(f"{where}: quantity must be one of {sorted(QUANTITIES)}, got {quantity!r}")
+    use = entry.get("use", "fit")
+    if use not in USES:
+        raise ValueError(f"{where}: use must be one of {USES}, got {use!r}")
+    fault = entry.get("fault", False)
+    if not isinstance(fault, bool):
+        raise ValueError(f"{where}: fault must be true or false, got {fault!r}")
+    gains = entry.get("gains")
+    control = entry.get("control", "gains" if gains is not None else "passive")
+    if gains is not None:
+        if control != "gains" or not (isinstance(gains, list) and len(gains) == 4):
+            raise ValueError(f"{where}: gains must be a list of 4 numbers, without control")
+        gains = tuple(_number({"g": g}, "g", f"{where}, gains") for g in gains)
+    elif control not in CONTROLS:
+        raise ValueError(f"{where}: control must be one of {CONTROLS} (or give gains), got {control!r}")
+    delay_ms = _number(entry, "delay_ms", where) if "delay_ms" in entry else 0.0
+    if delay_ms < 0 or (delay_ms > 0 and control in ("passive", "open-loop")):
+        raise ValueError(f"{where}: delay_ms = {delay_ms} must be >= 0, and 0 without feedback")
+    speed = None
+    if quantity == "zeta_max":
+        speed = _number(entry, "speed_kmh", where)
+        if not MIN_SPEED_KMH <= speed <= MAX_SPEED_KMH:
+            raise ValueError(f"{where}: speed_kmh = {speed} is outside [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h")
+    elif "speed_kmh" in entry:
+        raise ValueError(f"{where}: a critical speed has no speed_kmh")
+    return Target(name, quantity, _number(entry, "value", where), _number(entry, "tolerance", where, positive=True),
+                  use, fault, control, gains, delay_ms, speed)
+
+
+def load_targets(path: str | Path) -> tuple[Target, ...]:
+    """The targets of a TOML file (``[[target]]`` tables); ``ValueError`` for a file that is not one."""
+    data = read_toml(path, "targets file")
+    entries = data.get("target")
+    if not isinstance(entries, list) or not entries or set(data) - {"target", "about"}:
+        raise ValueError(f"targets file {path}: expected [[target]] tables (and an optional about = \"...\")")
+    targets = tuple(target_from(entry, i) for i, entry in enumerate(entries))
+    names = [t.name for t in targets]
+    repeated = sorted({n for n in names if names.count(n) > 1})
+    if repeated:
+        raise ValueError(f"targets file {path}: names must be unique, repeated: {repeated}")
+    return targets
+
+
+#: The paper's targets, shipped with the package (``--targets paper``).
+PAPER_TARGETS = Path(__file__).with_name("paper_targets.toml")
+
+
+def evaluate(target: Target, params: BogieParameters, parameters: Sequence[str] = ()) -> tuple[float | None,
+                                                                                              np.ndarray]:
+    """The target's quantity on ``params`` [its unit] and its derivatives by ``parameters`` [unit
+    per SI unit of each]; ``(None, zeros)`` where it has no value (no critical speed in the range)."""
+    case = params.with_yaw_damper_fault(target.fault)
+    loop = target.feedback()
+    if target.quantity == "zeta_max":
+        return _zeta(case, target.speed_kmh, loop, parameters)
+    found = critical_speed(case, loop.gains, loop.configuration, SPEED_RANGE_KMH, tolerance_kmh=SPEED_TOLERANCE_KMH,
+                           delay_s=loop.delay_s or None)
+    if found.status != "found":
+        return None, np.zeros(len(parameters))
+    speed = found.speed_kmh
+    if not parameters:
+        return speed, np.zeros(0)
+    _, by_parameter = _zeta(case, speed, loop, parameters)
+    above = _zeta(case, speed + SPEED_STEP_KMH, loop, ())[0]
+    below = _zeta(case, speed - SPEED_STEP_KMH, loop, ())[0]
+    by_speed = (above - below) / (2 * SPEED_STEP_KMH)  # dzeta/dv > 0 where stability is lost [1/(km/h)]
+    return speed, -by_parameter / by_speed
+
+
+def _zeta(case: BogieParameters, speed_kmh: float, loop: Control, parameters: Sequence[str]) -> tuple[float, np.ndarray]:
+    """zeta_max of the loop at one speed and its gradient by ``parameters`` (the least-damped mode's)."""
+    if not parameters:
+        if loop.delay_s:
+            return float(delayed_index(case, speed_kmh, loop.gains, loop.delay_s).zeta_max), np.zeros(0)
+        return float(zeta_max(case, speed_kmh, loop.gains, loop.configuration)), np.zeros(0)
+    if loop.delay_s:
+        found = delayed_mode_sensitivities(case, speed_kmh, loop.gains, loop.delay_s, parameters=tuple(parameters))
+    else:
+        found = mode_sensitivities(case, speed_kmh, loop.gains, loop.configuration, parameters=tuple(parameters))
+    return found.zeta_max, np.array([found.gradient[found.variables.index(p)] for p in parameters])

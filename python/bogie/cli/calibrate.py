@@ -1,0 +1,48 @@
+"""The ``bogie calibrate`` command: fit a bogie's uncertain parameters to target statements."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from bogie.cli import options as shared
+
+
+def cmd_calibrate(args) -> None:
+    """`bogie calibrate`: the bounded least-squares fit, the held-out predictions, the files."""
+    from bogie.calibration import PAPER_TARGETS, calibrate, free_parameter, load_targets
+
+    params = shared.params(args)
+    targets = load_targets(PAPER_TARGETS if args.targets == "paper" else args.targets)
+    result = calibrate(params, targets, [free_parameter(text, params) for text in args.free], args.starts, args.seed,
+                       args.out)
+    fitted = result.calibrated()
+    for p in result.free:
+        if p.identifiable:
+            shown = f"{p.value:.6g} +- {p.std:.2g} {p.unit}"
+        elif p.influential:
+            shown = f"unidentifiable: fixed only with others (the fit's {getattr(fitted, p.name):.6g} {p.unit} kept)"
+        else:
+            shown = f"unidentifiable: the targets do not depend on it (kept at {p.start:.6g} {p.unit})"
+        print(f"{p.name:<34} {shown} (start {p.start:.6g}, box {p.low:.4g} to {p.high:.4g})")
+    for t in result.targets:
+        after = "-" if t.after is None else f"{t.after:.5g}"
+        residual = "-" if t.residual is None else f"{t.residual:+.3f}"
+        print(f"{t.target.use:<8} {t.target.name:<28} target {t.target.value:<10.5g} after {after:<10} "
+              f"(residual {residual} tolerances)")
+    print(f"{result.starts} starts, cost {result.cost:.3g}; wrote {args.out}/{result.FILE}, {result.TOML} and "
+          f"{result.FIGURE}")
+
+
+def add_parsers(sub) -> None:
+    """``bogie calibrate`` on the ``bogie`` parser."""
+    p = sub.add_parser("calibrate", help="fit uncertain parameters to target statements (measured or the paper's), "
+                                         "within bounds; predict the held-out ones")
+    shared.common(p, fault_option=False)  # each target states its fault state
+    p.add_argument("--targets", default="paper", metavar="paper|FILE",
+                   help="a TOML file of [[target]] tables, or paper (the paper's linear statements; default)")
+    p.add_argument("--free", nargs="+", required=True, metavar="NAME[:LOW:HIGH]",
+                   help="parameters to fit (SI units); without bounds, a factor 2 either way within the table's range")
+    p.add_argument("--starts", type=int, default=4, help="starts of the local fit (default 4)")
+    p.add_argument("--seed", type=int, default=1, help="seed of the quasi-random starts")
+    p.add_argument("--out", type=shared.output_folder, default=Path("calibration"), help="output folder")
+    p.set_defaults(run=cmd_calibrate)

@@ -1,0 +1,141 @@
+"""Calibration (bogie.calibration): a perturbed bogie is recovered from its own numbers within the
+reported uncertainty, a parameter the targets do not see is reported unidentifiable, bounds hold,
+the gradients are exact, and bad targets or parameters are refused with one line."""
+
+import json
+
+import numpy as np
+import pytest
+
+from bogie import BogieParameters
+from bogie.calibration import PAPER_TARGETS, Calibration, Target, calibrate, evaluate, free_parameter, load_targets
+from bogie.cli import main
+
+DEFAULT = BogieParameters()
+#: The perturbed bogie's truth: three parameters moved by 9-25 %.
+TRUTH = {"yaw_damping": 6.2e5, "equivalent_conicity": 0.18, "secondary_lateral_damping": 4.5e4}
+CONDITIONS = [
+    dict(quantity="critical_speed", fault=True), dict(quantity="critical_speed", fault=False),
+    dict(quantity="critical_speed", fault=True, control="paper"),
+    dict(quantity="critical_speed", fault=True, control="paper", delay_ms=15.0),
+    dict(quantity="zeta_max", fault=True, speed_kmh=350.0), dict(quantity="zeta_max", fault=True, speed_kmh=200.0),
+    dict(quantity="zeta_max", fault=True, control="paper", speed_kmh=350.0),
+]
+
+
+def _targets_of(params: BogieParameters) -> list[Target]:
+    """The conditions' numbers on ``params``, as fitted targets (1 km/h, 0.001 in zeta)."""
+    targets = []
+    for i, condition in enumerate(CONDITIONS):
+        probe = Target(f"t{i}", value=0.0, tolerance=1.0 if condition["quantity"] == "critical_speed" else 1e-3,
+                       **condition)
+        targets.append(Target(**{**probe.__dict__, "value": evaluate(probe, params)[0]}))
+    return targets
+
+
+@pytest.fixture(scope="module")
+def recovered(tmp_path_factory):
+    free = [free_parameter(name, DEFAULT) for name in (*TRUTH, "flange_clearance")]
+    return calibrate(DEFAULT, _targets_of(DEFAULT.replace(**TRUTH)), free, starts=2,
+                     out=tmp_path_factory.mktemp("calibration"))
+
+
+def test_a_perturbed_bogie_is_recovered_within_the_reported_uncertainty(recovered):
+    by_name = {p.name: p for p in recovered.free}
+    for name, truth in TRUTH.items():
+        found = by_name[name]
+        assert found.identifiable and found.std > 0
+        assert abs(found.value - truth) <= 3 * found.std, (name, found.value, truth, found.std)
+        assert found.value == pytest.approx(truth, rel=1e-6)  # exact targets: the fit is exact too
+    assert all(abs(t.residual) < 1e-4 for t in recovered.targets)
+    assert recovered.correlated == tuple(TRUTH)
+    assert np.allclose(np.diag(recovered.correlation), 1.0)
+
+
+def test_a_parameter_the_targets_do_not_see_is_unidentifiable(recovered):
+    flange = {p.name: p for p in recovered.free}["flange_clearance"]
+    assert not flange.identifiable and not flange.influential and flange.value is None and flange.std is None
+    assert recovered.calibrated().flange_clearance == DEFAULT.flange_clearance  # kept, not given a value
+
+
+def test_the_result_and_its_parameter_file_round_trip(recovered, tmp_path):
+    recovered.save(tmp_path)
+    assert Calibration.load(tmp_path).to_dict() == recovered.to_dict()
+    assert BogieParameters.from_toml(tmp_path / Calibration.TOML) == recovered.calibrated()
+    assert (tmp_path / Calibration.FIGURE).stat().st_size > 10_000
+
+
+def test_an_unreachable_target_ends_cleanly_within_the_bounds():
+    target = Target("too-fast", "critical_speed", 790.0, 5.0, fault=True)
+    found = calibrate(DEFAULT, [target], [free_parameter("yaw_damping:4e5:6e5", DEFAULT)], starts=2)
+    [yaw] = found.free
+    assert yaw.value == pytest.approx(6e5, rel=1e-9)  # on the bound that comes closest
+    assert 4e5 <= found.calibrated().yaw_damping <= 6e5
+    assert found.targets[0].residual < -10  # reported with its best residual
+
+
+def test_the_gradients_are_exact():
+    names = ("yaw_damping", "equivalent_conicity", "kalker_longitudinal")
+    for condition in CONDITIONS[:4] + CONDITIONS[6:]:
+        target = Target("t", value=0.0, tolerance=1.0, **condition)
+        _, gradient = evaluate(target, DEFAULT, names)
+        for name, exact in zip(names, gradient):
+            h = getattr(DEFAULT, name) * 1e-4
+            up = evaluate(target, DEFAULT.replace(**{name: getattr(DEFAULT, name) + h}))[0]
+            down = evaluate(target, DEFAULT.replace(**{name: getattr(DEFAULT, name) - h}))[0]
+            assert exact == pytest.approx((up - down) / (2 * h), rel=1e-4), (condition, name)
+
+
+def test_the_paper_targets_file_reads_and_splits_fit_from_prediction():
+    targets = load_targets(PAPER_TARGETS)
+    assert {t.name: t.use for t in targets} == {"critical-5hz-0ms": "fit", "zeta-paper-gains": "fit",
+                                                "zeta-passive-fault": "fit", "critical-5hz-15ms": "predict"}
+    assert evaluate(targets[0], DEFAULT)[0] == pytest.approx(516.98, abs=0.01)  # as bogie critical-speed
+
+
+@pytest.mark.parametrize("table, message", [
+    ({"name": "a", "quantity": "speed", "value": 1.0, "tolerance": 1.0}, "quantity must be one of"),
+    ({"name": "a", "quantity": "zeta_max", "value": 1.0, "tolerance": 1.0}, "speed_kmh must be a finite number"),
+    ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 0.0}, "tolerance = 0.0 must be > 0"),
+    ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 1.0, "delay_ms": 15}, "0 without feedback"),
+    ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 1.0, "colour": 1}, "unknown fields"),
+    ({"name": "a", "quantity": "critical_speed", "value": "fast", "tolerance": 1.0}, "value must be a finite number"),
+])
+def test_a_bad_target_is_named(tmp_path, table, message):
+    import tomli_w
+
+    path = tmp_path / "targets.toml"
+    path.write_text(tomli_w.dumps({"target": [table]}), encoding="utf-8")
+    with pytest.raises(ValueError, match=message) as refused:
+        load_targets(path)
+    assert "target 1 (a)" in str(refused.value)
+
+
+def test_bad_files_and_parameters_are_refused(tmp_path, capsys):
+    path = tmp_path / "twice.toml"
+    entry = '[[target]]\nname = "a"\nquantity = "critical_speed"\nvalue = 1.0\ntolerance = 1.0\n'
+    path.write_text(entry * 2, encoding="utf-8")
+    with pytest.raises(ValueError, match="names must be unique"):
+        load_targets(path)
+    with pytest.raises(ValueError, match="does not exist"):
+        load_targets(tmp_path / "none.toml")
+    with pytest.raises(ValueError, match="do not depend on any free parameter"):
+        calibrate(DEFAULT, [Target("a", "critical_speed", 300.0, 1.0)], [free_parameter("flange_clearance", DEFAULT)])
+    with pytest.raises(ValueError, match="unknown parameter 'stiffness'"):
+        free_parameter("stiffness", DEFAULT)
+    with pytest.raises(ValueError, match="low < high"):
+        free_parameter("yaw_damping:6e5:4e5", DEFAULT)
+    with pytest.raises(ValueError, match=r"leave its range \[0, 1\]"):
+        free_parameter("equivalent_conicity:0.1:2", DEFAULT)
+    assert main(["calibrate", "--free", "stiffness", "--out", str(tmp_path / "c")]) == 2
+    err = capsys.readouterr().err
+    assert len(err.strip().splitlines()) == 1 and "unknown parameter 'stiffness'" in err
+
+
+def test_the_command_fits_the_paper_targets(tmp_path, capsys):
+    assert main(["calibrate", "--free", "equivalent_conicity", "yaw_damping", "--starts", "2",
+                 "--out", str(tmp_path)]) == 0
+    out = capsys.readouterr().out
+    assert "predict  critical-5hz-15ms" in out and (tmp_path / "calibrated.toml").exists()
+    saved = json.loads((tmp_path / "calibration.json").read_text(encoding="utf-8"))
+    assert [p["name"] for p in saved["free"]] == ["equivalent_conicity", "yaw_damping"]
