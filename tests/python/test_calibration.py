@@ -89,8 +89,33 @@ def test_the_gradients_are_exact():
 def test_the_paper_targets_file_reads_and_splits_fit_from_prediction():
     targets = load_targets(PAPER_TARGETS)
     assert {t.name: t.use for t in targets} == {"critical-5hz-0ms": "fit", "zeta-paper-gains": "fit",
-                                                "zeta-passive-fault": "fit", "critical-5hz-15ms": "predict"}
-    assert evaluate(targets[0], DEFAULT)[0] == pytest.approx(516.98, abs=0.01)  # as bogie critical-speed
+                                                "zeta-passive-fault": "fit", "critical-5hz-15ms": "predict",
+                                                "front-min-10kg": "predict", "front-min-850kg": "predict"}
+    by_name = {t.name: t for t in targets}
+    assert evaluate(by_name["critical-5hz-0ms"], DEFAULT)[0] == pytest.approx(516.98, abs=0.01)  # as critical-speed
+    # The fronts' ends: the reproduction's NSGA-II fronts reach -0.1597 and -0.2368 (docs/reproduction.md),
+    # the SQP on the exact sensitivities a little lower.
+    assert evaluate(by_name["front-min-10kg"], DEFAULT)[0] == pytest.approx(-0.15977, abs=1e-5)
+    assert evaluate(by_name["front-min-850kg"], DEFAULT)[0] == pytest.approx(-0.23699, abs=1e-5)
+
+
+def test_the_least_zeta_max_has_its_envelope_derivative():
+    # At the optimum two modes tie and two gains sit on their bounds: the derivative is the
+    # multipliers' combination of the active modes' (Kuhn-Tucker), checked against differences of
+    # optima warm-started from the same gains.
+    from bogie.design.eq13 import minimum_zeta_max
+
+    target = Target("front", "least_zeta_max", -0.16, 0.01, fault=True, speed_kmh=350.0)
+    names = ("equivalent_conicity", "secondary_lateral_damping")
+    _, gradient = evaluate(target, DEFAULT, names)
+    fault = DEFAULT.with_yaw_damper_fault()
+    gains = minimum_zeta_max(fault, 350.0, threads=1).gains
+    for name, exact in zip(names, gradient):
+        h = getattr(DEFAULT, name) * 1e-3
+        up, down = (minimum_zeta_max(fault.replace(**{name: getattr(DEFAULT, name) + s * h}), 350.0, threads=1,
+                                     warm_start=gains).zeta_max for s in (1, -1))
+        assert exact == pytest.approx((up - down) / (2 * h), rel=1e-5), name
+    assert abs(gradient[0]) > 0.1  # the conicity moves the front's end
 
 
 @pytest.mark.parametrize("table, message", [
@@ -100,6 +125,10 @@ def test_the_paper_targets_file_reads_and_splits_fit_from_prediction():
     ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 1.0, "delay_ms": 15}, "0 without feedback"),
     ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 1.0, "colour": 1}, "unknown fields"),
     ({"name": "a", "quantity": "critical_speed", "value": "fast", "tolerance": 1.0}, "value must be a finite number"),
+    ({"name": "a", "quantity": "least_zeta_max", "value": -0.2, "tolerance": 0.01, "speed_kmh": 350.0,
+      "control": "paper"}, "designs its own gains"),
+    ({"name": "a", "quantity": "critical_speed", "value": 1.0, "tolerance": 1.0, "set": {"frame_mass": -1.0}},
+     "set: frame_mass"),
 ])
 def test_a_bad_target_is_named(tmp_path, table, message):
     import tomli_w

@@ -6,19 +6,26 @@ out to check the fit::
 
     [[target]]
     name = "critical-5hz-0ms"        # unique
-    quantity = "critical_speed"      # or "zeta_max"
-    value = 520.0                    # km/h for critical_speed, - for zeta_max
+    quantity = "critical_speed"      # or "zeta_max", "least_zeta_max"
+    value = 520.0                    # km/h for critical_speed, - for the others
     tolerance = 26.0                 # same unit, > 0
     use = "fit"                      # or "predict" (default "fit")
     fault = true                     # the paper's yaw-damper fault (default false)
     control = "paper"                # "passive", "open-loop", "paper" (its gains), or gains = [k1, k2, k3, k4]
     delay_ms = 0.0                   # the feedback's delay (default 0)
-    speed_kmh = 350.0                # zeta_max only: where
+    speed_kmh = 350.0                # zeta_max and least_zeta_max: where
+    set = { oscillator_mass = 850.0 }  # parameters this target changes (SI; they win over the fit's)
+
+``least_zeta_max`` is the least zeta_max that gains within the default box (+-1e5) reach without
+delay: the end of the Pareto front of Fig. 3; it has no control of its own.
 
 Each quantity has its value and its exact derivatives with respect to named parameters:
 ``zeta_max`` from the least-damped mode's sensitivities (:mod:`bogie.linear.sensitivity`,
 :mod:`bogie.delay.sensitivity`), the critical speed by the implicit function theorem at the
-crossing, ``dv/dp = -(dzeta/dp) / (dzeta/dv)``, ``dzeta/dv`` by a central difference in speed.
+crossing, ``dv/dp = -(dzeta/dp) / (dzeta/dv)``, ``dzeta/dv`` by a central difference in speed;
+the least zeta_max by the envelope theorem, ``dV/dp = sum_i mu_i dzeta_i/dp`` over the modes active
+at the optimum, with the multipliers ``mu`` of its Kuhn-Tucker conditions (which the gains on their
+bounds enter too), solved by non-negative least squares.
 """
 
 from __future__ import annotations
@@ -29,11 +36,14 @@ from pathlib import Path
 from typing import Any, Mapping, Sequence
 
 import numpy as np
+from scipy.optimize import nnls
 
 from bogie._internal.inputs import MAX_SPEED_KMH, MIN_SPEED_KMH
 from bogie._internal.toml import read_toml
 from bogie.delay.cta import delayed_index
 from bogie.delay.sensitivity import delayed_mode_sensitivities
+from bogie.design.eq13 import minimum_zeta_max
+from bogie.design.optimize import DEFAULT_GAIN_BOUND
 from bogie.linear.control import Control
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters
@@ -41,7 +51,7 @@ from bogie.linear.sensitivity import mode_sensitivities
 from bogie.linear.stability import critical_speed, zeta_max
 
 #: The quantities a target may name, with their units.
-QUANTITIES = {"critical_speed": "km/h", "zeta_max": "-"}
+QUANTITIES = {"critical_speed": "km/h", "zeta_max": "-", "least_zeta_max": "-"}
 USES = ("fit", "predict")
 CONTROLS = ("passive", "open-loop", "paper")
 #: The critical speed is searched here [km/h]; outside it a target has no value.
@@ -50,7 +60,10 @@ SPEED_RANGE_KMH = (20.0, 800.0)
 SPEED_TOLERANCE_KMH = 1e-6
 #: Half the speed step of dzeta/dv at a crossing [km/h].
 SPEED_STEP_KMH = 0.01
-_FIELDS = {"name", "quantity", "value", "tolerance", "use", "fault", "control", "gains", "delay_ms", "speed_kmh"}
+_FIELDS = {"name", "quantity", "value", "tolerance", "use", "fault", "control", "gains", "delay_ms", "speed_kmh",
+           "set"}
+#: Modes within this of zeta_max are active at a least-zeta_max optimum (the SQP meets ties to 1e-7).
+ACTIVE_MODES = 1e-5
 
 
 @dataclasses.dataclass(frozen=True)
@@ -66,7 +79,8 @@ class Target:
     control: str = "passive"  #: one of :data:`CONTROLS`, or "gains" with :attr:`gains`
     gains: tuple[float, float, float, float] | None = None  #: k1, k3 [N/m]; k2, k4 [N s/m]
     delay_ms: float = 0.0  #: the feedback's delay [ms]
-    speed_kmh: float | None = None  #: zeta_max's speed [km/h]
+    speed_kmh: float | None = None  #: zeta_max's and least_zeta_max's speed [km/h]
+    changes: dict[str, float] = dataclasses.field(default_factory=dict)  #: parameters the target sets (SI)
 
     @property
     def unit(self) -> str:
@@ -83,8 +97,11 @@ class Target:
     def describe(self) -> str:
         """``"critical_speed, fault, paper gains, 15 ms"``."""
         where = f" at {self.speed_kmh:g} km/h" if self.speed_kmh is not None else ""
+        where += "".join(f", {k} = {v:g}" for k, v in self.changes.items())
         gains = "paper gains" if self.control == "paper" else (
             f"gains {list(self.gains)}" if self.control == "gains" else self.control)
+        if self.quantity == "least_zeta_max":
+            gains = "gains designed for it"
         delay = f", {self.delay_ms:g} ms" if self.delay_ms else ""
         return f"{self.quantity}{where}, {'fault' if self.fault else 'design'}, {gains}{delay}"
 
@@ -127,15 +144,24 @@ def target_from(entry: Mapping[str, Any], index: int) -> Target:
     delay_ms = _number(entry, "delay_ms", where) if "delay_ms" in entry else 0.0
     if delay_ms < 0 or (delay_ms > 0 and control in ("passive", "open-loop")):
         raise ValueError(f"{where}: delay_ms = {delay_ms} must be >= 0, and 0 without feedback")
+    changes = entry.get("set", {})
+    if not isinstance(changes, dict):
+        raise ValueError(f"{where}: set must be a table of parameter = value")
+    try:
+        BogieParameters().replace(**changes)
+    except (ValueError, TypeError) as error:
+        raise ValueError(f"{where}: set: {error}") from None
+    if quantity == "least_zeta_max" and ("control" in entry or gains is not None or delay_ms):
+        raise ValueError(f"{where}: least_zeta_max designs its own gains without delay: no control, gains or delay_ms")
     speed = None
-    if quantity == "zeta_max":
+    if quantity in ("zeta_max", "least_zeta_max"):
         speed = _number(entry, "speed_kmh", where)
         if not MIN_SPEED_KMH <= speed <= MAX_SPEED_KMH:
             raise ValueError(f"{where}: speed_kmh = {speed} is outside [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h")
     elif "speed_kmh" in entry:
         raise ValueError(f"{where}: a critical speed has no speed_kmh")
     return Target(name, quantity, _number(entry, "value", where), _number(entry, "tolerance", where, positive=True),
-                  use, fault, control, gains, delay_ms, speed)
+                  use, fault, control, gains, delay_ms, speed, {k: float(v) for k, v in changes.items()})
 
 
 def load_targets(path: str | Path) -> tuple[Target, ...]:
@@ -160,7 +186,9 @@ def evaluate(target: Target, params: BogieParameters, parameters: Sequence[str] 
                                                                                               np.ndarray]:
     """The target's quantity on ``params`` [its unit] and its derivatives by ``parameters`` [unit
     per SI unit of each]; ``(None, zeros)`` where it has no value (no critical speed in the range)."""
-    case = params.with_yaw_damper_fault(target.fault)
+    case = params.replace(**target.changes).with_yaw_damper_fault(target.fault)
+    if target.quantity == "least_zeta_max":
+        return _least_zeta(case, target.speed_kmh, parameters)
     loop = target.feedback()
     if target.quantity == "zeta_max":
         return _zeta(case, target.speed_kmh, loop, parameters)
@@ -189,3 +217,21 @@ def _zeta(case: BogieParameters, speed_kmh: float, loop: Control, parameters: Se
     else:
         found = mode_sensitivities(case, speed_kmh, loop.gains, loop.configuration, parameters=tuple(parameters))
     return found.zeta_max, np.array([found.gradient[found.variables.index(p)] for p in parameters])
+
+
+def _least_zeta(case: BogieParameters, speed_kmh: float, parameters: Sequence[str]) -> tuple[float, np.ndarray]:
+    """The least zeta_max over gains in the default box, and its derivatives by the envelope theorem."""
+    found = minimum_zeta_max(case, speed_kmh, method="gradient", threads=1)
+    if not parameters:
+        return found.zeta_max, np.zeros(0)
+    gains = np.asarray(found.gains)
+    modes = mode_sensitivities(case, speed_kmh, gains, parameters=tuple(parameters), modes=6)
+    active = np.flatnonzero(modes.zeta >= np.nanmax(modes.zeta) - ACTIVE_MODES)
+    bounded = np.flatnonzero(np.abs(gains) >= DEFAULT_GAIN_BOUND * (1 - 1e-9))
+    # Kuhn-Tucker: sum_i mu_i grad_k zeta_i + sum_j nu_j sign(k_j) e_j = 0, sum_i mu_i = 1, mu, nu >= 0.
+    system = np.zeros((5, len(active) + len(bounded)))
+    system[:4, :len(active)] = modes.d_zeta[active][:, :4].T
+    system[bounded, len(active) + np.arange(len(bounded))] = np.sign(gains[bounded])
+    system[4, :len(active)] = 1.0
+    multipliers, _ = nnls(system, np.array([0.0, 0.0, 0.0, 0.0, 1.0]))
+    return found.zeta_max, multipliers[:len(active)] @ modes.d_zeta[active][:, 4:]
