@@ -76,7 +76,9 @@ def test_an_unreachable_target_ends_cleanly_within_the_bounds():
 
 def test_the_gradients_are_exact():
     names = ("yaw_damping", "equivalent_conicity", "kalker_longitudinal")
-    for condition in CONDITIONS[:4] + CONDITIONS[6:]:
+    frequencies = [dict(quantity="hunting_frequency", fault=True, speed_kmh=350.0),
+                   dict(quantity="hunting_frequency", fault=True, control="paper", delay_ms=15.0, speed_kmh=300.0)]
+    for condition in CONDITIONS[:4] + CONDITIONS[6:] + frequencies:
         target = Target("t", value=0.0, tolerance=1.0, **condition)
         _, gradient = evaluate(target, DEFAULT, names)
         for name, exact in zip(names, gradient):
@@ -116,6 +118,20 @@ def test_the_least_zeta_max_has_its_envelope_derivative():
                                      warm_start=gains).zeta_max for s in (1, -1))
         assert exact == pytest.approx((up - down) / (2 * h), rel=1e-5), name
     assert abs(gradient[0]) > 0.1  # the conicity moves the front's end
+
+
+def test_the_hunting_frequency_is_the_hunting_modes():
+    from bogie.linear.stability import modal_analysis
+
+    target = Target("f", "hunting_frequency", 5.0, 0.1, fault=True, speed_kmh=350.0)
+    expected = modal_analysis(DEFAULT.with_yaw_damper_fault(), 350.0, configuration="passive").hunting.frequency_hz
+    assert evaluate(target, DEFAULT)[0] == pytest.approx(expected, rel=1e-12)
+    # Near the kinematic frequency of a rigid bogie, v / (2 pi) sqrt(lambda / (r0 l0) / (1 + b^2 / l0^2))
+    # (5.24 Hz; the primary suspension's flexibility raises it a little).
+    d = DEFAULT
+    rigid = 350 / 3.6 / (2 * np.pi) * np.sqrt(d.equivalent_conicity / (d.wheel_radius * d.contact_semispacing)
+                                              / (1 + d.semi_wheelbase**2 / d.contact_semispacing**2))
+    assert expected == pytest.approx(rigid, rel=0.1)
 
 
 @pytest.mark.parametrize("table, message", [

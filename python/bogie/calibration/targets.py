@@ -6,18 +6,21 @@ out to check the fit::
 
     [[target]]
     name = "critical-5hz-0ms"        # unique
-    quantity = "critical_speed"      # or "zeta_max", "least_zeta_max"
-    value = 520.0                    # km/h for critical_speed, - for the others
+    quantity = "critical_speed"      # or "zeta_max", "least_zeta_max", "hunting_frequency"
+    value = 520.0                    # km/h for critical_speed, Hz for hunting_frequency, - for the others
     tolerance = 26.0                 # same unit, > 0
     use = "fit"                      # or "predict" (default "fit")
     fault = true                     # the paper's yaw-damper fault (default false)
     control = "paper"                # "passive", "open-loop", "paper" (its gains), or gains = [k1, k2, k3, k4]
     delay_ms = 0.0                   # the feedback's delay (default 0)
-    speed_kmh = 350.0                # zeta_max and least_zeta_max: where
+    speed_kmh = 350.0                # all but critical_speed: where
     set = { oscillator_mass = 850.0 }  # parameters this target changes (SI; they win over the fit's)
 
 ``least_zeta_max`` is the least zeta_max that gains within the default box (+-1e5) reach without
-delay: the end of the Pareto front of Fig. 3; it has no control of its own.
+delay: the end of the Pareto front of Fig. 3; it has no control of its own. ``hunting_frequency``
+is the damped frequency of the hunting mode (the least-damped wheelset-dominated oscillation at a
+kinematic frequency, :func:`bogie.linear.modal_analysis`; with a delay, the hunting root of the
+delayed loop), ``Im(lambda) / 2 pi``, and its derivative that mode's ``Im(d lambda) / 2 pi``.
 
 Each quantity has its value and its exact derivatives with respect to named parameters:
 ``zeta_max`` from the least-damped mode's sensitivities (:mod:`bogie.linear.sensitivity`,
@@ -40,7 +43,7 @@ from scipy.optimize import nnls
 
 from bogie._internal.inputs import MAX_SPEED_KMH, MIN_SPEED_KMH
 from bogie._internal.toml import read_toml
-from bogie.delay.cta import delayed_index
+from bogie.delay.cta import delayed_hunting_mode, delayed_index
 from bogie.delay.sensitivity import delayed_mode_sensitivities
 from bogie.design.eq13 import minimum_zeta_max
 from bogie.design.optimize import DEFAULT_GAIN_BOUND
@@ -48,10 +51,10 @@ from bogie.linear.control import Control
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters
 from bogie.linear.sensitivity import mode_sensitivities
-from bogie.linear.stability import critical_speed, zeta_max
+from bogie.linear.stability import critical_speed, modal_analysis, zeta_max
 
 #: The quantities a target may name, with their units.
-QUANTITIES = {"critical_speed": "km/h", "zeta_max": "-", "least_zeta_max": "-"}
+QUANTITIES = {"critical_speed": "km/h", "zeta_max": "-", "least_zeta_max": "-", "hunting_frequency": "Hz"}
 USES = ("fit", "predict")
 CONTROLS = ("passive", "open-loop", "paper")
 #: The critical speed is searched here [km/h]; outside it a target has no value.
@@ -62,6 +65,8 @@ SPEED_TOLERANCE_KMH = 1e-6
 SPEED_STEP_KMH = 0.01
 _FIELDS = {"name", "quantity", "value", "tolerance", "use", "fault", "control", "gains", "delay_ms", "speed_kmh",
            "set"}
+#: The least-damped modes searched for the hunting mode's derivative.
+HUNTING_CANDIDATES = 12
 #: Modes within this of zeta_max are active at a least-zeta_max optimum (the SQP meets ties to 1e-7).
 ACTIVE_MODES = 1e-5
 
@@ -154,7 +159,7 @@ def target_from(entry: Mapping[str, Any], index: int) -> Target:
     if quantity == "least_zeta_max" and ("control" in entry or gains is not None or delay_ms):
         raise ValueError(f"{where}: least_zeta_max designs its own gains without delay: no control, gains or delay_ms")
     speed = None
-    if quantity in ("zeta_max", "least_zeta_max"):
+    if quantity in ("zeta_max", "least_zeta_max", "hunting_frequency"):
         speed = _number(entry, "speed_kmh", where)
         if not MIN_SPEED_KMH <= speed <= MAX_SPEED_KMH:
             raise ValueError(f"{where}: speed_kmh = {speed} is outside [{MIN_SPEED_KMH:g}, {MAX_SPEED_KMH:g}] km/h")
@@ -192,6 +197,8 @@ def evaluate(target: Target, params: BogieParameters, parameters: Sequence[str] 
     loop = target.feedback()
     if target.quantity == "zeta_max":
         return _zeta(case, target.speed_kmh, loop, parameters)
+    if target.quantity == "hunting_frequency":
+        return _hunting_frequency(case, target.speed_kmh, loop, parameters)
     found = critical_speed(case, loop.gains, loop.configuration, SPEED_RANGE_KMH, tolerance_kmh=SPEED_TOLERANCE_KMH,
                            delay_s=loop.delay_s or None)
     if found.status != "found":
@@ -235,3 +242,29 @@ def _least_zeta(case: BogieParameters, speed_kmh: float, parameters: Sequence[st
     system[4, :len(active)] = 1.0
     multipliers, _ = nnls(system, np.array([0.0, 0.0, 0.0, 0.0, 1.0]))
     return found.zeta_max, multipliers[:len(active)] @ modes.d_zeta[active][:, 4:]
+
+
+def _hunting_frequency(case: BogieParameters, speed_kmh: float, loop: Control,
+                       parameters: Sequence[str]) -> tuple[float, np.ndarray]:
+    """The hunting mode's damped frequency [Hz] and its derivatives [Hz per SI unit]: the mode of
+    the sensitivities nearest the hunting eigenvalue (checked to coincide, 1e-6 relative)."""
+    if loop.delay_s:
+        root = delayed_hunting_mode(case, speed_kmh, loop.gains, loop.delay_s)[0]
+    else:
+        root = modal_analysis(case, speed_kmh, loop.gains, loop.configuration).hunting.eigenvalue
+    frequency = float(abs(root.imag)) / (2 * np.pi)
+    if not parameters:
+        return frequency, np.zeros(0)
+    if loop.delay_s:
+        modes = delayed_mode_sensitivities(case, speed_kmh, loop.gains, loop.delay_s, parameters=tuple(parameters),
+                                           modes=HUNTING_CANDIDATES)
+    else:
+        modes = mode_sensitivities(case, speed_kmh, loop.gains, loop.configuration, parameters=tuple(parameters),
+                                   modes=HUNTING_CANDIDATES)
+    distance = np.abs(modes.eigenvalues - complex(root.real, abs(root.imag)))
+    nearest = int(np.nanargmin(distance))
+    if not distance[nearest] <= 1e-6 * abs(root):
+        raise ValueError(f"the hunting mode ({root:.4g} rad/s) is not among the {HUNTING_CANDIDATES} least-damped "
+                         f"modes at {speed_kmh:g} km/h: its frequency has no derivative here")
+    by_variable = modes.d_eigenvalues[nearest]
+    return frequency, np.array([by_variable[modes.variables.index(p)].imag for p in parameters]) / (2 * np.pi)
