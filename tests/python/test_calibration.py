@@ -164,6 +164,9 @@ def test_bad_files_and_parameters_are_refused(tmp_path, capsys):
         load_targets(path)
     with pytest.raises(ValueError, match="does not exist"):
         load_targets(tmp_path / "none.toml")
+    with pytest.raises(ValueError, match="without a value at the start .*: a"):  # stable to 800 km/h there
+        calibrate(DEFAULT, [Target("a", "critical_speed", 500.0, 10.0)],
+                  [free_parameter("equivalent_conicity:0.01:0.02", DEFAULT)])
     with pytest.raises(ValueError, match="do not depend on any free parameter"):
         calibrate(DEFAULT, [Target("a", "critical_speed", 300.0, 1.0)], [free_parameter("flange_clearance", DEFAULT)])
     with pytest.raises(ValueError, match="unknown parameter 'stiffness'"):

@@ -206,6 +206,10 @@ def calibrate(
     # without converging instead of 9, measured).
     seen = _influential(jacobian(first) * (high - low)[None, :])
     if not seen.any():
+        missing = [t.name for t, v in zip(fitted, _values(fitted, bogie(first))[0]) if v is None]
+        if missing:
+            raise ValueError(f"fitted targets without a value at the start (no critical speed in 20-800 km/h): "
+                             f"{', '.join(missing)}; start from another bogie or change the box")
         raise ValueError(f"the fitted targets do not depend on any free parameter ({', '.join(names)}): free others")
     sobol = qmc.Sobol(int(seen.sum()), seed=seed).random_base2(max(0, int(np.ceil(np.log2(max(starts - 1, 1))))))
     points = [first[seen]] + list(low[seen] + (high - low)[seen] * sobol[:starts - 1])
