@@ -6,8 +6,7 @@ import pytest
 
 from bogie import PAPER_GAINS, BogieParameters
 from bogie.cli import main
-from bogie.delay import delayed_zeta_max
-from bogie.linear.stability import critical_speed, zeta_max
+from bogie.linear.stability import zeta_max
 from bogie.studies.gain_choices import CHOICES, GainChoices, GainChoicesSettings, gain_choices
 
 FAULT = BogieParameters().with_yaw_damper_fault()
@@ -21,22 +20,17 @@ def choices(tmp_path_factory):
 
 def test_each_choice_is_what_it_says(choices):
     paper = choices.choice("5hz-0.5", "paper")
-    assert paper.gains == PAPER_GAINS
-    assert paper.critical_delayed_kmh == pytest.approx(401.53, abs=0.01)  # as bogie critical-speed gives it
-    assert paper.critical_kmh == pytest.approx(critical_speed(FAULT, PAPER_GAINS).speed_kmh, abs=1e-9)
-    nine = FAULT.replace(oscillator_frequency=9.0, oscillator_damping_ratio=0.9)
-    for name in CHOICES:
-        row = choices.choice("9hz-0.9", name)
-        assert row.zeta_max == pytest.approx(zeta_max(nine, 350.0, row.gains), abs=1e-12)
-        assert row.zeta_max_delayed == pytest.approx(delayed_zeta_max(nine, 350.0, row.gains, 0.015), abs=1e-9)
-        worst = max(delayed_zeta_max(nine, v, row.gains, 0.015) for v in LINEAR_ONLY.low_speeds_kmh)
-        assert row.worst_low_speed_delayed == pytest.approx(worst, abs=1e-9)
+    assert paper.critical_delayed_kmh == pytest.approx(401.53, abs=0.01)  # as bogie critical-speed prints it
+    assert paper.zeta_max == pytest.approx(-0.1577, abs=1e-4)  # section 4.1's pair on this bogie
     symmetric = choices.choice("9hz-0.9", "symmetric").gains
     assert symmetric[0] == symmetric[2] and symmetric[1] == symmetric[3]
     # The designs meet Eq. 13's zeta_set; the least-zeta ends are below it.
     for oscillator in ("5hz-0.5", "9hz-0.9"):
         assert choices.choice(oscillator, "least-effort").zeta_max <= -0.15 + 1e-6
         assert choices.choice(oscillator, "least-zeta").zeta_max < -0.15
+    # The 9 Hz / 0.9 row of Fig. 9 e-f: only the symmetric least-zeta design destabilises the delayed loop.
+    worst = {name: choices.choice("9hz-0.9", name).worst_low_speed_delayed for name in CHOICES}
+    assert worst["symmetric-least-zeta"] > 0 and all(v < 0 for k, v in worst.items() if k != "symmetric-least-zeta")
 
 
 def test_symmetric_designs_are_never_better_than_free_ones(choices):

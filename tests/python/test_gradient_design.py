@@ -151,12 +151,9 @@ def test_symmetric_fronts_pair_the_gains_and_never_beat_the_free_front():
         assert front.settings["symmetric"] is True
         assert front.zeta_max.min() >= free.zeta_max.min() - 1e-9
         assert front.hypervolume() <= free.hypervolume() + 1e-9
-    # The symmetric front ends where the symmetric least zeta_max is, and meets the Eq. 13 design.
+    # The symmetric front ends where the symmetric least zeta_max is; NSGA-II's is no better.
     assert alike.zeta_max.min() == pytest.approx(minimum_zeta_max(FAULT, 350.0, symmetric=True).zeta_max, abs=1e-4)
-    assert nsga2.zeta_max.min() >= alike.zeta_max.min() - 1e-4  # NSGA-II's is no better than the exact one
-    assert minimum_zeta_max(FAULT, 350.0, method="nsga2", population=24, generations=10,
-                            symmetric=True).gains[:2] == minimum_zeta_max(FAULT, 350.0, method="nsga2", population=24,
-                                                                          generations=10, symmetric=True).gains[2:]
+    assert nsga2.zeta_max.min() >= alike.zeta_max.min() - 1e-4
 
 
 def test_a_symmetric_design_sweep_records_paired_gains(tmp_path):

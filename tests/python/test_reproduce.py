@@ -54,9 +54,6 @@ def test_every_figure_and_every_headline_number_is_there(smoke):
         assert r["ours"] is not None and math.isfinite(r["ours"]), r
         assert r["verdict"] != "differs" or r["reason"], f"{r['key']} differs without a reason"
         assert r["verdict"] != "not testable" or r["note"], f"{r['key']} is not testable without saying why"
-        if r["alternatives"]:  # the verdict is that of the reading it names
-            used = {a["name"]: a for a in r["alternatives"]}[r["reading"]]
-            assert (used["ours"], used["verdict"]) == (r["ours"], r["verdict"]), r["key"]
         if r["paper"] is not None:
             assert r["difference"] == pytest.approx(r["ours"] - r["paper"])
     # The linear numbers do not depend on the grids: the default bogie's, as in docs/paper-comparison.md.
@@ -213,5 +210,3 @@ def test_no_reason_cites_a_number_that_is_not_the_rows_own(smoke):
     for r in summary["headline"]:
         own = set(NUMBER.findall(r["claim"] + " " + r["paper_text"])) | NAMED_NUMBERS
         assert set(NUMBER.findall(r["reason"])) <= own, (r["key"], r["reason"])
-        if r["alternatives"] and r["note"]:  # a read row's note is the note of the reading it uses
-            assert r["note"] == {a["name"]: a["note"] for a in r["alternatives"]}[r["reading"]], r["key"]

@@ -1,10 +1,12 @@
 """The rules by which a headline row decides (bogie.reproduce.verdicts), on constructed curves."""
 
+import json
+
 import numpy as np
 import pytest
 
 from bogie.reproduce.summary import HeadlineRow, Reading, Reproduction
-from bogie.reproduce.verdicts import (BAND, best_interval, chosen_reading, interval_verdict, sign_verdict,
+from bogie.reproduce.verdicts import (best_interval, chosen_reading, interval_verdict, sign_verdict,
                                       spread_verdict)
 
 
@@ -51,8 +53,8 @@ def test_a_sign_below_the_noise_is_not_testable():
 
 
 def test_a_spread_within_its_limit_agrees():
-    assert spread_verdict(np.array([-0.153, -0.160, -0.156]), 0.01, 1e-3)[1] == "agrees"
-    assert spread_verdict(np.array([-0.10, -0.16]), 0.01, 1e-3)[1] == "differs"
+    assert spread_verdict(np.array([-0.153, -0.160, -0.156]), 0.01)[1] == "agrees"
+    assert spread_verdict(np.array([-0.10, -0.16]), 0.01)[1] == "differs"
 
 
 def test_the_reading_with_the_most_testable_rows_is_chosen_whatever_the_verdicts():
@@ -75,4 +77,13 @@ def test_a_row_has_one_of_three_verdicts_and_the_summary_counts_them():
     assert (summary.agreeing, summary.count("differs"), summary.count("not testable")) == (2, 1, 1)
     assert summary.tally() == "2 agree, 1 differ, 1 not testable"
     assert Reproduction.from_dict(summary.to_dict()) == summary
-    assert BAND == 0.005
+
+
+def test_a_reading_that_died_out_still_saves():
+    # A run whose amplitude reaches exactly 0 has growth -inf: the summary must still be JSON.
+    died = Reading("least effort", float("-inf"), "differs", "died out")
+    row = HeadlineRow("k", "w", "c", "1/s", None, "", None, None, None, "differs", "r", alternatives=(died,))
+    summary = Reproduction("smoke", {}, (), (row,), 0.0)
+    assert died.ours is None and Reproduction.from_dict(json.loads(summary.to_json())) == summary
+    with pytest.raises(ValueError, match="verdict"):
+        Reading("x", 1.0, "agree", "")

@@ -51,6 +51,15 @@ class FreeParameter:
     #: others (the calibrated bogie keeps the fit's value), one that does not keeps its start
     influential: bool = True
 
+    def describe(self, calibrated: BogieParameters) -> str:
+        """What the fit says of it: the value and deviation, or why it has none (and what the
+        calibrated bogie keeps)."""
+        if self.identifiable:
+            return f"{self.value:.6g} +- {self.std:.2g} {self.unit}"
+        if self.influential:
+            return f"unidentifiable: fixed only with others (the fit's {getattr(calibrated, self.name):.6g} {self.unit} kept)"
+        return f"unidentifiable: the targets do not depend on it (kept at {self.start:.6g} {self.unit})"
+
 
 def free_parameter(text: str, params: BogieParameters) -> FreeParameter:
     """``NAME`` or ``NAME:LOW:HIGH`` (SI units); ``ValueError`` naming the parameter and its range."""
@@ -129,8 +138,8 @@ class Calibration(Result):
         return fig
 
     def rows(self) -> list[tuple[str, str]]:
-        rows = [(p.name, f"{p.value:.6g} +- {p.std:.2g} {p.unit} (from {p.start:.6g})" if p.identifiable
-                 else f"unidentifiable (kept at {p.start:.6g} {p.unit})") for p in self.free]
+        calibrated = self.calibrated()
+        rows = [(p.name, p.describe(calibrated)) for p in self.free]
         return rows + [(t.target.name, f"{t.target.use}: target {t.target.value:g}, before {t.before}, after {t.after}")
                        for t in self.targets]
 
@@ -193,12 +202,24 @@ def calibrate(
     def bogie(x: np.ndarray) -> BogieParameters:
         return params.replace(**dict(zip(names, map(float, x))))
 
+    last: dict[bytes, tuple[np.ndarray, np.ndarray]] = {}
+
+    def at(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Residuals and their Jacobian at x, from one evaluation of every target (least_squares
+        asks for both at each point: the second is the cached first)."""
+        key = np.asarray(x, dtype=float).tobytes()
+        if key not in last:
+            found, gradient = _values(fitted, bogie(x), names)
+            r = np.array([MISSING_RESIDUAL if v is None else (v - t) / s for v, t, s in zip(found, value, tolerance)])
+            last.clear()
+            last[key] = (r, gradient / tolerance[:, None])
+        return last[key]
+
     def residuals(x):
-        found, _ = _values(fitted, bogie(x))
-        return np.array([MISSING_RESIDUAL if v is None else (v - t) / s for v, t, s in zip(found, value, tolerance)])
+        return at(x)[0]
 
     def jacobian(x):
-        return _values(fitted, bogie(x), names)[1] / tolerance[:, None]
+        return at(x)[1]
 
     first = np.clip([p.start for p in free], low, high)
     # A parameter the targets do not depend on at all (a zero column: the flange in a linear

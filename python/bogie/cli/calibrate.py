@@ -15,15 +15,9 @@ def cmd_calibrate(args) -> None:
     targets = load_targets(PAPER_TARGETS if args.targets == "paper" else args.targets)
     result = calibrate(params, targets, [free_parameter(text, params) for text in args.free], args.starts, args.seed,
                        args.out)
-    fitted = result.calibrated()
+    calibrated = result.calibrated()
     for p in result.free:
-        if p.identifiable:
-            shown = f"{p.value:.6g} +- {p.std:.2g} {p.unit}"
-        elif p.influential:
-            shown = f"unidentifiable: fixed only with others (the fit's {getattr(fitted, p.name):.6g} {p.unit} kept)"
-        else:
-            shown = f"unidentifiable: the targets do not depend on it (kept at {p.start:.6g} {p.unit})"
-        print(f"{p.name:<34} {shown} (start {p.start:.6g}, box {p.low:.4g} to {p.high:.4g})")
+        print(f"{p.name:<34} {p.describe(calibrated)} (start {p.start:.6g}, box {p.low:.4g} to {p.high:.4g})")
     for t in result.targets:
         after = "-" if t.after is None else f"{t.after:.5g}"
         residual = "-" if t.residual is None else f"{t.residual:+.3f}"

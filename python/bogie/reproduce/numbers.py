@@ -164,7 +164,7 @@ def _fig5_readings(study, name: str, zeta: np.ndarray, noise: float, capped: boo
     early = delays < 0.020 - 1e-12  # "below 20 ms"
     bound = study.bounds[1]
     better = float(np.mean(zeta[fast, large] - zeta[fast, small]))
-    spread, verdict, note = spread_verdict(zeta[mid, small][early], 0.01, noise)
+    spread, verdict, note = spread_verdict(zeta[mid, small][early], 0.01)
     if capped and np.all(study.zeta_least[mid, small][early] <= PAPER_ZETA_LIMIT + DESIGN_NOISE):
         verdict, note = by_construction("the Eq. 13 design meets zeta_set = -0.15 at every delay below 20 ms, "
                                         "where the least zeta_max is below it")

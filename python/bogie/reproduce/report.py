@@ -133,8 +133,9 @@ def write_report(summary: Reproduction, out: str | Path) -> Path:
         f"when an argmin or argmax is as good as the best (within {BAND:g} in zeta_max) over the whole grid. "
         f"{html.escape(READING_RULE)} Rows whose gains the paper does not give show the value under each choice "
         "of gains (the paper's pair, the Eq. 13 least effort and the least zeta_max, with free and with "
-        "symmetric gains); their verdict uses the Eq. 13 least effort, and the reason says which choices "
-        "reproduce the paper.</p>",
+        "symmetric gains); their verdict uses the Eq. 13 least effort, the design the paper describes (the "
+        "paper's own pair where it gives one: the 15 ms critical speed; its one pair scored against the "
+        "symmetric design: k2), and the reason says which choices reproduce the paper.</p>",
     ]
     if failed:
         page.append(f'<p class="error">Steps that failed: {html.escape(", ".join(failed))} (rerun to retry).</p>')

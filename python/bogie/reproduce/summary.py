@@ -4,6 +4,7 @@ the whole (``summary.json``)."""
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Any
 
 from bogie._internal.result import Result
@@ -20,9 +21,15 @@ class Reading:
     our value under it, its verdict, and what decided it."""
 
     name: str  #: the reading, as the report's column names it
-    ours: float | None
+    ours: float | None  #: None where it could not be measured or is not finite (a run that died out)
     verdict: str  #: one of :data:`VERDICTS`
     note: str  #: the interval, spread or construction that decided the verdict
+
+    def __post_init__(self) -> None:
+        if self.verdict not in VERDICTS:
+            raise ValueError(f"verdict must be one of {VERDICTS}, got {self.verdict!r}")
+        if self.ours is not None and not math.isfinite(self.ours):  # JSON holds no infinity
+            object.__setattr__(self, "ours", None)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -4,8 +4,8 @@ A comparison is only as good as what it compares. Three rules, applied by the re
 :mod:`bogie.reproduce.numbers`:
 
 - **Noise.** A value whose size is below the noise of what produced it decides nothing: a sign
-  test (``< 0``, ``> 0``) or a spread below :data:`DESIGN_NOISE` (values of optimised designs) or
-  :data:`FIXED_NOISE` (values of fixed gains) is "not testable", with the measured value.
+  test (``< 0``, ``> 0``) or a curve's variation below :data:`DESIGN_NOISE` (values of optimised
+  designs) or :data:`FIXED_NOISE` (values of fixed gains) is "not testable", with the measured value.
 - **Intervals.** The argmin or argmax of a curve or map is reported as the interval of grid values
   within :data:`BAND` of the best, widened by half a grid step each side; it agrees when the paper's
   value (or range) meets it. An interval that spans the whole grid distinguishes nothing: "not
@@ -21,16 +21,18 @@ from typing import Sequence
 
 import numpy as np
 
+from bogie._internal.convergence import CTA_SPREAD_TOLERANCE
 from bogie.reproduce.summary import Reading
 
 #: zeta_max of designs made by the optimiser scatters by this much between methods and starts:
-#: the SQP's least zeta_max lies within 1e-3 of differential evolution's at 48 of 50 random
-#: conditions (9.8e-4 and 8.3e-4 worse at the other two; docs/optimization.md).
+#: the SQP's least zeta_max lies within 1e-3 of differential evolution's at all 50 random
+#: conditions of bench/bench_eq13.py, the two worst 9.8e-4 and 8.3e-4 above it (docs/optimization.md).
 DESIGN_NOISE = 1e-3
-#: zeta_max of fixed gains: the CTA's index against Newton-refined roots (docs/delay.md).
-FIXED_NOISE = 1e-6
-#: Grid values whose zeta_max is within this of the best are as good as the best: the level
-#: spacing of a contour plot such as the paper's Fig. 7 (15 levels over about 0.1).
+#: zeta_max of fixed gains: the band-limited index is accepted as converged in the CTA's nodes
+#: to this (the delayed index's node check, bogie._internal.convergence).
+FIXED_NOISE = CTA_SPREAD_TOLERANCE
+#: Grid values whose zeta_max is within this of the best are read as equally good: a choice, five
+#: times DESIGN_NOISE, below which a contour plot such as the paper's Fig. 7 tells no difference.
 BAND = 0.005
 
 
@@ -46,7 +48,7 @@ def sign_verdict(value: float, expected: str, noise: float) -> tuple[str, str]:
     return ("agrees" if holds else "differs"), f"{value:.3g}"
 
 
-def spread_verdict(values: np.ndarray, limit: float, noise: float) -> tuple[float, str, str]:
+def spread_verdict(values: np.ndarray, limit: float) -> tuple[float, str, str]:
     """A "no effect" statement: the spread (max - min) of ``values`` within ``limit`` agrees.
 
     The spread of values forced to one number (designs capped at zeta_set) is not a test: the

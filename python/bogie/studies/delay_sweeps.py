@@ -12,10 +12,11 @@ delay ("zeta_max calculated by MOOP versus time delay") or once without delay; b
   (:func:`bogie.design.select_gains`), warm-started from the previous delay;
 - ``gains="undelayed"``: the Eq. 13 design without delay, then its index at each delay.
 
-Besides the chosen gains, every row records two other readings of the paper's figures, at no
-extra design cost (the paper is ambiguous between them, docs/reproduction.md): the least reachable
-zeta_max at each delay (the uncapped end of the Pareto front, which the Eq. 13 design computes on
-its way), and the paper's own gains (1858 N/m, 40,630 N s/m on both actuators) held fixed.
+Besides the chosen gains, every row records two other readings of the paper's figures (the paper
+is ambiguous between them, docs/reproduction.md): the least reachable zeta_max at each delay (the
+uncapped end of the Pareto front, which the per-delay Eq. 13 design computes on its way; with
+``gains="undelayed"`` it is one more search per delay), and the paper's own gains (1858 N/m,
+40,630 N s/m on both actuators) held fixed.
 
 Every design is made by ``method``: ``"gradient"`` (default: the SQP on the exact sensitivities,
 :mod:`bogie.design.gradient`) or ``"de"`` (differential evolution at the paper's budget, a smaller
@@ -76,9 +77,13 @@ def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[st
     params = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
     delays = settings["delays_s"]
     design = _design(params, speed, settings)
-    paper = [float(z) for z in delayed_index(params, speed, PAPER_GAINS, np.asarray(delays), threads=1).zeta_max]
+    # The paper's gains and the undelayed design (the study's own values with gains="undelayed") at
+    # every delay: one batch.
+    fixed = delayed_index(params, speed, np.repeat([PAPER_GAINS, design.gains], len(delays), axis=0),
+                          np.tile(np.asarray(delays, dtype=float), 2), threads=1).zeta_max
+    paper = [float(z) for z in fixed[:len(delays)]]
     if settings["gains"] == "undelayed":  # the least zeta_max per delay still needs a search at each delay
-        zeta = delayed_index(params, speed, design.gains, np.asarray(delays), threads=1).zeta_max
+        zeta = fixed[len(delays):]
         least, previous = [], (design.zeta_min, design.gains_min)
         for tau in delays:
             if tau > 0:
@@ -277,7 +282,7 @@ class DelayStudy(Result):
     zeta_max: np.ndarray
     gains: str
     figure: str
-    zeta_least: np.ndarray  #: the least reachable zeta_max at each delay (NaN with ``gains="undelayed"``) [-]
+    zeta_least: np.ndarray  #: the least reachable zeta_max found at each delay [-]
     gains_least: np.ndarray  #: its gains, the delays' axis followed by 4 [N/m, N s/m, N/m, N s/m]
     zeta_paper_gains: np.ndarray  #: zeta_max with the paper's gains held fixed [-]
     bounds: tuple[float, float] = (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND)  #: every gain's box [N/m, N s/m]

@@ -6,9 +6,9 @@ least effort and the minimum-zeta_max end of the front, with free gains and with
 alike, ``k1 = k3``, ``k2 = k4``, as the paper's single pair implies), takes the paper's own pair
 too, and computes for each what the paper's gain-dependent statements need:
 zeta_max at the design speed with and without the delay, the linear critical speeds with and
-without it, and the largest zeta_max from 20 to 350 km/h with the delay (Fig. 9 e, f). It also
-measures whether k1 matters at all: zeta_max of the paper's pair against the same pair with
-k1 = k3 = 0.
+without it, and the largest zeta_max with the delay at the paper's root-locus speeds below the
+design speed (20-340 km/h; Fig. 9 e, f). It also measures whether k1 matters at all: zeta_max
+of the paper's pair against the same pair with k1 = k3 = 0.
 
 The nonlinear statements that hang on gains the paper does not give are recomputed under every
 choice but the least effort (the default design of ``bogie continuation`` and ``bogie simulate``,
@@ -219,7 +219,8 @@ def gain_choices(params: BogieParameters, settings: GainChoicesSettings, out: st
     influence = float(zeta_max(paper, settings.speed_kmh, PAPER_GAINS) - zeta_max(paper, settings.speed_kmh, without_k1))
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    chosen = [(f"{f:g}hz-0.5-{round(tau * 1e3)}ms", name, _case(f, 0.5, tau, name, designs[(f, 0.5)][name]))
+    fault = params.yaw_damper_fault
+    chosen = [(f"{f:g}hz-0.5-{round(tau * 1e3)}ms", name, _case(fault, f, 0.5, tau, name, designs[(f, 0.5)][name]))
               for f in settings.nonlinear_hz for tau in settings.nonlinear_delays_s for name in settings.nonlinear_choices]
     critical = ()
     if chosen:
@@ -229,7 +230,8 @@ def gain_choices(params: BogieParameters, settings: GainChoicesSettings, out: st
                                           progress=callback)
         critical = tuple(NonlinearChoice(name, choice, case.gains, *_critical(branch))
                          for (name, choice, case), branch in zip(chosen, branches))
-    nine = [_case(9.0, 0.9, settings.delay_s, name, designs[(9.0, 0.9)][name]) for name in settings.nonlinear_choices]
+    nine = [_case(fault, 9.0, 0.9, settings.delay_s, name, designs[(9.0, 0.9)][name])
+            for name in settings.nonlinear_choices]
     fig10 = TimeHistorySettings()  # the Fig. 10 step's start, integration and window
     histories = time_histories(nine, params, settings.speed_kmh, fig10.initial_m, fig10.simulation).cases if nine else ()
     result = GainChoices(float(settings.speed_kmh), float(settings.delay_s), tuple(rows), influence, critical,
@@ -254,8 +256,9 @@ def _designs(params: BogieParameters, oscillator: tuple[float, float], speed_kmh
             "symmetric": alike.gains, "symmetric-least-zeta": alike.gains_min}
 
 
-def _case(frequency: float, ratio: float, delay_s: float, choice: str, gains) -> NonlinearCase:
-    """A faulty-bogie case named ``<f>hz-<xi>-<ms>ms-<choice>`` with the choice's gains."""
+def _case(fault: bool, frequency: float, ratio: float, delay_s: float, choice: str, gains) -> NonlinearCase:
+    """A case named ``<f>hz-<xi>-<ms>ms-<choice>`` with the choice's gains, in the bogie's fault state
+    (as the linear rows: ``--no-fault`` changes both)."""
     name = f"{frequency:g}hz-{ratio:g}-{round(delay_s * 1e3)}ms"
-    return NonlinearCase(f"{name}-{choice}", f"{name}, {LABELS[choice]}", True, (float(frequency), float(ratio)),
+    return NonlinearCase(f"{name}-{choice}", f"{name}, {LABELS[choice]}", fault, (float(frequency), float(ratio)),
                          float(delay_s), tuple(float(g) for g in gains))
