@@ -62,7 +62,7 @@ std::vector<GainSolution> for_starts(const Eigen::MatrixXd& starts, int threads,
 // whose c and jacobian hold the modes' zeta_i and d zeta_i / du, and turns them into its
 // constraints; x's first entries are the scaled design variables u.
 GainSolution solve(const GainCondition& c, const Variables& v, const Eigen::VectorXd& x0,
-                   const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int max_iterations,
+                   const Eigen::VectorXd& lower, const Eigen::VectorXd& upper, int max_iterations, double stall_step,
                    const std::function<void(const Eigen::VectorXd&, SqpEvaluation&)>& objective,
                    const std::function<double(const Eigen::VectorXd&, const SqpEvaluation&)>& zeta_max) {
     const Eigen::MatrixXd du = v.P * v.scale.asDiagonal();  // d gains / du
@@ -79,6 +79,7 @@ GainSolution solve(const GainCondition& c, const Variables& v, const Eigen::Vect
     };
     SqpOptions options;
     options.max_iterations = max_iterations;
+    options.stall_step = stall_step;
     const SqpResult r = minimize_sqp(function, x0, lower, upper, options);
     GainSolution solution;
     solution.gains = v.gains(r.x).cwiseMax(c.low).cwiseMin(c.high);
@@ -89,7 +90,21 @@ GainSolution solve(const GainCondition& c, const Variables& v, const Eigen::Vect
     return solution;
 }
 
+// The condition's CTA, with the nodes that start its exact roots (guess_nodes).
+DelayOptions guess_options(const GainCondition& c) {
+    DelayOptions options = c.delay;
+    options.nodes = guess_nodes(c.delays.empty() ? 0.0 : *std::max_element(c.delays.begin(), c.delays.end()),
+                                c.delay.band, c.delay.nodes);
+    return options;
+}
+
 }  // namespace
+
+int guess_nodes(double longest_delay, double band, int nodes) {
+    const double resolved = std::ceil(longest_delay * band) + 2.0;
+    if (!std::isfinite(resolved) || resolved >= nodes) return nodes;
+    return std::min(nodes, std::max(kMinGuessNodes, static_cast<int>(resolved)));
+}
 
 void validate(const GainCondition& c) {
     validate(c.params);
@@ -122,7 +137,7 @@ ModeSet mode_set(const GainCondition& c, const Eigen::Vector4d& gains) {
                          : delayed_mode_sensitivities_batch(
                                cases, Eigen::Map<const Eigen::VectorXd>(c.delays.data(),
                                                                         static_cast<Eigen::Index>(c.delays.size())),
-                               c.delay, options, 1);
+                               guess_options(c), options, 1);
     const Eigen::Index per_case = c.modes, rows = per_case * static_cast<Eigen::Index>(cases_modes.size());
     // Missing modes (fewer in the band than asked): zeta = -1, the least a damping ratio can be.
     ModeSet set{Eigen::VectorXd::Constant(rows, -1.0), Eigen::MatrixXd::Zero(rows, 4)};
@@ -157,7 +172,7 @@ std::vector<GainSolution> least_zeta_solutions(const GainCondition& c, const Eig
         Eigen::VectorXd x0(m + 1);
         x0 << v.scaled(start).cwiseMax(v.low).cwiseMin(v.high), 0.0;
         x0(m) = std::clamp(mode_set(c, v.gains(x0)).zeta.maxCoeff(), -1.0, 1.0);
-        GainSolution s = solve(c, v, x0, lower, upper, max_iterations, objective, zeta_max);
+        GainSolution s = solve(c, v, x0, lower, upper, max_iterations, kStallStep, objective, zeta_max);
         ++s.evaluations;  // the start's t
         return s;
     });
@@ -180,7 +195,7 @@ std::vector<GainSolution> least_effort_solutions(const GainCondition& c, double 
             e.jacobian = -e.jacobian;
         };
         const auto zeta_max = [&](const Eigen::VectorXd&, const SqpEvaluation& e) { return target - e.c.minCoeff(); };
-        return solve(c, v, u0, v.low, v.high, max_iterations, objective, zeta_max);
+        return solve(c, v, u0, v.low, v.high, max_iterations, 0.0, objective, zeta_max);
     };
     return for_starts(starts, threads, [&](const Eigen::Vector4d& start) {
         GainSolution end = solve_to(zeta_set, v.scaled(start));

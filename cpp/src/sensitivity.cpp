@@ -75,21 +75,30 @@ Eigen::MatrixXcd characteristic_matrix(const Eigen::MatrixXd& A0, const Eigen::M
     return M;
 }
 
-// The right and left null vectors of M = M(lambda) (unit 2-norm) and the residual |M v| / |M|_F.
-// Inverse iteration on M + delta I, delta = 1e-12 |M|_F: one LU, and each step shrinks the other
-// directions by delta over M's next smallest singular value (three steps: below rounding). Where
-// the shifted matrix is still singular to working precision, the SVD's last singular vectors.
+// The LU of M + delta I, delta = 1e-12 |M|_F: each step of inverse iteration on it shrinks the
+// other directions by delta over M's next smallest singular value (three steps: below rounding).
+Eigen::PartialPivLU<Eigen::MatrixXcd> shifted_lu(const Eigen::MatrixXcd& M) {
+    Eigen::MatrixXcd shifted = M;
+    shifted.diagonal().array() += 1e-12 * std::max(M.norm(), 1e-300);
+    return Eigen::PartialPivLU<Eigen::MatrixXcd>(shifted);
+}
+
+// Three steps of inverse iteration by `solver` (an LU or its adjoint) from the ones vector; unit 2-norm.
+template <class Solver>
+Eigen::VectorXcd inverse_iteration(const Solver& solver, Eigen::Index n) {
+    Eigen::VectorXcd x = Eigen::VectorXcd::Ones(n) / std::sqrt(static_cast<double>(n));
+    for (int step = 0; step < 3; ++step) x = solver.solve(x).normalized();
+    return x;
+}
+
+// The right and left null vectors of M = M(lambda) (unit 2-norm) and the residual |M v| / |M|_F,
+// by inverse iteration; where the shifted matrix is still singular to working precision, the
+// SVD's last singular vectors.
 void null_vectors(const Eigen::MatrixXcd& M, RefinedRoot& root) {
     const Eigen::Index n = M.rows();
     const double norm = M.norm();
-    Eigen::MatrixXcd shifted = M;
-    shifted.diagonal().array() += 1e-12 * std::max(norm, 1e-300);
-    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu(shifted);
-    Eigen::VectorXcd right = Eigen::VectorXcd::Ones(n) / std::sqrt(static_cast<double>(n)), left = right;
-    for (int step = 0; step < 3; ++step) {
-        right = lu.solve(right).normalized();
-        left = lu.adjoint().solve(left).normalized();
-    }
+    const Eigen::PartialPivLU<Eigen::MatrixXcd> lu = shifted_lu(M);
+    Eigen::VectorXcd right = inverse_iteration(lu, n), left = inverse_iteration(lu.adjoint(), n);
     if (!right.allFinite() || !left.allFinite()) {
         const Eigen::JacobiSVD<Eigen::MatrixXcd> svd(M, Eigen::ComputeFullU | Eigen::ComputeFullV);
         right = svd.matrixV().col(n - 1);
@@ -189,40 +198,61 @@ CaseLoop case_loop(const CaseBatch& cases, long long i, const SensitivityOptions
 
 }  // namespace
 
+// Newton's method on the bordered system [M, M' v; c^H, 0] (dv, dlambda) = -(M v, c^H v - 1) in its
+// inverse-iteration form (A. Ruhe, SIAM J. Numer. Anal. 10, 1973): with c^H v = 1 it is
+// u = M^-1 M' v, lambda <- lambda - 1 / c^H u, v <- u / c^H u, one LU of M (n x n) per step. The
+// LU of the last step serves the null vectors too (its lambda is within the tolerance of the
+// root), and that of the guess its start: a root costs one LU per step and no other.
 RefinedRoot refine_delayed_root(const Eigen::MatrixXd& A0, const Eigen::MatrixXd& A1, double tau, Complex guess,
                                 double tolerance, int max_iterations) {
     const Eigen::Index n = A0.rows();
+    const Eigen::MatrixXcd A1c = A1.cast<Complex>();
     RefinedRoot root;
     root.value = guess;
-    null_vectors(characteristic_matrix(A0, A1, tau, guess), root);
-    Eigen::VectorXcd v = root.right;
-    const Eigen::VectorXcd c = v;  // the normalisation c^H v = 1 fixes v's scale and phase
-    Eigen::MatrixXcd J(n + 1, n + 1);
-    Eigen::VectorXcd F(n + 1);
+    Eigen::PartialPivLU<Eigen::MatrixXcd> lu;
+    Eigen::VectorXcd v, c;
+    bool diverged = false, singular = false;  // singular: M exactly singular to working precision
     for (int k = 1; k <= max_iterations; ++k) {
-        const Complex lambda = root.value, e = std::exp(-lambda * tau);
+        const Complex lambda = root.value;
         const Eigen::MatrixXcd M = characteristic_matrix(A0, A1, tau, lambda);
-        J.topLeftCorner(n, n) = M;
-        J.col(n).head(n) = v + tau * e * (A1.cast<Complex>() * v);  // dM/dlambda v
-        J.row(n).head(n) = c.adjoint();
-        J(n, n) = 0.0;
-        F.head(n) = M * v;
-        F(n) = c.dot(v) - 1.0;
-        const Eigen::VectorXcd step = J.partialPivLu().solve(-F);
-        v += step.head(n);
-        root.value += step(n);
+        if (!M.allFinite()) {
+            diverged = true;
+            break;
+        }
+        lu.compute(M);
+        if (k == 1) {
+            v = inverse_iteration(lu, n);  // the start: M's null vector at the guess
+            c = v;                         // c^H v = 1 fixes v's scale and phase
+        }
+        const Eigen::VectorXcd u = lu.solve(v + tau * std::exp(-lambda * tau) * (A1c * v));  // M^-1 M' v
+        const Complex cu = c.dot(u);
+        if (!v.allFinite() || !u.allFinite() || !(std::abs(cu) > 0.0)) {
+            singular = true;
+            break;
+        }
+        const Complex step = -1.0 / cu;
+        v = u / cu;
+        root.value += step;
         root.iterations = k;
-        if (!std::isfinite(std::abs(root.value))) break;
-        if (std::abs(step(n)) <= tolerance * std::max(1.0, std::abs(root.value))) {
+        if (!std::isfinite(std::abs(root.value))) {
+            diverged = true;
+            break;
+        }
+        if (std::abs(step) <= tolerance * std::max(1.0, std::abs(root.value))) {
             root.converged = true;
             break;
         }
     }
-    if (!std::isfinite(std::abs(root.value))) {
-        root.value = guess;  // diverged: report the guess, unconverged, with its residual
-        root.converged = false;
+    if (diverged) root.value = guess;  // report the guess, unconverged, with its residual
+    const Eigen::MatrixXcd M = characteristic_matrix(A0, A1, tau, root.value);
+    if (root.converged) {
+        root.right = v.normalized();
+        root.left = inverse_iteration(lu.adjoint(), n);
+        const double norm = M.norm();
+        root.residual = norm > 0.0 ? (M * root.right).norm() / norm : 0.0;
     }
-    null_vectors(characteristic_matrix(A0, A1, tau, root.value), root);
+    if (singular) root.converged = true;  // the current value is a root to working precision
+    if (!root.converged || singular || !root.right.allFinite() || !root.left.allFinite()) null_vectors(M, root);
     return root;
 }
 

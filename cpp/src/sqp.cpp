@@ -169,7 +169,7 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
     // The subproblem's rows: the linearised constraints, then the bounds of the step.
     Eigen::MatrixXd rows(m + 2 * n, n);
     rows.bottomRows(2 * n) << Eigen::MatrixXd::Identity(n, n), -Eigen::MatrixXd::Identity(n, n);
-    int failed_searches = 0;
+    int failed_searches = 0, short_steps = 0;
     for (int iteration = 1; iteration <= options.max_iterations; ++iteration) {
         result.iterations = iteration;
         rows.topRows(m) = at.jacobian;
@@ -236,6 +236,8 @@ SqpResult minimize_sqp(const SqpFunction& function, const Eigen::VectorXd& x0, c
             result.converged = true;
             break;
         }
+        short_steps = s.norm() < options.stall_step ? short_steps + 1 : 0;
+        if (short_steps >= kStallSteps) break;
     }
     result.x = x;
     result.at = std::move(at);

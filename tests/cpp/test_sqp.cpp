@@ -108,6 +108,32 @@ TEST_CASE("the SQP solves constrained problems with known solutions") {
         CHECK((r.x.head(2) - vec({0, 0.5})).norm() < 1e-8);
         CHECK(r.at.f == doctest::Approx(1.25).epsilon(1e-10));
     }
+    SUBCASE("a minimax problem whose optimum is not smooth stops once its steps stall") {
+        // min t s.t. t >= sqrt(|x1|) + x2^2, t >= 0.5 x1 (x1, x2 in [-1, 1]): the optimum t* = 0 at
+        // x = 0, where the first constraint's slope is infinite, as the damping ratio's at coalescing
+        // modes. The steps shrink there; the stall rule ends the run near the optimum, sooner.
+        const SqpFunction f = [](const Eigen::VectorXd& x) {
+            SqpEvaluation e;
+            e.f = x(2);
+            e.gradient = vec({0, 0, 1});
+            const double root = std::sqrt(std::abs(x(0)));
+            const double slope = root > 0.0 ? std::copysign(0.5 / root, x(0)) : 0.0;
+            e.c = vec({x(2) - root - x(1) * x(1), x(2) - 0.5 * x(0)});
+            e.jacobian.resize(2, 3);
+            e.jacobian << -slope, -2 * x(1), 1, -0.5, 0, 1;
+            return e;
+        };
+        SqpOptions plain, stalling;
+        plain.max_iterations = stalling.max_iterations = 300;
+        stalling.stall_step = 1e-5;
+        const SqpResult a = minimize_sqp(f, vec({0.6, 0.4, 1.0}), vec({-1, -1, -1}), vec({1, 1, 2}), plain);
+        const SqpResult b = minimize_sqp(f, vec({0.6, 0.4, 1.0}), vec({-1, -1, -1}), vec({1, 1, 2}), stalling);
+        MESSAGE("evaluations without / with the stall rule: " << a.evaluations << " / " << b.evaluations
+                << "; t = " << a.at.f << " / " << b.at.f);
+        CHECK(b.evaluations < a.evaluations);
+        CHECK(std::abs(b.at.f) < 1e-3);
+        CHECK(b.x.head(2).norm() < 1e-3);
+    }
     CHECK_THROWS_AS(minimize_sqp([](const Eigen::VectorXd&) { return SqpEvaluation{}; }, vec({0}), vec({1}), vec({0})),
                     std::invalid_argument);
 }

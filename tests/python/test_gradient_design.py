@@ -90,6 +90,30 @@ def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
         select_gains(FAULT, -5.0, method="gradient")
 
 
+@pytest.mark.parametrize("delay_s", [0.005, 0.015, 0.03, 0.05])
+def test_the_designs_exact_roots_from_a_smaller_cta_are_those_from_40_nodes(delay_s):
+    # A design's exact roots start from a CTA of ceil(tau * band) + 2 nodes (at least 8, at most
+    # the index's 20; _core.design.guess_nodes): Newton's method needs guesses, not the index. The
+    # four least-damped exact roots must be those that 40 nodes start, at random conditions and
+    # gains (with 2 nodes fewer than tau * band, up to half of such conditions at 50 ms miss one).
+    from bogie import _core
+    from bogie.delay.cta import DEFAULT_BAND_HZ
+    from bogie.delay.sensitivity import delayed_mode_sensitivities
+    from bogie.design import gradient
+
+    band = 2 * np.pi * DEFAULT_BAND_HZ
+    assert _core.design.guess_nodes(delay_s, band, 20) == min(20, max(8, int(np.ceil(delay_s * band)) + 2))
+    rng = np.random.default_rng(int(delay_s * 1e3))
+    box = np.full(4, 1e5)
+    for _ in range(25):
+        params = FAULT.replace(oscillator_frequency=rng.uniform(0.5, 10.0), oscillator_damping_ratio=rng.uniform(0.05, 1.0),
+                               oscillator_mass=rng.uniform(10.0, 850.0))
+        speed, gains = rng.uniform(200.0, 500.0), rng.uniform(-1.0, 1.0, 4) * 10.0 ** rng.integers(3, 6)
+        zeta, _ = _core.design.mode_set(gradient.condition(params, speed, -box, box, (delay_s,)), gains)
+        reference = delayed_mode_sensitivities(params, speed, gains, delay_s, modes=gradient.MODES, nodes=40, threads=1)
+        assert zeta == pytest.approx(np.nan_to_num(reference.zeta, nan=-1.0), abs=1e-9), (params, speed, gains)
+
+
 def test_modes_missing_from_the_band_are_constraints_that_hold(monkeypatch):
     # A delayed loop can have fewer modes in the band than the constraints ask for (Fig. 5 at long
     # delays): they are filled with zeta = -1 and no gradient, so the SQP sees as many at every point.

@@ -28,12 +28,29 @@ inline constexpr double kDesignFeasibility = 1e-6;
 // with a tighter target (at 350 km/h, 15 ms, 5 Hz / 0.35 every start had stalled 6e-6 to 1.6e-3
 // above -0.15, and the design fell back to the least-zeta gains).
 inline constexpr double kBackOffWindow = 5e-3;
+// The least zeta_max's SQP stops once its steps have stalled below this in the box-scaled gains
+// (1 N/m or 1 N s/m in a box of 1e5; sqp.hpp's stall_step): its optima sit at coalescing modes,
+// where the steps shrink by backtracking and the index creeps down by 1e-9 per step, each step a
+// dozen evaluations. (Eq. 13's ends are not stopped so: a stalled one is continued instead.)
+inline constexpr double kStallStep = 1e-5;
+// The fewest Chebyshev nodes of the CTA whose roots start a design's exact delayed roots.
+inline constexpr int kMinGuessNodes = 8;
+
+// The Chebyshev nodes of the CTA whose roots start a design's exact delayed roots (and rank its
+// screened starts), for delays up to longest_delay [s] and the band [rad/s]: that CTA only starts
+// Newton's iterations, so it needs to resolve the band, not to match the index:
+// ceil(longest_delay * band) + 2, at least kMinGuessNodes, at most `nodes` (the index's). At 200
+// random conditions and gains for each of 5, 10, 15, 20, 30 and 50 ms, the four least-damped exact
+// roots were those that 40 nodes start; with fewer nodes than tau * band one of them was missed
+// (50 ms: 1 of 200 conditions with 16 nodes, 29 with 12, 100 with 6). At 15 ms and 60 Hz: 8 nodes,
+// a CTA of 32 rows instead of 56 (tests/python/test_gradient_design.py checks 5-50 ms).
+int guess_nodes(double longest_delay, double band, int nodes);
 
 struct GainCondition {
     BogieParameters params;
     double speed = 0.0;          // [m/s]
     std::vector<double> delays;  // design delays [s]; empty: the undelayed loop
-    DelayOptions delay;          // the delayed roots' CTA (their starting guesses) and band
+    DelayOptions delay;          // the delayed index's CTA and band (the roots start from guess_nodes' CTA)
     Eigen::Vector4d low, high;   // the gain box: k1, k3 [N/m]; k2, k4 [N s/m]
     int modes = 4;               // least-damped modes per design delay
     // Both actuators alike: k1 = k3, k2 = k4 (two design variables; the box must treat them alike).

@@ -32,7 +32,14 @@ struct SqpOptions {
     int max_iterations = 100;
     double tolerance = 1e-12;    // converged: |f change| or |step| below, with the constraints met
     double feasibility = 1e-10;  // the constraints are met when no c_i is below -feasibility
+    // Stalled: stop after kStallSteps accepted steps in a row shorter than this (0: never). Where
+    // the solution is not smooth (a minimax design at coalescing modes) the steps shrink by
+    // backtracking while the merit creeps down, each step costing a dozen evaluations.
+    double stall_step = 0.0;
 };
+
+// Accepted steps in a row below SqpOptions::stall_step that stop a run.
+inline constexpr int kStallSteps = 3;
 
 struct SqpResult {
     Eigen::VectorXd x;

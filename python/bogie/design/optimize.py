@@ -83,17 +83,18 @@ def delays_tuple(delays_s: float | Sequence[float] | None) -> tuple[float, ...]:
 
 
 def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray,
-                    delays_s: Sequence[float] = (), threads: int = 0) -> np.ndarray:
+                    delays_s: Sequence[float] = (), threads: int = 0, nodes: int | None = None) -> np.ndarray:
     """The objective zeta_max of gains ``(n, 4)``: undelayed without ``delays_s``; with delays, the
-    band-limited index of the delayed loop, worst case over the given delays. One C++ call."""
+    band-limited index of the delayed loop, worst case over the given delays, by the CTA of
+    ``nodes`` Chebyshev nodes (default: the index's). One C++ call."""
     if not delays_s:
         return zeta_max(params, speed_kmh, gains, threads=threads)
-    from bogie.delay.cta import delayed_index
+    from bogie.delay.cta import DEFAULT_NODES, delayed_index
 
     m = len(delays_s)
     tiled = np.repeat(np.asarray(gains, dtype=float), m, axis=0)
-    index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)), threads=threads,
-                          check=False)  # thousands of candidates: the reported design is checked
+    index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)),
+                          nodes=DEFAULT_NODES if nodes is None else nodes, threads=threads, check=False)  # thousands of candidates: the reported design is checked
     return np.asarray(index.zeta_max).reshape(len(gains), m).max(axis=1)
 
 
