@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import dataclasses
+import functools
 import re
 from pathlib import Path
+from typing import Any, Mapping
 
 from bogie._internal.result import Result, new_axes
 from bogie.design.epsilon import epsilon_front
@@ -12,10 +14,13 @@ from bogie.design.optimize import (DEFAULT_GAIN_BOUND, PAPER_GENERATIONS, PAPER_
                                    ParetoFront, SelectedDesign, optimize_gains)
 from bogie.linear.parameters import BogieParameters
 from bogie.studies.settings import ProgressFactory, Settings, progress_or_silent
+from bogie.sweep import Grid, run_sweep
 
 FIGURE = "pareto_fronts.png"
 #: The folder of the overlaid epsilon fronts (``method="both"``).
 OTHERS = "epsilon"
+#: The sweep store of the NSGA-II fronts of several masses, one process each (``out/``).
+STORE = "fronts_store.jsonl"
 METHODS = ("nsga2", "epsilon", "both")
 
 
@@ -45,6 +50,26 @@ class ParetoFrontsSettings(Settings):
 
 def _tag(mass_kg: float) -> str:
     return f"m{mass_kg:g}kg"
+
+
+def _stem(mass_kg: float) -> str:  # ParetoFront.stem of a front of this mass
+    return f"pareto_front_{_tag(mass_kg)}"
+
+
+def _front(mass_kg: float, options: Mapping[str, Any], out: Path, progress=None, threads: int = 0) -> ParetoFront:
+    """The NSGA-II front at one mass, checkpointed in ``out`` (``options``: :func:`pareto_fronts`' settings)."""
+    params = BogieParameters.from_dict(options["params"]).replace(oscillator_mass=mass_kg)
+    return optimize_gains(params, options["speed_kmh"], tuple(options["bounds"]), options["population"],
+                          options["generations"], options["seed"], progress=progress,
+                          checkpoint=out / f"checkpoint_{_tag(mass_kg)}.npz", driver=options["driver"],
+                          delays_s=options["delays_s"], symmetric=options["symmetric"], threads=threads)
+
+
+def _front_task(point: Mapping[str, Any], options: Mapping[str, Any], folder: str) -> dict[str, Any]:
+    """Sweep task: one mass's front, saved in ``folder`` (one thread: the masses share the cores)."""
+    front = _front(point["oscillator_mass"], options, Path(folder), threads=1)
+    front.save(folder)
+    return {"file": front.file_name(), "designs": len(front.zeta_max)}
 
 
 @dataclasses.dataclass(frozen=True)
@@ -164,13 +189,21 @@ def pareto_fronts(
         result = ParetoFronts(tuple(float(m) for m in masses), epsilon, float(settings.zeta_limit))
         result.save(out)
         return result
-    fronts = []
-    for mass in masses:
-        with bar(f"NSGA-II, m_o = {mass:g} kg") as callback:
-            fronts.append(optimize_gains(params.replace(oscillator_mass=mass), settings.speed_kmh, settings.bounds,
-                                         settings.population, settings.generations, settings.seed, progress=callback,
-                                         checkpoint=out / f"checkpoint_{_tag(mass)}.npz", driver=settings.driver,
-                                         delays_s=delays, symmetric=settings.symmetric))
+    options = {"params": params.to_dict(), "speed_kmh": settings.speed_kmh, "bounds": list(settings.bounds),
+               "population": settings.population, "generations": settings.generations, "seed": settings.seed,
+               "driver": settings.driver, "delays_s": delays, "symmetric": settings.symmetric}
+    if len(masses) == 1:  # one run: in this process, with a bar over its generations
+        with bar(f"NSGA-II, m_o = {masses[0]:g} kg") as callback:
+            fronts = [_front(float(masses[0]), options, out, callback)]
+    else:
+        # One run per mass, in parallel on the sweep engine (pymoo's own work is serial, 80 % of a
+        # run): a mass's front is saved as it ends, and a killed run resumes from the masses'
+        # checkpoints and the store.
+        with bar("NSGA-II fronts (one mass per process)") as callback:
+            run_sweep(functools.partial(_front_task, options=options, folder=str(out)),
+                      Grid({"oscillator_mass": [float(m) for m in masses]}), out / STORE,
+                      header={"task": "bogie.pareto_fronts.front", **options}, progress=callback)
+        fronts = [ParetoFront.load(out, f"{_stem(mass)}.json") for mass in masses]
     result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit), epsilon)
     result.save(out)
     return result
