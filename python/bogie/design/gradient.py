@@ -161,6 +161,18 @@ def minimum_zeta(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
     return gains, zeta, spent + (count + 1) * per_evaluation
 
 
+def least_zeta_from(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
+                    start: Sequence[float], delays_s: Sequence[float] = (), threads: int = 0,
+                    symmetric: bool = False, iterations: int = MINIMUM_ITERATIONS) -> tuple[np.ndarray, float]:
+    """The least zeta_max the SQP reaches from ``start`` alone in at most ``iterations`` (no
+    screening, no other starts): whether a neighbouring condition's design leads to a lower one
+    here. Returns the gains ``(4,)`` and their zeta_max [-] (the exact roots' index)."""
+    problem = condition(params, speed_kmh, low, high, delays_s, symmetric)
+    start = np.clip(np.asarray(start, dtype=float), low, high)[np.newaxis]
+    gains, zeta, _, _, _ = _core.design.least_zeta_solutions(problem, start, iterations, threads)
+    return gains[0], float(zeta[0])
+
+
 def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray, zeta_set: float,
                  feasible: np.ndarray, delays_s: Sequence[float] = (), seed: int = 1, threads: int = 0,
                  warm_start: Sequence[float] | None = None,
@@ -199,4 +211,4 @@ def least_effort(params: BogieParameters, speed_kmh: float, low: np.ndarray, hig
 
 __all__ = ["AGREEMENT", "BACK_OFF_WINDOW", "EFFORT_ITERATIONS", "FEASIBILITY", "MINIMUM_ITERATIONS", "MODES", "PARALLEL_STARTS",
            "PROBE_MARGIN", "RANDOM_STARTS", "SCREEN", "SCREENED_STARTS", "WARM_SCREEN", "condition", "least_effort",
-           "minimum_zeta", "quasi_random_starts", "screened_starts", "symmetric_gains"]
+           "least_zeta_from", "minimum_zeta", "quasi_random_starts", "screened_starts", "symmetric_gains"]

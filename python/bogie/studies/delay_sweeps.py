@@ -38,6 +38,7 @@ import numpy as np
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import delayed_index
 from bogie.design.eq13 import DESIGN_METHODS, minimum_zeta_max, select_gains
+from bogie.design.gradient import FEASIBILITY, least_zeta_from
 from bogie.design.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters, check_conditions
@@ -49,6 +50,9 @@ PAPER_DELAYS_S = tuple(np.round(np.linspace(0.0, 0.1, 21), 6))
 FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
 FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
+#: SQP iterations of the check whether a Fig. 7 design's least zeta_max is lower from the next
+#: frequency's (a hint: where it is, the design is made again from there in full).
+DOWNWARDS_ITERATIONS = 40
 #: What a row of Figs. 5-7 records besides zeta_max (part of the stores' headers: an older store is refused).
 READINGS = ("zeta_least", "zeta_paper_gains")
 
@@ -106,7 +110,8 @@ def _delay_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[st
 
 def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
     """Sweep task: zeta_max along the frequency axis of Fig. 7 at one (speed, delay, damping ratio),
-    each design warm-started from its neighbour at the next lower frequency."""
+    each design warm-started from its neighbour at the next lower frequency, then the row continued
+    downwards (:func:`_continue_downwards`; the gradient method)."""
     values = dict(point)
     speed, tau = values.pop("speed_kmh"), values.pop("delay_s")
     base = BogieParameters.from_dict(values, base=BogieParameters.from_dict(settings["params"]))
@@ -115,9 +120,29 @@ def _map_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str,
     for params in cases:
         previous = _design(params, speed, settings, tau, previous, (20, 60))
         designs.append(previous)
+    if settings["method"] == "gradient":
+        _continue_downwards(designs, cases, speed, settings, tau)
     paper = delayed_index(cases, speed, PAPER_GAINS, tau, threads=1).zeta_max
     return {"zeta_max": [d.zeta_max for d in designs], "zeta_least": [d.zeta_min for d in designs],
             "zeta_paper_gains": [float(z) for z in paper]}
+
+
+def _continue_downwards(designs: list, cases: Sequence[BogieParameters], speed_kmh: float,
+                        settings: Mapping[str, Any], delay_s: float) -> None:
+    """The row's other direction, in place: from the top, each condition's least zeta_max is tried
+    from the next one's (one SQP start); where that leads lower, the design is made again from
+    the next one's. Warm starts carry a branch of local minima along a row one way only: at
+    500 km/h, no delay, xi_o = 0.05 the designs from below held a branch 0.019 above the least
+    zeta_max at 8.5 Hz, which the one from 10 Hz downwards reaches."""
+    low, high = gain_bounds(tuple(settings.get("bounds", (-DEFAULT_GAIN_BOUND, DEFAULT_GAIN_BOUND))))
+    delays = (delay_s,) if delay_s else ()
+    for i in range(len(cases) - 2, -1, -1):
+        _, zeta = least_zeta_from(cases[i], speed_kmh, low, high, designs[i + 1].gains_min, delays, threads=1,
+                                  iterations=DOWNWARDS_ITERATIONS)
+        if zeta < designs[i].zeta_min - FEASIBILITY:
+            again = _design(cases[i], speed_kmh, settings, delay_s, designs[i + 1], (20, 60))
+            if again.zeta_min < designs[i].zeta_min:
+                designs[i] = again
 
 
 def _robustness_row(point: Mapping[str, Any], settings: Mapping[str, Any]) -> dict[str, Any]:
