@@ -12,6 +12,7 @@ runs over all cores. See ``docs/nonlinear.md``.
 from __future__ import annotations
 
 import dataclasses
+import functools
 import io
 import math
 from pathlib import Path
@@ -350,6 +351,19 @@ def _rk4_unstable(step_s: float, eigenvalues: np.ndarray) -> bool:
     return bool(np.any(np.abs(np.polyval(_RK4_COEFFICIENTS, step_s * decaying)) > 1.0 + 1e-12))
 
 
+@functools.lru_cache(maxsize=1024)
+def _linear_spectrum(params: BogieParameters, speed_kmh: float, gains: tuple[float, ...] | None,
+                     configuration: Configuration) -> np.ndarray:
+    """The linear model's eigenvalues [rad/s] for :func:`check_step`, kept: a continuation integrates
+    the same case at the same speed hundreds of times (its Jacobians), and the check cost 13 % of it."""
+    from bogie.linear.stability import eigenvalues
+
+    values = np.ravel(eigenvalues([params], np.array([speed_kmh]), None if gains is None else np.array([gains]),
+                                  configuration, threads=1))  # one case: no thread start-up
+    values.flags.writeable = False
+    return values
+
+
 def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_rows: np.ndarray,
                settings: SimulationSettings, configuration: Configuration = "with_oscillators") -> None:
     """``ValueError`` before any run when the RK4 step is too large for the model's fastest mode.
@@ -396,20 +410,16 @@ def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_r
     ...
     ValueError: step_s = 0.05 s is too large for this model: ... the largest stable step is 0.0083 s ...
     """
-    from bogie.linear.stability import eigenvalues
-
     n = max(len(params), speeds_kmh.size, gain_rows.shape[0], 1)
     index = np.arange(n)
     pick = lambda count: index if count > 1 else np.zeros(n, dtype=int)  # noqa: E731 - broadcasting
     p_index, s_index, g_index = pick(len(params)), pick(speeds_kmh.size), pick(gain_rows.shape[0])
-    cases = {(p, s, g) for p, s, g in zip(p_index, s_index, g_index)}
-    rows = sorted(cases)
-    start = np.array([speeds_kmh[s] for _, s, _ in rows])
-    end = start + settings.speed_rate_kmh_per_s * settings.duration_s
-    case_params = [params[p] for p, _, _ in rows] * 2
-    case_gains = np.array([gain_rows[g] for _, _, g in rows] * 2) if gain_rows.shape[0] else None
-    spectrum = np.ravel(eigenvalues(case_params, np.concatenate([start, end]), case_gains, configuration,
-                                    threads=1))  # a few cases: no thread start-up
+    rows = sorted({(p, s, g) for p, s, g in zip(p_index, s_index, g_index)})
+    ramp = settings.speed_rate_kmh_per_s * settings.duration_s
+    spectrum = np.concatenate([
+        _linear_spectrum(params[p], float(speeds_kmh[s]) + change,
+                         tuple(float(k) for k in gain_rows[g]) if gain_rows.shape[0] else None, configuration)
+        for p, s, g in rows for change in (0.0, ramp)])
     springs = [1j * math.sqrt((p.primary_lateral_stiffness + p.flange_stiffness) / p.wheelset_mass) for p in params]
     if configuration == "with_oscillators":  # an end stop stiffens the oscillator beyond its stroke
         springs += [1j * math.sqrt((p.oscillator_stiffness + p.end_stop_stiffness) / p.oscillator_mass)
