@@ -59,7 +59,7 @@ void bind_design(py::module_& m) {
              py::arg("symmetric") = false);
     m.def("guess_nodes", &guess_nodes, py::arg("longest_delay"), py::arg("band"), py::arg("nodes"),
           "Chebyshev nodes of the CTA that starts a design's exact delayed roots, for delays up to longest_delay [s] "
-          "and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8, at most nodes.");
+          "and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8 (or nodes, if fewer), at most nodes.");
     m.def("mode_set",
           [](const GainCondition& c, const Eigen::Vector4d& gains) {
               ModeSet set;

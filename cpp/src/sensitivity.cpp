@@ -225,16 +225,16 @@ RefinedRoot refine_delayed_root(const Eigen::MatrixXd& A0, const Eigen::MatrixXd
             c = v;                         // c^H v = 1 fixes v's scale and phase
         }
         const Eigen::VectorXcd u = lu.solve(v + tau * std::exp(-lambda * tau) * (A1c * v));  // M^-1 M' v
-        const Complex cu = c.dot(u);
-        if (!v.allFinite() || !u.allFinite() || !(std::abs(cu) > 0.0)) {
+        if (!v.allFinite() || !u.allFinite()) {  // the LU of a finite M met a zero pivot
             singular = true;
             break;
         }
+        const Complex cu = c.dot(u);
         const Complex step = -1.0 / cu;
         v = u / cu;
         root.value += step;
         root.iterations = k;
-        if (!std::isfinite(std::abs(root.value))) {
+        if (!std::isfinite(std::abs(root.value)) || !v.allFinite()) {  // c^H u = 0, or overflow
             diverged = true;
             break;
         }

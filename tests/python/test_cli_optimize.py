@@ -19,21 +19,25 @@ def test_optimize_writes_fronts_selected_gains_and_figure(tmp_path, capsys):
     assert not list(tmp_path.glob("checkpoint_*"))
 
 
-def test_the_masses_fronts_run_in_parallel_as_each_alone_and_a_rerun_computes_none(tmp_path, capsys, monkeypatch):
+def test_the_masses_fronts_run_in_parallel_as_each_alone_and_leave_nothing_to_resume(tmp_path, capsys):
     # Several masses: one process each on the sweep engine (one thread each). Each front must be the
-    # one its mass gives alone (in this process, all cores), and a finished run is not run again.
-    from bogie.studies import pareto_fronts
-
+    # one its mass gives alone (in this process, all cores). A finished run leaves no store or
+    # checkpoint, so a rerun with other settings in the same folder runs afresh; equal masses are
+    # refused in one line.
     common = ["optimize", "--population", "24", "--generations", "6"]
-    assert main(common + ["--masses", "10", "850", "--out", str(tmp_path / "both")]) == 0
+    both = tmp_path / "both"
+    assert main(common + ["--masses", "10", "850", "--out", str(both)]) == 0
     for mass in (10, 850):
         assert main(common + ["--masses", str(mass), "--out", str(tmp_path / str(mass))]) == 0
         alone = np.load(tmp_path / str(mass) / f"pareto_front_m{mass}kg.npz")
-        together = np.load(tmp_path / "both" / f"pareto_front_m{mass}kg.npz")
+        together = np.load(both / f"pareto_front_m{mass}kg.npz")
         assert all(np.array_equal(alone[k], together[k]) for k in alone.files)
-    monkeypatch.setattr(pareto_fronts, "_front", lambda *a, **k: (_ for _ in ()).throw(AssertionError("rerun")))
-    assert main(common + ["--masses", "10", "850", "--out", str(tmp_path / "both")]) == 0
-    assert "m_o = 850 kg" in capsys.readouterr().out
+    assert not list(both.glob("*store*")) and not list(both.glob("checkpoint_*"))
+    assert main(["optimize", "--population", "24", "--generations", "3", "--masses", "10", "850", "--out", str(both)]) == 0
+    assert ParetoFront.load(both, "pareto_front_m850kg.json").settings["generations"] == 3
+    capsys.readouterr()
+    assert main(common + ["--masses", "10", "10", "--out", str(tmp_path / "same")]) == 2
+    assert "the masses must differ" in capsys.readouterr().err
 
 
 def test_optimize_by_epsilon_writes_the_same_files_and_both_overlays(tmp_path, capsys):

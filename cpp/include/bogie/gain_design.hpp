@@ -41,9 +41,10 @@ inline constexpr int kMinGuessNodes = 8;
 // Newton's iterations, so it needs to resolve the band, not to match the index:
 // ceil(longest_delay * band) + 2, at least kMinGuessNodes, at most `nodes` (the index's). At 200
 // random conditions and gains for each of 5, 10, 15, 20, 30 and 50 ms, the four least-damped exact
-// roots were those that 40 nodes start; with fewer nodes than tau * band one of them was missed
-// (50 ms: 1 of 200 conditions with 16 nodes, 29 with 12, 100 with 6). At 15 ms and 60 Hz: 8 nodes,
-// a CTA of 32 rows instead of 56 (tests/python/test_gradient_design.py checks 5-50 ms).
+// roots were those that 40 nodes start (in a second sample at 30 ms, 1 of 200 had another fourth
+// mode, zeta_max the same); with fewer nodes than tau * band they were missed more often (50 ms:
+// 1 of 200 conditions with 16 nodes, 29 with 12, 100 with 6). At 15 ms and 60 Hz: 8 nodes, a CTA
+// of 32 rows instead of 56 (tests/python/test_gradient_design.py checks 5-40 ms).
 int guess_nodes(double longest_delay, double band, int nodes);
 
 struct GainCondition {

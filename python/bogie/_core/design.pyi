@@ -17,7 +17,7 @@ class GainCondition:
         ...
 def guess_nodes(longest_delay: typing.SupportsFloat | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, nodes: typing.SupportsInt | typing.SupportsIndex) -> int:
     """
-    Chebyshev nodes of the CTA that starts a design's exact delayed roots, for delays up to longest_delay [s] and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8, at most nodes.
+    Chebyshev nodes of the CTA that starts a design's exact delayed roots, for delays up to longest_delay [s] and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8 (or nodes, if fewer), at most nodes.
     """
 def least_effort_solutions(condition: GainCondition, zeta_set: typing.SupportsFloat | typing.SupportsIndex, starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], max_iterations: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
     """

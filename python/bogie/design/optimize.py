@@ -93,8 +93,9 @@ def stability_index(params: BogieParameters, speed_kmh: float, gains: np.ndarray
 
     m = len(delays_s)
     tiled = np.repeat(np.asarray(gains, dtype=float), m, axis=0)
+    # Thousands of candidates, unchecked: the reported design is checked.
     index = delayed_index(params, speed_kmh, tiled, np.tile(np.asarray(delays_s), len(gains)),
-                          nodes=DEFAULT_NODES if nodes is None else nodes, threads=threads, check=False)  # thousands of candidates: the reported design is checked
+                          nodes=DEFAULT_NODES if nodes is None else nodes, threads=threads, check=False)
     return np.asarray(index.zeta_max).reshape(len(gains), m).max(axis=1)
 
 

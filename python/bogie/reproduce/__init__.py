@@ -36,8 +36,9 @@ from bogie.sweep import SweepInterrupted
 SETTINGS_FILE = "reproduce.json"
 #: The layout of the studies' result files; a step finished under another is run again (3: the
 #: delay studies record the least zeta_max and the paper's gains beside the Eq. 13 designs; 4: the
-#: nonlinear runs record the actuators' forces and strokes, and the parameters have the actuator limits).
-RESULTS_VERSION = 4
+#: nonlinear runs record the actuators' forces and strokes, and the parameters have the actuator limits;
+#: 5: Fig. 7's rows are continued downwards, and the delayed designs' roots start from a smaller CTA).
+RESULTS_VERSION = 5
 
 
 def _claim_folder(out: Path, level: str, params: BogieParameters) -> None:

@@ -219,7 +219,8 @@ def delay_map(
     check_conditions(params, [{**p, "oscillator_frequency": f} for p in grid.points() for f in frequencies])
     settings = {"params": params.to_dict(), "frequencies_hz": frequencies, "method": method}
     result = run_sweep(functools.partial(_map_row, settings=settings), grid, store,
-                       header={"task": "bogie.delay_study.map_row", "readings": list(READINGS), **settings},
+                       header={"task": "bogie.delay_study.map_row", "readings": list(READINGS),
+                               "rows": "continued downwards", **settings},
                        executor=executor, progress=progress)
     return DelayMap(np.asarray(speeds_kmh, float), np.asarray(delays_s, float), np.asarray(damping_ratios, float),
                     np.asarray(frequencies), *(result.array(name) for name in ("zeta_max", *READINGS)))

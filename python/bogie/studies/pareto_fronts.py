@@ -52,10 +52,6 @@ def _tag(mass_kg: float) -> str:
     return f"m{mass_kg:g}kg"
 
 
-def _stem(mass_kg: float) -> str:  # ParetoFront.stem of a front of this mass
-    return f"pareto_front_{_tag(mass_kg)}"
-
-
 def _front(mass_kg: float, options: Mapping[str, Any], out: Path, progress=None, threads: int = 0) -> ParetoFront:
     """The NSGA-II front at one mass, checkpointed in ``out`` (``options``: :func:`pareto_fronts`' settings)."""
     params = BogieParameters.from_dict(options["params"]).replace(oscillator_mass=mass_kg)
@@ -198,12 +194,17 @@ def pareto_fronts(
     else:
         # One run per mass, in parallel on the sweep engine (pymoo's own work is serial, 80 % of a
         # run): a mass's front is saved as it ends, and a killed run resumes from the masses'
-        # checkpoints and the store.
+        # checkpoints and the store. Ctrl-C lets the runs in progress finish (the sweep's rule).
+        if len(set(_tag(m) for m in masses)) < len(masses):
+            raise ValueError(f"the masses must differ (masses_kg = {', '.join(f'{m:g}' for m in masses)} kg)")
+        store = out / STORE
         with bar("NSGA-II fronts (one mass per process)") as callback:
-            run_sweep(functools.partial(_front_task, options=options, folder=str(out)),
-                      Grid({"oscillator_mass": [float(m) for m in masses]}), out / STORE,
-                      header={"task": "bogie.pareto_fronts.front", **options}, progress=callback)
-        fronts = [ParetoFront.load(out, f"{_stem(mass)}.json") for mass in masses]
+            runs = run_sweep(functools.partial(_front_task, options=options, folder=str(out)),
+                             Grid({"oscillator_mass": [float(m) for m in masses]}), store,
+                             header={"task": "bogie.pareto_fronts.front", **options}, progress=callback)
+        fronts = [ParetoFront.load(out, run["file"]) for run in runs.results]
+        # Finished: nothing to resume, as the checkpoints (a rerun with other settings starts afresh).
+        store.unlink()
     result = ParetoFronts(tuple(float(m) for m in masses), tuple(fronts), float(settings.zeta_limit), epsilon)
     result.save(out)
     return result
