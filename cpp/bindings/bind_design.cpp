@@ -56,10 +56,11 @@ void bind_design(py::module_& m) {
              }),
              py::arg("params"), py::arg("speed"), py::arg("delays"), py::arg("nodes"), py::arg("band"),
              py::arg("form"), py::arg("neutral_tolerance"), py::arg("low"), py::arg("high"), py::arg("modes"),
-             py::arg("symmetric") = false);
-    m.def("guess_nodes", &guess_nodes, py::arg("longest_delay"), py::arg("band"), py::arg("nodes"),
-          "Chebyshev nodes of the CTA that starts a design's exact delayed roots, for delays up to longest_delay [s] "
-          "and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8 (or nodes, if fewer), at most nodes.");
+             py::arg("symmetric") = false)
+        .def_property_readonly("guess_nodes", [](const GainCondition& c) { return guess_nodes(c); },
+                               "Chebyshev nodes of the CTA that starts the exact delayed roots (and ranks screened "
+                               "starts): ceil(longest delay * band) + 2, at least 8 (or the index's nodes, if "
+                               "fewer), at most the index's nodes.");
     m.def("mode_set",
           [](const GainCondition& c, const Eigen::Vector4d& gains) {
               ModeSet set;

@@ -93,8 +93,7 @@ GainSolution solve(const GainCondition& c, const Variables& v, const Eigen::Vect
 // The condition's CTA, with the nodes that start its exact roots (guess_nodes).
 DelayOptions guess_options(const GainCondition& c) {
     DelayOptions options = c.delay;
-    options.nodes = guess_nodes(c.delays.empty() ? 0.0 : *std::max_element(c.delays.begin(), c.delays.end()),
-                                c.delay.band, c.delay.nodes);
+    options.nodes = guess_nodes(c);
     return options;
 }
 
@@ -104,6 +103,11 @@ int guess_nodes(double longest_delay, double band, int nodes) {
     const double resolved = std::ceil(longest_delay * band) + 2.0;
     if (!std::isfinite(resolved) || resolved >= nodes) return nodes;
     return std::min(nodes, std::max(kMinGuessNodes, static_cast<int>(resolved)));
+}
+
+int guess_nodes(const GainCondition& c) {
+    return guess_nodes(c.delays.empty() ? 0.0 : *std::max_element(c.delays.begin(), c.delays.end()), c.delay.band,
+                       c.delay.nodes);
 }
 
 void validate(const GainCondition& c) {

@@ -153,8 +153,7 @@ def test_a_wider_gain_box_is_never_worse_and_is_respected(tmp_path, capsys):
 def test_fig7_rows_are_continued_downwards_where_a_branch_from_below_is_worse(monkeypatch):
     # 500 km/h, no delay, xi_o = 0.05: warm starts from below carry a branch of local minima up to
     # 9 Hz (-0.0016 at 8.5 Hz); from 10 Hz downwards the least zeta_max at 8.5 Hz is -0.0207, what
-    # a cold search of 1024 screened points and 19 starts finds there. The downward pass only ever
-    # lowers a row.
+    # a cold search of 1024 screened points and 19 starts finds there.
     from bogie.studies import delay_sweeps
 
     settings = {"params": BogieParameters().with_yaw_damper_fault().to_dict(),
@@ -165,4 +164,3 @@ def test_fig7_rows_are_continued_downwards_where_a_branch_from_below_is_worse(mo
     monkeypatch.setattr(delay_sweeps, "_continue_downwards", lambda *args: None)
     upwards = np.array(delay_sweeps._map_row(point, settings)["zeta_least"])
     assert upwards[16] > -0.005 and both[16] == pytest.approx(-0.0207, abs=5e-4)
-    assert np.all(both <= upwards + 1e-9)

@@ -93,7 +93,7 @@ def test_the_starts_cover_the_box_and_the_command_line_offers_every_method():
 @pytest.mark.parametrize("delay_s", [0.005, 0.015, 0.03, 0.04])
 def test_the_designs_exact_roots_from_a_smaller_cta_are_those_from_40_nodes(delay_s):
     # A design's exact roots start from a CTA of ceil(tau * band) + 2 nodes (at least 8, at most
-    # the index's 20; _core.design.guess_nodes): Newton's method needs guesses, not the index. The
+    # the index's 20; GainCondition.guess_nodes): Newton's method needs guesses, not the index. The
     # four least-damped exact roots must be those that 40 nodes start, at random conditions and
     # gains (8, 8, 14 and 18 nodes here; with 12 nodes at 50 ms, 4 of 25 conditions would fail).
     from bogie import _core
@@ -102,9 +102,10 @@ def test_the_designs_exact_roots_from_a_smaller_cta_are_those_from_40_nodes(dela
     from bogie.design import gradient
 
     band = 2 * np.pi * DEFAULT_BAND_HZ
-    assert _core.design.guess_nodes(delay_s, band, 20) == min(20, max(8, int(np.ceil(delay_s * band)) + 2)) < 20
-    rng = np.random.default_rng(int(delay_s * 1e3))
     box = np.full(4, 1e5)
+    nodes = gradient.condition(FAULT, 350.0, -box, box, (delay_s,)).guess_nodes
+    assert nodes == min(20, max(8, int(np.ceil(delay_s * band)) + 2)) < 20
+    rng = np.random.default_rng(int(delay_s * 1e3))
     for _ in range(25):
         params = FAULT.replace(oscillator_frequency=rng.uniform(0.5, 10.0), oscillator_damping_ratio=rng.uniform(0.05, 1.0),
                                oscillator_mass=rng.uniform(10.0, 850.0))

@@ -64,6 +64,10 @@ struct ModeSet {
     Eigen::MatrixXd gradient;
 };
 
+// The nodes that start a condition's exact roots (guess_nodes above): its longest design delay,
+// its band and its index's nodes.
+int guess_nodes(const GainCondition& condition);
+
 // Throws std::invalid_argument naming the value (speed, delays, box, modes) outside its range.
 void validate(const GainCondition& condition);
 

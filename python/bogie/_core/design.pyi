@@ -8,17 +8,18 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['BACK_OFF_WINDOW', 'FEASIBILITY', 'GainCondition', 'guess_nodes', 'least_effort_solutions', 'least_zeta_solutions', 'mode_set']
+__all__: list[str] = ['BACK_OFF_WINDOW', 'FEASIBILITY', 'GainCondition', 'least_effort_solutions', 'least_zeta_solutions', 'mode_set']
 class GainCondition:
     """
     One design condition: the bogie, speed [m/s], design delays [s] (empty: none), the delayed roots' CTA (nodes, band [rad/s], form), the gain box, the modes per delay and whether both actuators have the same gains (k1 = k3, k2 = k4).
     """
     def __init__(self, params: bogie._core.linear.BogieParameters, speed: typing.SupportsFloat | typing.SupportsIndex, delays: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], nodes: typing.SupportsInt | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, form: bogie._core.delay.CtaForm, neutral_tolerance: typing.SupportsFloat | typing.SupportsIndex, low: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], high: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[4, 1]"], modes: typing.SupportsInt | typing.SupportsIndex, symmetric: bool = False) -> None:
         ...
-def guess_nodes(longest_delay: typing.SupportsFloat | typing.SupportsIndex, band: typing.SupportsFloat | typing.SupportsIndex, nodes: typing.SupportsInt | typing.SupportsIndex) -> int:
-    """
-    Chebyshev nodes of the CTA that starts a design's exact delayed roots, for delays up to longest_delay [s] and the band [rad/s]: ceil(longest_delay * band) + 2, at least 8 (or nodes, if fewer), at most nodes.
-    """
+    @property
+    def guess_nodes(self) -> int:
+        """
+        Chebyshev nodes of the CTA that starts the exact delayed roots (and ranks screened starts): ceil(longest delay * band) + 2, at least 8 (or the index's nodes, if fewer), at most the index's nodes.
+        """
 def least_effort_solutions(condition: GainCondition, zeta_set: typing.SupportsFloat | typing.SupportsIndex, starts: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[m, n]"], max_iterations: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple:
     """
     Eq. 13 from each start: min sum k_j^2 s.t. zeta_i(k) <= zeta_set, by the SQP. Returns (gains (n, 4), zeta_max (n,), SQP iterations (n,), mode-set evaluations (n,), converged (n,)), one end per start.

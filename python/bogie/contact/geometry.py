@@ -32,6 +32,7 @@ import math
 import numpy as np
 from scipy.optimize import brentq
 
+from bogie._internal.units import metres_and_mm
 from bogie.contact.profiles import Profile
 
 #: Depth of the gauge point below the rail top [m] (EN 13848-1: 14 mm).
@@ -93,9 +94,9 @@ class WheelsetOnTrack:
         for name, (low, high) in _LIMITS.items():
             value = getattr(self, name)
             if not (isinstance(value, (int, float)) and low <= value <= high):
-                unit = f" m ({value * 1e3:g} mm)" if name.endswith("_m") and isinstance(value, (int, float)) else ""
-                bounds = f"[{low:g}, {high:g}]" + (f" m, [{low * 1e3:g}, {high * 1e3:g}] mm" if unit else "")
-                raise ValueError(f"{name} = {value!r}{unit} is outside {bounds}")
+                length = name.endswith("_m") and isinstance(value, (int, float))
+                bounds = f"[{low:g}, {high:g}]" + (f" m, [{low * 1e3:g}, {high * 1e3:g}] mm" if length else "")
+                raise ValueError(f"{name} = {metres_and_mm(value) if length else repr(value)} is outside {bounds}")
         for name, kind in (("wheel", "wheel"), ("rail", "rail"), ("wheel_right", "wheel"), ("rail_right", "rail")):
             profile = getattr(self, name)
             if profile is not None and (not isinstance(profile, Profile) or profile.kind != kind):

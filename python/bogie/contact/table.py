@@ -12,6 +12,7 @@ from typing import Sequence
 import numpy as np
 
 from bogie._internal.result import Result, new_axes
+from bogie._internal.units import metres_and_mm
 from bogie.contact.conicity import (REFERENCE_AMPLITUDE_M, ConicityCurve, RollingRadiusDifference, conicity_curve,
                                     equivalent_conicity)
 from bogie.contact.geometry import (FLANGE_CONTACT_ANGLE_RAD, WheelsetOnTrack, find_jumps, placed_curves,
@@ -141,7 +142,7 @@ class ContactTable(Result):
         """
         reach = 0.5 * min(-self.y_m[0], self.y_m[-1])
         if not (0 < amplitude_m <= reach):
-            raise ValueError(f"amplitude_m = {amplitude_m!r} m ({amplitude_m * 1e3:g} mm) is outside (0, {reach:g}] m "
+            raise ValueError(f"amplitude_m = {metres_and_mm(amplitude_m)} is outside (0, {reach:g}] m "
                              f"(0 to {reach * 1e3:g} mm, half the table's range)")
         if not (axle_load_n > 0 and math.isfinite(axle_load_n)):
             raise ValueError(f"axle_load_n = {axle_load_n!r} must be positive")
@@ -266,11 +267,11 @@ def contact_table(pair: WheelsetOnTrack, half_range_m: float = HALF_RANGE_M, ste
         that miss their rails; wheels that do not fit the track (flange contact when centred).
     """
     if not (MIN_HALF_RANGE_M <= half_range_m <= 0.03):
-        raise ValueError(f"half_range_m = {half_range_m!r} m ({half_range_m * 1e3:g} mm) is outside "
+        raise ValueError(f"half_range_m = {metres_and_mm(half_range_m)} is outside "
                          f"[{MIN_HALF_RANGE_M * 1e3:g}, 30] mm (the table must "
                          "reach twice the 3 mm of the usual conicity)")
     if not (1e-6 <= step_m <= 1e-3):
-        raise ValueError(f"step_m = {step_m!r} m ({step_m * 1e3:g} mm) is outside [0.001, 1] mm")
+        raise ValueError(f"step_m = {metres_and_mm(step_m)} is outside [0.001, 1] mm")
     count = int(round(half_range_m / step_m))
     if abs(count * step_m - half_range_m) > 1e-9 * half_range_m:
         raise ValueError(f"half_range_m = {half_range_m!r} m is not a whole number of steps of {step_m!r} m")

@@ -62,7 +62,7 @@ PARALLEL_STARTS = 2
 def condition(params: BogieParameters, speed_kmh: float, low: np.ndarray, high: np.ndarray,
               delays_s: Sequence[float] = (), symmetric: bool = False) -> _core.design.GainCondition:
     """The C++ design condition: the bogie at ``speed_kmh``, the gain box, the design delays [s]
-    (their exact roots start from a CTA of ``_core.design.guess_nodes`` nodes, within the delayed
+    (their exact roots start from a CTA of its ``guess_nodes`` nodes, within the delayed
     index's band), and
     whether both actuators share their gains (``k1 = k3``, ``k2 = k4``)."""
     from bogie.delay.cta import DEFAULT_BAND_HZ, DEFAULT_NODES
@@ -104,14 +104,13 @@ def screened_starts(params: BogieParameters, speed_kmh: float, low: np.ndarray, 
                     symmetric: bool = False) -> np.ndarray:
     """The :data:`SCREENED_STARTS` gains of least zeta_max among ``count`` quasi-random ones and the
     paper's gains, by one batch of the index (the design's: worst case over the delays, by the CTA
-    that starts the exact roots, ``_core.design.guess_nodes``); symmetric ones with ``symmetric``."""
-    from bogie.delay.cta import DEFAULT_BAND_HZ, DEFAULT_NODES
+    that starts the exact roots, ``GainCondition.guess_nodes``); symmetric ones with ``symmetric``."""
     from bogie.design.optimize import stability_index
 
     candidates = np.vstack([np.clip(PAPER_GAINS, low, high), quasi_random_starts(low, high, count, seed)])
     if symmetric:
         candidates = symmetric_gains(candidates)
-    nodes = _core.design.guess_nodes(max(delays_s, default=0.0), 2 * np.pi * DEFAULT_BAND_HZ, DEFAULT_NODES)
+    nodes = condition(params, speed_kmh, low, high, delays_s, symmetric).guess_nodes
     zeta = stability_index(params, speed_kmh, candidates, tuple(delays_s), threads, nodes)
     return candidates[np.argsort(zeta)[:SCREENED_STARTS]]
 

@@ -12,7 +12,6 @@ runs over all cores. See ``docs/nonlinear.md``.
 from __future__ import annotations
 
 import dataclasses
-import functools
 import io
 import math
 from pathlib import Path
@@ -351,17 +350,28 @@ def _rk4_unstable(step_s: float, eigenvalues: np.ndarray) -> bool:
     return bool(np.any(np.abs(np.polyval(_RK4_COEFFICIENTS, step_s * decaying)) > 1.0 + 1e-12))
 
 
-@functools.lru_cache(maxsize=1024)
-def _linear_spectrum(params: BogieParameters, speed_kmh: float, gains: tuple[float, ...] | None,
-                     configuration: Configuration) -> np.ndarray:
-    """The linear model's eigenvalues [rad/s] for :func:`check_step`, kept: a continuation integrates
-    the same case at the same speed hundreds of times (its Jacobians), and the check cost 13 % of it."""
+#: The linear spectra check_step has computed, by (bogie, speed [km/h], gains, configuration): a
+#: continuation integrates the same cases hundreds of times (its Jacobians), and recomputing them
+#: cost 13 % of a hunting branch. Emptied when it reaches SPECTRA_KEPT entries.
+_SPECTRA: dict[tuple, np.ndarray] = {}
+SPECTRA_KEPT = 4096
+
+
+def _linear_spectra(keys: list[tuple], configuration: Configuration) -> np.ndarray:
+    """The linear model's eigenvalues [rad/s] of every (bogie, speed [km/h], gains or None) key,
+    concatenated: those not kept yet in one batch call (a few cases: no thread start-up)."""
     from bogie.linear.stability import eigenvalues
 
-    values = np.ravel(eigenvalues([params], np.array([speed_kmh]), None if gains is None else np.array([gains]),
-                                  configuration, threads=1))  # one case: no thread start-up
-    values.flags.writeable = False
-    return values
+    missing = list(dict.fromkeys(key for key in keys if (*key, configuration) not in _SPECTRA))
+    if missing:
+        if len(_SPECTRA) + len(missing) > SPECTRA_KEPT:
+            _SPECTRA.clear()
+        gains = [g for _, _, g in missing]
+        values = eigenvalues([p for p, _, _ in missing], np.array([v for _, v, _ in missing]),
+                             None if gains[0] is None else np.array(gains), configuration, threads=1)
+        for key, row in zip(missing, np.asarray(values).reshape(len(missing), -1)):
+            _SPECTRA[(*key, configuration)] = row
+    return np.concatenate([_SPECTRA[(*key, configuration)] for key in keys])
 
 
 def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_rows: np.ndarray,
@@ -416,10 +426,14 @@ def check_step(params: Sequence[BogieParameters], speeds_kmh: np.ndarray, gain_r
     p_index, s_index, g_index = pick(len(params)), pick(speeds_kmh.size), pick(gain_rows.shape[0])
     rows = sorted({(p, s, g) for p, s, g in zip(p_index, s_index, g_index)})
     ramp = settings.speed_rate_kmh_per_s * settings.duration_s
-    spectrum = np.concatenate([
-        _linear_spectrum(params[p], float(speeds_kmh[s]) + change,
-                         tuple(float(k) for k in gain_rows[g]) if gain_rows.shape[0] else None, configuration)
-        for p, s, g in rows for change in (0.0, ramp)])
+    # The cases once each, the runs' bogies told apart by identity first: hashing a BogieParameters
+    # costs more than the check itself, and a batch's runs often share one.
+    cases = {}
+    for p, s, g in rows:
+        gains = tuple(float(k) for k in gain_rows[g]) if gain_rows.shape[0] else None
+        for speed in (float(speeds_kmh[s]), float(speeds_kmh[s]) + ramp):
+            cases.setdefault((id(params[p]), speed, gains), (params[p], speed, gains))
+    spectrum = _linear_spectra(list(cases.values()), configuration)
     springs = [1j * math.sqrt((p.primary_lateral_stiffness + p.flange_stiffness) / p.wheelset_mass) for p in params]
     if configuration == "with_oscillators":  # an end stop stiffens the oscillator beyond its stroke
         springs += [1j * math.sqrt((p.oscillator_stiffness + p.end_stop_stiffness) / p.oscillator_mass)

@@ -140,7 +140,7 @@ def _continue_downwards(designs: list, cases: Sequence[BogieParameters], speed_k
         _, zeta = least_zeta_from(cases[i], speed_kmh, low, high, designs[i + 1].gains_min, delays, threads=1,
                                   iterations=DOWNWARDS_ITERATIONS)
         if zeta < designs[i].zeta_min - FEASIBILITY:
-            again = _design(cases[i], speed_kmh, settings, delay_s, designs[i + 1], (20, 60))
+            again = _design(cases[i], speed_kmh, settings, delay_s, designs[i + 1])
             if again.zeta_min < designs[i].zeta_min:
                 designs[i] = again
 
