@@ -18,6 +18,12 @@ def _running(pid):
     return "\nState:\tZ" not in status
 
 
+#: How long an orphaned worker may outlive its sweep [s]: the watchdog checks once a second, and a
+#: loaded machine (the suite builds the C++ tests alongside) delays it; a worker that is not ended
+#: at all lives 120 s, so the margin does not weaken the test.
+ORPHAN_GRACE_S = 15.0
+
+
 def _gone_within(pids, seconds):
     deadline = time.monotonic() + seconds
     while any(_running(p) for p in pids):
@@ -53,7 +59,7 @@ def test_the_workers_of_a_killed_sweep_end_with_it(tmp_path):
     assert all(_running(p) for p in workers)
     sweep.send_signal(signal.SIGKILL)
     sweep.wait()
-    assert _gone_within(workers, 3.0), [p for p in workers if _running(p)]
+    assert _gone_within(workers, ORPHAN_GRACE_S), [p for p in workers if _running(p)]
 
 
 ORPHAN = """
@@ -75,4 +81,4 @@ def test_the_watchdog_alone_ends_an_orphaned_worker(tmp_path):
     assert _running(child)
     parent.send_signal(signal.SIGKILL)
     parent.wait()
-    assert _gone_within([child], 3.0)  # checked once a second
+    assert _gone_within([child], ORPHAN_GRACE_S)
