@@ -9,36 +9,18 @@ from pathlib import Path
 HERE = str(Path(__file__).resolve().parent)
 
 
-def _started(pid):
-    """When ``pid`` started (clock ticks since boot), or None when there is no such process: with
-    the pid, it names one process even after the pid is reused (the suite's C++ build, alongside,
-    starts thousands of processes and wraps the pids around)."""
-    try:
-        return int(Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()[19])
-    except (FileNotFoundError, ProcessLookupError):
-        return None
-
-
-def _running(pid, started=None):
-    """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not), and the one
-    that started at ``started`` when given."""
+def _running(pid):
+    """Whether ``pid`` is a live process (a zombie, dead but not yet reaped, is not)."""
     try:
         status = Path(f"/proc/{pid}/status").read_text()
     except FileNotFoundError:
         return False
-    return "\nState:\tZ" not in status and (started is None or _started(pid) == started)
+    return "\nState:\tZ" not in status
 
 
-#: How long an orphaned worker may outlive its sweep [s]: the watchdog checks once a second, and a
-#: loaded machine (the suite builds the C++ tests alongside) delays it; a worker that is not ended
-#: at all lives 120 s, so the margin does not weaken the test.
-ORPHAN_GRACE_S = 10.0
-
-
-def _gone_within(processes, seconds):
-    """Whether every process ``{pid: start time}`` (taken while it ran) ends within ``seconds``."""
+def _gone_within(pids, seconds):
     deadline = time.monotonic() + seconds
-    while any(_running(p, started) for p, started in processes.items()):
+    while any(_running(p) for p in pids):
         if time.monotonic() > deadline:
             return False
         time.sleep(0.05)
@@ -69,18 +51,18 @@ def test_the_workers_of_a_killed_sweep_end_with_it(tmp_path):
     _wait_for_files(pid_files)
     workers = [int(p.read_text()) for p in pid_files]
     assert all(_running(p) for p in workers)
-    processes = {p: _started(p) for p in workers}
     sweep.send_signal(signal.SIGKILL)
     sweep.wait()
-    assert _gone_within(processes, ORPHAN_GRACE_S), [p for p in workers if _running(p, processes[p])]
+    assert _gone_within(workers, 3.0), [p for p in workers if _running(p)]
 
 
 ORPHAN = """
 import os, threading, time
 from bogie.sweep import _watch_parent
+parent = os.getpid()  # before the fork: the child may first run after this process is killed
 child = os.fork()
 if child == 0:  # the fallback alone, without the kernel's parent-death signal
-    threading.Thread(target=_watch_parent, args=(os.getppid(),), daemon=True).start()
+    threading.Thread(target=_watch_parent, args=(parent,), daemon=True).start()
     time.sleep(120)
     os._exit(0)
 print(child, flush=True)
@@ -92,7 +74,6 @@ def test_the_watchdog_alone_ends_an_orphaned_worker(tmp_path):
     parent = subprocess.Popen([sys.executable, "-c", ORPHAN], stdout=subprocess.PIPE, text=True)
     child = int(parent.stdout.readline())
     assert _running(child)
-    process = {child: _started(child)}
     parent.send_signal(signal.SIGKILL)
     parent.wait()
-    assert _gone_within(process, ORPHAN_GRACE_S)
+    assert _gone_within([child], 3.0)  # checked once a second
