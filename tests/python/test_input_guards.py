@@ -122,6 +122,20 @@ def test_a_step_too_large_for_the_fastest_mode_is_refused_before_the_run():
         simulate(FAULT, 350.0, 0.003, gains=(1e12, 1e12, 1e12, 1e12))
 
 
+def test_the_step_check_survives_its_kept_spectra_being_emptied(monkeypatch):
+    # A continuation's runs once failed with a KeyError: a batch whose first speed was kept and whose
+    # others were not emptied the full store of spectra, and then read the kept one from it.
+    from bogie.nonlinear import simulation
+
+    monkeypatch.setattr(simulation, "SPECTRA_KEPT", 2)
+    monkeypatch.setattr(simulation, "_SPECTRA", {})
+    settings = SimulationSettings(duration_s=0.01)
+    simulation.check_step([FAULT], np.array([350.0]), np.zeros((0, 4)), settings, "passive")
+    assert len(simulation._SPECTRA) == 1
+    simulation.check_step([FAULT], np.array([350.0, 351.0, 352.0]), np.zeros((0, 4)), settings, "passive")
+    assert len(simulation._SPECTRA) == 3  # emptied, then all three computed
+
+
 def test_a_run_too_large_to_keep_is_refused_with_its_size():
     settings = SimulationSettings(duration_s=1e5, step_s=5e-4, decimation=1)
     with pytest.raises(ValueError, match=r"would take \d+\.\d GiB \(limit 4 GiB\).*raise decimation"):

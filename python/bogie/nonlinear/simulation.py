@@ -364,8 +364,9 @@ def _linear_spectra(keys: list[tuple], configuration: Configuration) -> np.ndarr
 
     missing = list(dict.fromkeys(key for key in keys if (*key, configuration) not in _SPECTRA))
     if missing:
-        if len(_SPECTRA) + len(missing) > SPECTRA_KEPT:
+        if len(_SPECTRA) + len(missing) > SPECTRA_KEPT:  # emptied: this call's kept keys are computed again
             _SPECTRA.clear()
+            missing = list(dict.fromkeys(keys))
         gains = [g for _, _, g in missing]
         values = eigenvalues([p for p, _, _ in missing], np.array([v for _, v, _ in missing]),
                              None if gains[0] is None else np.array(gains), configuration, threads=1)
