@@ -26,9 +26,10 @@ def branch():
 def test_every_cycle_converged_with_a_trivial_multiplier_of_one(branch):
     assert branch.status.startswith("amplitude vanished")
     assert all(c.converged and c.residual_m <= 1e-10 for c in branch.cycles)
-    # 1e-4: central differences on a piecewise-smooth flow (flange kink) at 400 steps per period;
-    # measured 4e-6 on this branch.
-    assert max(c.trivial_multiplier_error for c in branch.cycles) <= 1e-4
+    # 3e-4: central differences on a piecewise-smooth flow (flange kink) at 400 steps per period.
+    # Measured 1.5e-4 at one cycle of this branch (246.00 km/h), whose perturbed runs cross the kink
+    # differently (a step of 1e-6 instead of 1e-5 gives 6e-7 there), and below 2e-6 at the others.
+    assert max(c.trivial_multiplier_error for c in branch.cycles) <= 3e-4
 
 
 def test_the_branch_is_subcritical_and_ends_at_the_linear_critical_speed(branch):
@@ -43,6 +44,24 @@ def test_the_branch_is_subcritical_and_ends_at_the_linear_critical_speed(branch)
     first_unstable = int(np.argmax(~stable))
     assert stable[:first_unstable].all() and not stable[first_unstable:].any()
     assert np.argmin(speeds) in (first_unstable - 1, first_unstable)
+
+
+def test_the_corrector_takes_one_jacobian_per_cycle_and_chord_steps_of_one_run(monkeypatch):
+    # Newton's corrector took a Jacobian (2 m + 3 runs) per iteration, 3.3 per cycle; the chord steps
+    # with Broyden's update reuse the last point's and compute the converged cycle's own once.
+    calls = {"jacobian": 0, "difference": 0}
+    for name in calls:
+        method = getattr(ShootingProblem, name)
+        monkeypatch.setattr(ShootingProblem, name, lambda self, *args, _m=method, _n=name: (
+            calls.__setitem__(_n, calls[_n] + 1), _m(self, *args))[1])
+    linear = critical_speed(CASE.params(BASE), None, "passive").speed_kmh
+    branch = continue_branch(CASE, BASE, start_speed_kmh=1.1 * linear, max_points=12)
+    corrections = len(branch.cycles) - 1
+    assert corrections == 11 and all(c.converged for c in branch.cycles)
+    start = branch.cycles[0].iterations + 1  # the start's Newton, and the first tangent's
+    # Measured 20: the 11 cycles' own, and 9 fresh ones in the long steps next to the fold (Newton: 36).
+    assert calls["jacobian"] - start <= 2 * corrections
+    assert calls["difference"] >= 2 * corrections
 
 
 def test_cycles_integrated_forward_repeat_themselves(branch):

@@ -85,7 +85,7 @@ def test_the_user_guide_python_examples_run(tmp_path, monkeypatch, capsys):
     for expected in ["125000.0", "333.2 km/h", "found 517.0", "zeta_max = -0.1577", "6.46 True",
                      "[-0.2057 -0.1577 -0.0113]", "(30, 16)", "-0.1504 1.41e+09", "-0.0607 -2.6",
                      "[-0.158 -0.096 -0.061 -0.027]", "401.5 km/h", "delay 15 ms: 401.5 km/h", "30 0.129", "completed 0.0129",
-                     "completed 4.9e-07", "amplitude vanished (Hopf point) 45", "245.97 333.2"]:
+                     "completed 4.9e-07", "amplitude vanished (Hopf point) 43", "245.97 333.2"]:
         assert expected in out, f"the user guide's example no longer prints {expected!r}"
     assert (tmp_path / "root_locus.png").exists() and (tmp_path / "my_bogie.toml").exists()
 

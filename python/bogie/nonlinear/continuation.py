@@ -43,6 +43,9 @@ from bogie.linear.parameters import BogieParameters
 
 #: Scales of the unknowns in the arclength norm: states [m or rad, and per second], period, speed.
 SPEED_SCALE_KMH = 100.0
+#: A correction is easy (the arclength step grows) when its chord steps converge in this many runs
+#: without a fresh Jacobian.
+EASY_UPDATES = 8
 
 
 @dataclasses.dataclass(frozen=True)
@@ -186,6 +189,12 @@ class ShootingProblem:
         longer, shorter = (self.point(self.runs(point[None], speed_kmh, T, T / self.steps)[0])
                            for T in (period_s + dT, period_s - dT))
         return ends[0], monodromy, (longer - shorter) / (2 * dT), d_speed, runs[0]
+
+    def difference(self, point: np.ndarray, period_s: float, speed_kmh: float) -> np.ndarray:
+        """``Phi - p`` from the orbit's run alone (the corrector's chord steps need no derivatives)."""
+        if not (np.isfinite(period_s) and period_s > 0):
+            raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+        return self.point(self.runs(point[None], speed_kmh, period_s, period_s / self.steps)[0]) - point
 
     def jacobian(self, point: np.ndarray, period_s: float, speed_kmh: float):
         """``Phi - p``, the Jacobian ``[[M - I, dPhi/dT, dPhi/dv], [e_y^T, 0, 0]]`` of the shooting
@@ -547,16 +556,34 @@ def continue_branch(
             return t if (t[problem.rate_index] > 0 if from_hopf else t[-1] < 0) else -t
         return t if t @ previous >= 0 else -t
 
-    def correct(z_pred, t, max_iterations=8):
-        z_new = z_pred.copy()
-        for iteration in range(1, max_iterations + 1):
+    def correct(z_pred, t, J_chord, max_jacobians=4, max_updates=40):
+        # Chord iterations: the updates start from the Jacobian J_chord (the last converged point's,
+        # one step away), improved by Broyden's update along each step, and cost one run each; an
+        # update that does not halve the residual takes a fresh Jacobian at the iterate (a Newton
+        # step). The converged point's Jacobian (the tangent, the multipliers) is computed once, at the end.
+        z_new, J, jacobians, previous = z_pred.copy(), J_chord, 0, np.inf
+        for update in range(max_updates + 1):
             if not (z_new[n] > 0 and MIN_SPEED_KMH <= z_new[n + 1] <= MAX_SPEED_KMH):
                 return None  # a period gone non-physical or a speed beyond the model's: the step was too long
-            residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
-            arclength = (scale * (z_new - z_pred)) @ t
+            residual = problem.difference(z_new[:n], z_new[n], z_new[n + 1])
             size = _residual(problem, residual, z_new[:n])
             if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
-                return z_new, J, M, orbit, iteration, size
+                residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
+                return z_new, J, M, orbit, update + 1, _residual(problem, residual, z_new[:n]), jacobians
+            first = size if update == 0 else first
+            if update == max_updates or size > 10 * first:
+                return None  # no convergence, or divergence: the step was too long
+            if size > 0.5 * previous:  # the chord contracts too slowly here: Newton from this iterate
+                if jacobians == max_jacobians:
+                    return None
+                residual, J = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])[:2]
+                jacobians += 1
+            elif update > 0:  # Broyden's rank-one update along the last step (in scaled unknowns)
+                weights = delta * scale**2
+                J = J.copy()
+                J[:n] += np.outer(residual - last_residual - J[:n] @ delta, weights / (weights @ delta))
+            previous, last_residual = size, residual
+            arclength = (scale * (z_new - z_pred)) @ t
             system = np.vstack([J, (t * scale)[None, :]])
             delta = _scaled_solve(system, -np.concatenate([residual, [z_new[0], arclength]]),
                                   np.r_[scale[:n], scale[0], 1.0], scale)
@@ -565,28 +592,30 @@ def continue_branch(
                 return None
         return None
 
-    tangent = tangent_at(problem.jacobian(z[:n], z[n], z[n + 1])[1], None)
+    J = problem.jacobian(z[:n], z[n], z[n + 1])[1]
+    tangent = tangent_at(J, None)
     while len(cycles) < max_points:
         z_pred = z + ds * tangent / scale
-        result = correct(z_pred, tangent)
+        result = correct(z_pred, tangent, J)
         if result is None:
             ds /= 2
             if ds < 1e-4:
                 status = f"the corrector failed at {z[n + 1]:.1f} km/h with the smallest step"
                 break
             continue
-        z_new, J, M, orbit, iterations, residual = result
-        new_tangent = tangent_at(J, tangent)
+        z_new, J_new, M, orbit, iterations, residual, jacobians = result
+        new_tangent = tangent_at(J_new, tangent)
         if new_tangent @ tangent < 0.95 and ds > 1e-3:  # turned by more than 18 degrees: a shorter step
             ds /= 2
             continue
         if np.sign(new_tangent[-1]) != np.sign(tangent[-1]):
-            fold_points.append(_locate_fold(z, tangent, ds, scale, correct, tangent_at, n))
+            fold_points.append(_locate_fold(z, tangent, ds, new_tangent[-1], scale,
+                                            lambda z_pred, t: correct(z_pred, t, J), tangent_at))
         cycle = _cycle(problem, z_new[:n], z_new[n], z_new[n + 1], M, orbit, residual, iterations, True)
         shrink = cycles[-1].amplitude_m - cycle.amplitude_m
         cycles.append(cycle)
-        z, tangent = z_new, new_tangent
-        ds = min(ds * 1.5, max_step) if iterations <= 3 else ds
+        z, tangent, J = z_new, new_tangent, J_new
+        ds = min(ds * 1.5, max_step) if iterations <= EASY_UPDATES and jacobians == 0 else ds
         if shrink > 0:  # approaching the Hopf point: at most halve the amplitude per step
             ds = min(ds, 0.5 * cycle.amplitude_m * ds / shrink)
         if cycle.amplitude_m < min_amplitude_m and not from_hopf:
@@ -601,23 +630,29 @@ def continue_branch(
                   linear_critical_kmh, status, case.paper_nonlinear_critical_kmh, tuple(fold_points))
 
 
-def _locate_fold(z, tangent, ds, scale, correct, tangent_at, n, tolerance_kmh: float = 1e-3) -> np.ndarray:
-    """The point ``(p, T, v)`` of extreme speed between z and the next point: bisection on the
-    arclength step for the sign change of the tangent's speed component."""
-    sign = np.sign(tangent[-1])
-    low, high, best = 0.0, ds, z
+def _locate_fold(z, tangent, ds, end_rate, scale, correct, tangent_at, tolerance_kmh: float = 1e-3) -> np.ndarray:
+    """The point ``(p, T, v)`` of extreme speed between z and the next point: the zero of the
+    tangent's speed component over the arclength step, by regula falsi with the Illinois rule
+    (``end_rate``: that component at the next point; a bisection took about 10 corrections per fold,
+    this 3 to 5, each a Jacobian for its tangent)."""
+    low, high, f_low, f_high = 0.0, ds, tangent[-1], end_rate
+    best, middle, kept = z, None, 0  # kept: which end stayed the last time (-1 low, +1 high)
     for _ in range(40):
-        middle = 0.5 * (low + high)
+        previous, middle = middle, (low * f_high - high * f_low) / (f_high - f_low)
         result = correct(z + middle * tangent / scale, tangent)
         if result is None:
             break
-        z_mid, J = result[0], result[1]
-        best = z_mid
-        if np.sign(tangent_at(J, tangent)[-1]) == sign:
-            low = middle
+        best = result[0]
+        rate = tangent_at(result[1], tangent)[-1]
+        if np.sign(rate) == np.sign(f_low):
+            low, f_low = middle, rate
+            f_high = f_high / 2 if kept == 1 else f_high  # the high end kept twice: halve its value
+            kept = 1
         else:
-            high = middle
-        if (high - low) * SPEED_SCALE_KMH < tolerance_kmh:
+            high, f_high = middle, rate
+            f_low = f_low / 2 if kept == -1 else f_low
+            kept = -1
+        if rate == 0 or (previous is not None and abs(middle - previous) * SPEED_SCALE_KMH < tolerance_kmh):
             break
     return np.array(best, dtype=float)
 
