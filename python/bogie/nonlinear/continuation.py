@@ -562,6 +562,7 @@ def continue_branch(
         # update that does not halve the residual takes a fresh Jacobian at the iterate (a Newton
         # step). The converged point's Jacobian (the tangent, the multipliers) is computed once, at the end.
         z_new, J, jacobians, previous = z_pred.copy(), J_chord, 0, np.inf
+        predicted = delta = last_residual = None  # the predictor's residual size; the last step and its residual
         for update in range(max_updates + 1):
             if not (z_new[n] > 0 and MIN_SPEED_KMH <= z_new[n + 1] <= MAX_SPEED_KMH):
                 return None  # a period gone non-physical or a speed beyond the model's: the step was too long
@@ -570,15 +571,15 @@ def continue_branch(
             if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
                 residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
                 return z_new, J, M, orbit, update + 1, _residual(problem, residual, z_new[:n]), jacobians
-            first = size if update == 0 else first
-            if update == max_updates or size > 10 * first:
+            predicted = size if predicted is None else predicted
+            if update == max_updates or size > 10 * predicted:
                 return None  # no convergence, or divergence: the step was too long
             if size > 0.5 * previous:  # the chord contracts too slowly here: Newton from this iterate
                 if jacobians == max_jacobians:
                     return None
                 residual, J = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])[:2]
                 jacobians += 1
-            elif update > 0:  # Broyden's rank-one update along the last step (in scaled unknowns)
+            elif delta is not None:  # Broyden's rank-one update along the last step (in scaled unknowns)
                 weights = delta * scale**2
                 J = J.copy()
                 J[:n] += np.outer(residual - last_residual - J[:n] @ delta, weights / (weights @ delta))
@@ -590,7 +591,6 @@ def continue_branch(
             z_new = z_new + delta
             if not np.all(np.isfinite(z_new)):
                 return None
-        return None
 
     J = problem.jacobian(z[:n], z[n], z[n + 1])[1]
     tangent = tangent_at(J, None)
