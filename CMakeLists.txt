@@ -59,6 +59,9 @@ add_library(bogie_core STATIC
 target_include_directories(bogie_core PUBLIC cpp/include)
 target_link_libraries(bogie_core PUBLIC Eigen3::Eigen Threads::Threads)
 target_compile_options(bogie_core PRIVATE -Wall -Wextra -Wpedantic)
+# The four-lane eigenvalue solver gives each lane the one-matrix solver's bits only if neither is
+# contracted into FMA (as -march=native could); the difference would be round-off, not an error.
+set_source_files_properties(cpp/src/eigenvalues.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 # Eigen's headers are most of every translation unit's compile time: parsed once.
 target_precompile_headers(bogie_core PRIVATE <Eigen/Dense> <complex> <vector>)
 

@@ -1,5 +1,7 @@
 #include "bogie/batch.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -61,16 +63,42 @@ private:
 
 }  // namespace
 
+// The eigenvalues of cases [begin, end), four at a time (EigenvalueSolver4; the last one to three
+// alone: four lanes cost the same whatever their number), each handed to use(i, values); a case whose
+// QR fails in a lane is solved alone, which throws with the case's description.
+template <class Use>
+void eigenvalues_by_four(const CaseBatch& cases, long long begin, long long end, Use use) {
+    constexpr int kLanes = EigenvalueSolver4::kLanes;
+    CaseMatrices matrices(cases);
+    EigenvalueSolver one;
+    EigenvalueSolver4 four;
+    std::array<Eigen::MatrixXd, kLanes> built;
+    const Eigen::MatrixXd* lanes[kLanes];
+    const long long grouped = begin + (end - begin) / kLanes * kLanes;
+    for (long long i = grouped; i < end; ++i)
+        use(i, for_case(cases, i, [&]() -> const Eigen::VectorXcd& { return one.compute(matrices.system_matrix(i)); }));
+    for (long long first = begin; first < grouped; first += kLanes) {
+        for (int l = 0; l < kLanes; ++l) {
+            built[l] = matrices.system_matrix(first + l);
+            lanes[l] = &built[l];
+        }
+        four.compute(lanes, kLanes);
+        for (int l = 0; l < kLanes; ++l) {
+            const long long i = first + l;
+            if (four.failed(l)) use(i, for_case(cases, i, [&]() -> const Eigen::VectorXcd& { return one.compute(built[l]); }));
+            else use(i, four.values(l));
+        }
+    }
+}
+
 Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance, int threads) {
     validate_neutral_tolerance(neutral_tolerance);
     const long long n = cases.size();
     Eigen::VectorXd result(n);
     parallel_for(n, threads, [&](long long begin, long long end) {
-        CaseMatrices matrices(cases);
-        const Eigen::Index states = 2 * dof_count(cases.config);
-        EigenvalueSolver solver(states);
-        for (long long i = begin; i < end; ++i)
-            result(i) = for_case(cases, i, [&] { return zeta_max(solver.compute(matrices.system_matrix(i)), neutral_tolerance); });
+        eigenvalues_by_four(cases, begin, end, [&](long long i, const Eigen::VectorXcd& values) {
+            result(i) = for_case(cases, i, [&] { return zeta_max(values, neutral_tolerance); });
+        });
     });
     return result;
 }
@@ -79,10 +107,8 @@ Eigen::MatrixXcd eigenvalues_batch(const CaseBatch& cases, int threads) {
     const long long n = cases.size();
     Eigen::MatrixXcd result(n, 2 * dof_count(cases.config));
     parallel_for(n, threads, [&](long long begin, long long end) {
-        CaseMatrices matrices(cases);
-        EigenvalueSolver solver(2 * dof_count(cases.config));
-        for (long long i = begin; i < end; ++i)
-            result.row(i) = for_case(cases, i, [&] { return Eigen::VectorXcd(solver.compute(matrices.system_matrix(i))); }).transpose();
+        eigenvalues_by_four(cases, begin, end,
+                            [&](long long i, const Eigen::VectorXcd& values) { result.row(i) = values.transpose(); });
     });
     return result;
 }

@@ -11,10 +11,13 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr int kSweepsPerRow = 40;
 
-// Householder vector of a 3- or 2-vector x: (I - tau v v^T) x = beta e1 with v(0) = 1.
-// Returns false when x is already a multiple of e1 (no reflection needed).
+// Householder vector of a 3-vector x (a 2-vector: x[2] = 0): (I - tau v v^T) x = beta e1 with
+// v(0) = 1. Returns false when x is already a multiple of e1 (no reflection needed).
 template <int N>
-bool make_householder(const double* x, double* v, double& tau, double& beta) {
+#if defined(__GNUC__)
+__attribute__((always_inline))  // in the sweeps' innermost loops: a call costs a quarter of the QR
+#endif
+inline bool make_householder(const double* x, double* v, double& tau, double& beta) {
     double tail = 0.0;
     for (int i = 1; i < N; ++i) tail += x[i] * x[i];
     if (tail <= std::numeric_limits<double>::min()) {
@@ -28,6 +31,179 @@ bool make_householder(const double* x, double* v, double& tau, double& beta) {
     for (int i = 1; i < N; ++i) v[i] = x[i] * scale;
     tau = (beta - x[0]) / beta;
     return true;
+}
+
+// The QR's bookkeeping between sweeps, shared by both solvers: h(i, j) is one matrix's entry.
+
+// Deflates the eigenvalues that have converged at the bottom of rows 0..iu (into values, with the
+// exceptional shifts' total exshift added back); returns the top il of the window [il, iu] that needs
+// a sweep, or -1 when every eigenvalue is found.
+template <class H>
+Eigen::Index deflate(H h, Eigen::Index& iu, Eigen::Index& iter, double exshift, double norm, double considered_zero,
+                     Eigen::VectorXcd& values) {
+    while (iu >= 0) {
+        Eigen::Index il = iu;
+        while (norm != 0.0 && il > 0) {  // the lowest negligible subdiagonal at or above iu
+            const double s = std::max((std::abs(h(il - 1, il - 1)) + std::abs(h(il, il))) * kEps, considered_zero);
+            if (std::abs(h(il, il - 1)) <= s) break;
+            --il;
+        }
+        // The split made for good (as LAPACK's dlahqr): the relative test could fail later, merging
+        // the window with rows above whose columns in it the sweeps have left out.
+        if (il > 0) h(il, il - 1) = 0.0;
+        if (il == iu) {
+            values(iu) = h(iu, iu) + exshift;
+            --iu;
+            iter = 0;
+        } else if (il == iu - 1) {
+            const double a = h(iu - 1, iu - 1) + exshift, b = h(iu - 1, iu);
+            const double c = h(iu, iu - 1), d = h(iu, iu) + exshift;
+            const double p = 0.5 * (a - d);
+            const double q = p * p + b * c;
+            if (q >= 0.0) {  // two real eigenvalues d + p +- sqrt(q), the smaller one without cancellation
+                const double z = p + std::copysign(std::sqrt(q), p);
+                values(iu - 1) = d + z;
+                values(iu) = z != 0.0 ? d - b * c / z : d;
+            } else {
+                const double im = std::sqrt(-q);
+                values(iu - 1) = {d + p, im};
+                values(iu) = {d + p, -im};
+            }
+            iu -= 2;
+            iter = 0;
+        } else {
+            return il;
+        }
+    }
+    return -1;
+}
+
+// The shifts of the next sweep on [il, iu] (exceptional after 10 and 30 sweeps without convergence,
+// Wilkinson's, as in EISPACK's hqr, adding to exshift) and where its bulge starts: returns im, with
+// the first column of the shift polynomial there in bulge.
+template <class H>
+Eigen::Index start_sweep(H h, Eigen::Index il, Eigen::Index iu, Eigen::Index& iter, double& exshift, double* bulge) {
+    double x = h(iu, iu), y = h(iu - 1, iu - 1), w = h(iu, iu - 1) * h(iu - 1, iu);
+    if (iter == 10) {
+        exshift += x;
+        for (Eigen::Index i = 0; i <= iu; ++i) h(i, i) -= x;
+        const double s = std::abs(h(iu, iu - 1)) + std::abs(h(iu - 1, iu - 2));
+        x = y = 0.75 * s;
+        w = -0.4375 * s * s;
+    }
+    if (iter == 30) {
+        double s = 0.5 * (y - x);
+        s = s * s + w;
+        if (s > 0.0) {
+            s = std::sqrt(s);
+            if (y < x) s = -s;
+            s = x - w / (0.5 * (y - x) + s);
+            exshift += s;
+            for (Eigen::Index i = 0; i <= iu; ++i) h(i, i) -= s;
+            x = y = w = 0.964;
+        }
+    }
+    ++iter;
+    // The lowest im where two consecutive small subdiagonals allow the bulge to start.
+    Eigen::Index im = iu - 2;
+    for (; im >= il; --im) {
+        const double hmm = h(im, im), r = x - hmm, s = y - hmm;
+        bulge[0] = (r * s - w) / h(im + 1, im) + h(im, im + 1);
+        bulge[1] = h(im + 1, im + 1) - hmm - r - s;
+        bulge[2] = h(im + 2, im + 1);
+        if (im == il) break;
+        const double lhs = h(im, im - 1) * (std::abs(bulge[1]) + std::abs(bulge[2]));
+        const double rhs = bulge[0] * (std::abs(h(im - 1, im - 1)) + std::abs(hmm) + std::abs(h(im + 1, im + 1)));
+        if (std::abs(lhs) < kEps * rhs) break;
+    }
+    return im;
+}
+
+// The norm of the Hessenberg matrix's band and the deflation's absolute floor.
+template <class H>
+double band_norm(H h, Eigen::Index n) {
+    double norm = 0.0;
+    for (Eigen::Index j = 0; j < n; ++j)
+        for (Eigen::Index i = 0; i <= std::min(j + 1, n - 1); ++i) norm += std::abs(h(i, j));
+    return norm;
+}
+double considered_zero(double norm) { return std::max(norm * kEps * kEps, std::numeric_limits<double>::min()); }
+
+// The reflectors' loops over the lanes of EigenvalueSolver4 (L = 4; the inner loops over the lanes
+// vectorise).
+
+// A lane whose reflector is the identity must keep its entries to the bit: h - t with t = 0 * x = -0.0
+// would turn a -0.0 into +0.0, and the sign of a zero steers the next reflector (copysign). So its
+// t gets + 0.0 (t = +0.0, and h - +0.0 = h for every h), a reflecting lane's t gets + -0.0 (no change
+// at all): a select would keep the loops from vectorising.
+inline double zero_for(bool reflect) { return reflect ? -0.0 : 0.0; }
+
+// Rows k, k+1, k+2 of columns j_low..j_high <- P (rows), P = I - tau v v^T with v = (1, v1, v2), in
+// the lanes with ``reflect``.
+template <int L>
+void reflect_rows(double* __restrict h, Eigen::Index ld, Eigen::Index k, Eigen::Index j_low,
+                                    Eigen::Index j_high, const bool* reflect_in, const double* tau_in,
+                                    const double* v1_in, const double* v2_in) {
+    double tau[L], v1[L], v2[L], zero[L];
+    for (int l = 0; l < L; ++l) tau[l] = tau_in[l], v1[l] = v1_in[l], v2[l] = v2_in[l], zero[l] = zero_for(reflect_in[l]);
+    for (Eigen::Index j = j_low; j <= j_high; ++j) {
+        double* a = h + (k + j * ld) * L;
+        double* b = a + L;
+        double* c = b + L;
+        for (int l = 0; l < L; ++l) {
+            const double t = tau[l] * (a[l] + v1[l] * b[l] + v2[l] * c[l]) + zero[l];
+            a[l] -= t;
+            b[l] -= t * v1[l];
+            c[l] -= t * v2[l];
+        }
+    }
+}
+
+// Columns k, k+1, k+2 of rows i_low..i_high <- (columns) P.
+template <int L>
+void reflect_columns(double* __restrict h, Eigen::Index ld, Eigen::Index k, Eigen::Index i_low,
+                                       Eigen::Index i_high, const bool* reflect_in, const double* tau_in,
+                                       const double* v1_in, const double* v2_in) {
+    double tau[L], v1[L], v2[L], zero[L];
+    for (int l = 0; l < L; ++l) tau[l] = tau_in[l], v1[l] = v1_in[l], v2[l] = v2_in[l], zero[l] = zero_for(reflect_in[l]);
+    for (Eigen::Index i = i_low; i <= i_high; ++i) {
+        double* a = h + (i + k * ld) * L;
+        double* b = a + ld * L;
+        double* c = b + ld * L;
+        for (int l = 0; l < L; ++l) {
+            const double t = tau[l] * (a[l] + v1[l] * b[l] + v2[l] * c[l]) + zero[l];
+            a[l] -= t;
+            b[l] -= t * v1[l];
+            c[l] -= t * v2[l];
+        }
+    }
+}
+
+// The Hessenberg step's two-sided update with the reflector (tau, v on rows first..n-1):
+// H <- P H on columns first..n-1, then H <- H P (w = tau H v, H -= w v^T) on all n rows.
+template <int L>
+void reflect_both_sides(double* __restrict h, Eigen::Index ld, Eigen::Index n, Eigen::Index first,
+                                          const double* __restrict v, const bool* reflect_in, const double* tau_in,
+                                          double* __restrict w) {
+    double tau[L], zero[L];
+    for (int l = 0; l < L; ++l) tau[l] = tau_in[l], zero[l] = zero_for(reflect_in[l]);
+    for (Eigen::Index j = first; j < n; ++j) {
+        double t[L] = {};
+        for (Eigen::Index i = first; i < n; ++i)
+            for (int l = 0; l < L; ++l) t[l] += v[i * L + l] * h[(i + j * ld) * L + l];
+        for (int l = 0; l < L; ++l) t[l] = t[l] * tau[l] + zero[l];
+        for (Eigen::Index i = first; i < n; ++i)
+            for (int l = 0; l < L; ++l) h[(i + j * ld) * L + l] -= t[l] * v[i * L + l];
+    }
+    for (Eigen::Index i = 0; i < n * L; ++i) w[i] = 0.0;
+    for (Eigen::Index j = first; j < n; ++j)
+        for (Eigen::Index i = 0; i < n; ++i)
+            for (int l = 0; l < L; ++l) w[i * L + l] += v[j * L + l] * h[(i + j * ld) * L + l];
+    for (Eigen::Index i = 0; i < n; ++i)
+        for (int l = 0; l < L; ++l) w[i * L + l] = w[i * L + l] * tau[l] + zero[l];
+    for (Eigen::Index j = first; j < n; ++j)
+        for (Eigen::Index i = 0; i < n; ++i)
+            for (int l = 0; l < L; ++l) h[(i + j * ld) * L + l] -= v[j * L + l] * w[i * L + l];
 }
 
 }  // namespace
@@ -102,75 +278,13 @@ void EigenvalueSolver::reduce_to_hessenberg() {
     }
 }
 
-Eigen::Index EigenvalueSolver::find_small_subdiagonal(Eigen::Index iu, double considered_zero) const {
-    Eigen::Index res = iu;
-    while (res > 0) {
-        const double s = std::max((std::abs(h_(res - 1, res - 1)) + std::abs(h_(res, res))) * kEps, considered_zero);
-        if (std::abs(h_(res, res - 1)) <= s) break;
-        --res;
-    }
-    return res;
-}
-
-void EigenvalueSolver::two_by_two(Eigen::Index iu, double exshift) {
-    const double a = h_(iu - 1, iu - 1) + exshift, b = h_(iu - 1, iu);
-    const double c = h_(iu, iu - 1), d = h_(iu, iu) + exshift;
-    const double p = 0.5 * (a - d);
-    const double q = p * p + b * c;
-    if (q >= 0.0) {  // two real eigenvalues d + p +- sqrt(q), the smaller one without cancellation
-        const double z = p + std::copysign(std::sqrt(q), p);
-        values_(iu - 1) = d + z;
-        values_(iu) = z != 0.0 ? d - b * c / z : d;
-    } else {
-        const double im = std::sqrt(-q);
-        values_(iu - 1) = {d + p, im};
-        values_(iu) = {d + p, -im};
-    }
-}
-
-void EigenvalueSolver::francis_step(Eigen::Index il, Eigen::Index iu, Eigen::Index& iter, double& exshift) {
-    double x = h_(iu, iu), y = h_(iu - 1, iu - 1), w = h_(iu, iu - 1) * h_(iu - 1, iu);
-    // Exceptional shifts after 10 and 30 sweeps without convergence (Wilkinson; as in EISPACK hqr).
-    if (iter == 10) {
-        exshift += x;
-        for (Eigen::Index i = 0; i <= iu; ++i) h_(i, i) -= x;
-        const double s = std::abs(h_(iu, iu - 1)) + std::abs(h_(iu - 1, iu - 2));
-        x = y = 0.75 * s;
-        w = -0.4375 * s * s;
-    }
-    if (iter == 30) {
-        double s = 0.5 * (y - x);
-        s = s * s + w;
-        if (s > 0.0) {
-            s = std::sqrt(s);
-            if (y < x) s = -s;
-            s = x - w / (0.5 * (y - x) + s);
-            exshift += s;
-            for (Eigen::Index i = 0; i <= iu; ++i) h_(i, i) -= s;
-            x = y = w = 0.964;
-        }
-    }
-    ++iter;
-
-    // Start of the bulge: the lowest im where two consecutive small subdiagonals allow it.
-    double v[3];
-    Eigen::Index im = iu - 2;
-    for (; im >= il; --im) {
-        const double hmm = h_(im, im), r = x - hmm, s = y - hmm;
-        v[0] = (r * s - w) / h_(im + 1, im) + h_(im, im + 1);
-        v[1] = h_(im + 1, im + 1) - hmm - r - s;
-        v[2] = h_(im + 2, im + 1);
-        if (im == il) break;
-        const double lhs = h_(im, im - 1) * (std::abs(v[1]) + std::abs(v[2]));
-        const double rhs = v[0] * (std::abs(h_(im - 1, im - 1)) + std::abs(hmm) + std::abs(h_(im + 1, im + 1)));
-        if (std::abs(lhs) < kEps * rhs) break;
-    }
-
-    // Chase the bulge down, applying each reflector to the active window [il, iu] only.
+// One Francis double-shift sweep on the window [il, iu]: the bulge from im chased down, each
+// reflector applied to the window only.
+void EigenvalueSolver::francis_step(Eigen::Index il, Eigen::Index iu, Eigen::Index im, const double* bulge) {
     for (Eigen::Index k = im; k <= iu - 2; ++k) {
         double xk[3], hv[3], tau, beta;
         if (k == im) {
-            std::copy(v, v + 3, xk);
+            std::copy(bulge, bulge + 3, xk);
         } else {
             for (int i = 0; i < 3; ++i) xk[i] = h_(k + i, k - 1);
         }
@@ -225,31 +339,145 @@ const Eigen::VectorXcd& EigenvalueSolver::compute(const Eigen::MatrixXd& A) {
     if (n == 0) return values_;
     balance(h_);
     reduce_to_hessenberg();
-
-
-    double norm = 0.0;
-    for (Eigen::Index j = 0; j < n; ++j)
-        for (Eigen::Index i = 0; i <= std::min(j + 1, n - 1); ++i) norm += std::abs(h_(i, j));
-    const double considered_zero = std::max(norm * kEps * kEps, std::numeric_limits<double>::min());
-
+    const auto h = [this](Eigen::Index i, Eigen::Index j) -> double& { return h_(i, j); };
+    const double norm = band_norm(h, n), floor = considered_zero(norm);
     Eigen::Index iu = n - 1, iter = 0, total = 0;
-    double exshift = 0.0;
-    while (iu >= 0) {
-        const Eigen::Index il = norm == 0.0 ? iu : find_small_subdiagonal(iu, considered_zero);
-        if (il == iu) {
-            values_(iu) = h_(iu, iu) + exshift;
-            --iu;
-            iter = 0;
-        } else if (il == iu - 1) {
-            two_by_two(iu, exshift);
-            iu -= 2;
-            iter = 0;
-        } else {
-            if (++total > kSweepsPerRow * n) throw std::runtime_error("eigenvalue QR iteration did not converge");
-            francis_step(il, iu, iter, exshift);
-        }
+    double exshift = 0.0, bulge[3];
+    for (Eigen::Index il; (il = deflate(h, iu, iter, exshift, norm, floor, values_)) >= 0;) {
+        if (++total > kSweepsPerRow * n) throw std::runtime_error("eigenvalue QR iteration did not converge");
+        const Eigen::Index im = start_sweep(h, il, iu, iter, exshift, bulge);
+        francis_step(il, iu, im, bulge);
     }
     return values_;
+}
+
+void EigenvalueSolver4::compute(const Eigen::MatrixXd* const* matrices, int count) {
+    constexpr int L = kLanes;
+    n_ = matrices[0]->rows();
+    ld_ = n_ + 1;
+    count_ = count;
+    h_.assign(ld_ * ld_ * L, 0.0);
+    householder_.assign(ld_ * L, 0.0);
+    work_.assign(ld_ * L, 0.0);
+    for (int lane = 0; lane < count; ++lane) {
+        balanced_ = *matrices[lane];
+        balance(balanced_);
+        for (Eigen::Index j = 0; j < n_; ++j)
+            for (Eigen::Index i = 0; i < n_; ++i) at(i, j, lane) = balanced_(i, j);
+        values_[lane].resize(n_);
+        failed_[lane] = false;
+    }
+    if (n_ == 0) return;
+    reduce_to_hessenberg();
+    iterate();
+}
+
+void EigenvalueSolver4::reduce_to_hessenberg() {
+    constexpr int L = kLanes;
+    const Eigen::Index n = n_;
+    double* v = householder_.data();
+    for (Eigen::Index k = 0; k + 2 < n; ++k) {
+        // Reflector P = I - tau v v^T on indices k+1..n-1 that zeroes column k below the subdiagonal,
+        // one per lane (the identity where the column is zero already).
+        const Eigen::Index first = k + 1;
+        double tau[L] = {};
+        bool reflect[L] = {}, any = false;
+        for (int lane = 0; lane < count_; ++lane) {
+            const double alpha = at(first, k, lane);
+            double tail = 0.0;
+            for (Eigen::Index i = first + 1; i < n; ++i) tail += at(i, k, lane) * at(i, k, lane);
+            v[first * L + lane] = 1.0;
+            if (tail <= std::numeric_limits<double>::min()) {
+                for (Eigen::Index i = first + 1; i < n; ++i) v[i * L + lane] = 0.0;
+                continue;
+            }
+            any = reflect[lane] = true;
+            const double beta = -std::copysign(std::sqrt(alpha * alpha + tail), alpha);
+            const double scale = 1.0 / (alpha - beta);
+            tau[lane] = (beta - alpha) / beta;
+            for (Eigen::Index i = first + 1; i < n; ++i) v[i * L + lane] = at(i, k, lane) * scale;
+            at(first, k, lane) = beta;
+            for (Eigen::Index i = first + 1; i < n; ++i) at(i, k, lane) = 0.0;
+        }
+        if (any) reflect_both_sides<L>(h_.data(), ld_, n, first, v, reflect, tau, work_.data());
+    }
+}
+
+// One Francis double-shift sweep of every sweeping lane: the bulge chased down each lane's window,
+// each reflector applied to the window. A lane's reflector at k is the identity outside its own
+// [im, iu - 1]; the loops run over the union of the windows, and what the other lanes' ranges add
+// to a lane touches only entries it never reads again (its deflated rows below the window, the
+// blocks above and to the right of it: eigenvalues only; the splits are final, see deflate).
+// The last reflector of a window, at iu - 1, is the 2 x 2 one, as a 3 x 3 one with v2 = 0.
+void EigenvalueSolver4::sweep() {
+    constexpr int L = kLanes;
+    Eigen::Index k_low = n_, k_high = -1, i_low = n_, j_high = -1;
+    for (int lane = 0; lane < count_; ++lane) {
+        if (!sweeping_[lane]) continue;
+        k_low = std::min(k_low, im_[lane]);
+        k_high = std::max(k_high, iu_[lane] - 1);
+        i_low = std::min(i_low, il_[lane]);
+        j_high = std::max(j_high, iu_[lane]);
+    }
+    for (Eigen::Index k = k_low; k <= k_high; ++k) {
+        double tau[L] = {}, v1[L] = {}, v2[L] = {};
+        bool reflect[L] = {};
+        for (int lane = 0; lane < count_; ++lane) {
+            if (!sweeping_[lane] || k < im_[lane] || k > iu_[lane] - 1) continue;
+            double x[3], hv[3], t, beta;
+            if (k == im_[lane]) {
+                std::copy(bulge_[lane].begin(), bulge_[lane].end(), x);
+            } else {
+                x[0] = at(k, k - 1, lane);
+                x[1] = at(k + 1, k - 1, lane);
+                x[2] = k == iu_[lane] - 1 ? 0.0 : at(k + 2, k - 1, lane);
+            }
+            if (!make_householder<3>(x, hv, t, beta)) continue;
+            if (k == im_[lane] && k > il_[lane]) at(k, k - 1, lane) = -at(k, k - 1, lane);
+            else if (k != im_[lane]) at(k, k - 1, lane) = beta;
+            reflect[lane] = true;
+            tau[lane] = t;
+            v1[lane] = hv[1];
+            v2[lane] = hv[2];
+        }
+        reflect_rows<L>(h_.data(), ld_, k, k, j_high, reflect, tau, v1, v2);
+        reflect_columns<L>(h_.data(), ld_, k, i_low, std::min(j_high, k + 3), reflect, tau, v1, v2);
+    }
+    for (Eigen::Index i = k_low + 2; i <= j_high; ++i) {  // round-off below the Hessenberg band
+        for (int lane = 0; lane < L; ++lane) {
+            at(i, i - 2, lane) = 0.0;
+            if (i > k_low + 2) at(i, i - 3, lane) = 0.0;
+        }
+    }
+}
+
+void EigenvalueSolver4::iterate() {
+    for (int lane = 0; lane < count_; ++lane) {
+        const auto h = [this, lane](Eigen::Index i, Eigen::Index j) -> double& { return at(i, j, lane); };
+        norm_[lane] = band_norm(h, n_);
+        considered_zero_[lane] = considered_zero(norm_[lane]);
+        iu_[lane] = n_ - 1;
+        iter_[lane] = total_[lane] = 0;
+        exshift_[lane] = 0.0;
+    }
+    for (bool any = true; any;) {
+        any = false;
+        for (int lane = 0; lane < count_; ++lane) {
+            const auto h = [this, lane](Eigen::Index i, Eigen::Index j) -> double& { return at(i, j, lane); };
+            sweeping_[lane] = false;
+            if (failed_[lane] || iu_[lane] < 0) continue;
+            il_[lane] = deflate(h, iu_[lane], iter_[lane], exshift_[lane], norm_[lane], considered_zero_[lane],
+                                values_[lane]);
+            if (il_[lane] < 0) continue;
+            if (++total_[lane] > kSweepsPerRow * n_) {
+                failed_[lane] = true;
+                continue;
+            }
+            im_[lane] = start_sweep(h, il_[lane], iu_[lane], iter_[lane], exshift_[lane], bulge_[lane].data());
+            sweeping_[lane] = any = true;
+        }
+        if (any) sweep();
+    }
 }
 
 }  // namespace bogie

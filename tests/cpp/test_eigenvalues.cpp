@@ -100,3 +100,72 @@ TEST_CASE("bad matrices are refused") {
     CHECK_THROWS_AS(balance(B), std::invalid_argument);
     CHECK_THROWS_AS(modes(B), std::invalid_argument);
 }
+
+namespace {
+// The four-lane solver's eigenvalues of each matrix, against the one-matrix solver's: equal to the bit.
+void check_lanes_equal_one_at_a_time(const std::vector<Eigen::MatrixXd>& group) {
+    EigenvalueSolver one;
+    EigenvalueSolver4 four;
+    const Eigen::MatrixXd* lanes[EigenvalueSolver4::kLanes];
+    for (size_t l = 0; l < group.size(); ++l) lanes[l] = &group[l];
+    four.compute(lanes, static_cast<int>(group.size()));
+    for (size_t l = 0; l < group.size(); ++l) {
+        REQUIRE_FALSE(four.failed(static_cast<int>(l)));
+        const Eigen::VectorXcd alone = one.compute(group[l]);
+        const Eigen::VectorXcd& lane = four.values(static_cast<int>(l));
+        REQUIRE(lane.size() == alone.size());
+        for (Eigen::Index i = 0; i < alone.size(); ++i) {
+            CHECK(lane(i).real() == alone(i).real());
+            CHECK(lane(i).imag() == alone(i).imag());
+        }
+    }
+}
+}  // namespace
+
+TEST_CASE("four matrices in lockstep give each one's eigenvalues to the bit, whatever the others") {
+    // Lanes whose windows, deflations and exceptional shifts differ: random dense matrices of every
+    // size up to 24 (one to four lanes used), the bogie's closed loops, a CTA matrix's structure
+    // (exact zeros, entries of 1 to 1e5), and cyclic permutations (exceptional shifts) beside others.
+    std::mt19937 rng(11);
+    std::normal_distribution<double> normal;
+    for (int n = 1; n <= 24; ++n) {
+        for (int count = 1; count <= EigenvalueSolver4::kLanes; ++count) {
+            std::vector<Eigen::MatrixXd> group;
+            for (int l = 0; l < count; ++l) {
+                Eigen::MatrixXd A(n, n);
+                for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = normal(rng);
+                group.push_back(A);
+            }
+            check_lanes_equal_one_at_a_time(group);
+        }
+    }
+    std::uniform_real_distribution<double> gain(-1e5, 1e5);
+    BogieParameters p;
+    p.yaw_damper_fault = true;
+    const StateSpace ss = state_space(p, 350.0, Configuration::with_oscillators);
+    for (int trial = 0; trial < 25; ++trial) {
+        std::vector<Eigen::MatrixXd> group;
+        for (int l = 0; l < EigenvalueSolver4::kLanes; ++l)
+            group.push_back(closed_loop(ss, p, Eigen::Vector4d(gain(rng), gain(rng), gain(rng), gain(rng))));
+        check_lanes_equal_one_at_a_time(group);
+    }
+    for (int n = 3; n <= 12; ++n) {
+        Eigen::MatrixXd P = Eigen::MatrixXd::Zero(n, n), S = Eigen::MatrixXd::Zero(n, n);
+        for (int i = 0; i < n; ++i) P((i + 1) % n, i) = 1.0;
+        for (int i = 0; i + 1 < n; ++i) S(i, i + 1) = 1e5 * normal(rng), S(i + 1, i) = normal(rng);
+        Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
+        for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = normal(rng);
+        check_lanes_equal_one_at_a_time({P, S, D, P.transpose()});
+    }
+    // Half the entries -0.0: a lane's identity reflector must keep a zero's sign (it steers the next
+    // reflector's), as the one-matrix solver, which skips the reflector, does.
+    for (int n = 4; n <= 16; ++n) {
+        std::vector<Eigen::MatrixXd> group;
+        for (int l = 0; l < EigenvalueSolver4::kLanes; ++l) {
+            Eigen::MatrixXd A(n, n);
+            for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = (i + l) % 2 ? -0.0 : normal(rng);
+            group.push_back(A);
+        }
+        check_lanes_equal_one_at_a_time(group);
+    }
+}
