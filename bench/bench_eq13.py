@@ -2,7 +2,7 @@
 
 Run:  python bench/bench_eq13.py [--conditions 50] [--delayed-share 0.4]
 1. The paper's condition (350 km/h, 5 Hz / 0.5, faulty bogie), without delay and at 15 ms: the
-   time of each method (best of 3 for the gradient, after a warm-up; one DE run), their designs.
+   time of each method (best of 10 for the gradient, after a warm-up; best of 3 DE runs), their designs.
 2. Random conditions (speed, oscillator frequency and damping, mass, fault state, and a delay for
    a share of them): both designs evaluated with the same index; the gradient one must be
    feasible, with effort within 1 % of the DE one or lower, and its least zeta_max no higher than
@@ -37,8 +37,9 @@ def paper_condition() -> None:
     print("Eq. 13 at 350 km/h, 5 Hz / 0.5, faulty bogie")
     print(f"{'delay':>8}{'method':>10}{'time [s]':>10}{'evaluations':>13}{'effort':>13}{'zeta_max':>10}  gains")
     for delay in (None, 0.015):
-        ours, t_ours = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="gradient"), 3)
-        theirs, t_theirs = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="de"))
+        # Best of several for both: a design of 10-40 ms on a shared 2-core machine varies by a half.
+        ours, t_ours = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="gradient"), 10)
+        theirs, t_theirs = timed(lambda: select_gains(params, 350.0, delays_s=delay, method="de"), 3)
         for name, design, t in (("gradient", ours, t_ours), ("de", theirs, t_theirs)):
             print(f"{(delay or 0) * 1e3:>6g}ms{name:>10}{t:>10.3f}{design.evaluations:>13}{design.effort:>13.5e}"
                   f"{design.zeta_max:>10.5f}  {np.round(design.gains).tolist()}")
