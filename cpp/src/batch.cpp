@@ -79,7 +79,7 @@ void eigenvalues_by_four(const CaseBatch& cases, long long begin, long long end,
         use(i, for_case(cases, i, [&]() -> const Eigen::VectorXcd& { return one.compute(matrices.system_matrix(i)); }));
     for (long long first = begin; first < grouped; first += kLanes) {
         for (int l = 0; l < kLanes; ++l) {
-            built[l] = matrices.system_matrix(first + l);
+            built[l] = for_case(cases, first + l, [&]() -> const Eigen::MatrixXd& { return matrices.system_matrix(first + l); });
             lanes[l] = &built[l];
         }
         four.compute(lanes, kLanes);

@@ -405,10 +405,13 @@ void EigenvalueSolver4::reduce_to_hessenberg() {
 
 // One Francis double-shift sweep of every sweeping lane: the bulge chased down each lane's window,
 // each reflector applied to the window. A lane's reflector at k is the identity outside its own
-// [im, iu - 1]; the loops run over the union of the windows, and what the other lanes' ranges add
-// to a lane touches only entries it never reads again (its deflated rows below the window, the
-// blocks above and to the right of it: eigenvalues only; the splits are final, see deflate).
-// The last reflector of a window, at iu - 1, is the 2 x 2 one, as a 3 x 3 one with v2 = 0.
+// [im, iu - 1]; the loops run over the union of the windows, and what a lane's own reflector does
+// there beyond its window touches only entries it never reads again (its deflated rows below the
+// window, the blocks above and to the right of it: eigenvalues only; the splits are final, see
+// deflate). The clean-up below the band keeps to each lane's own range: below-band entries left by
+// a skipped Hessenberg column (at most 1.5e-154) may lie in another lane's window. The last
+// reflector of a window, at iu - 1, is the 2 x 2 one, as a 3 x 3 one with v2 = 0: the same
+// arithmetic but that an entry's zero may come out with the other sign (no eigenvalue is affected).
 void EigenvalueSolver4::sweep() {
     constexpr int L = kLanes;
     Eigen::Index k_low = n_, k_high = -1, i_low = n_, j_high = -1;
@@ -443,10 +446,11 @@ void EigenvalueSolver4::sweep() {
         reflect_rows<L>(h_.data(), ld_, k, k, j_high, reflect, tau, v1, v2);
         reflect_columns<L>(h_.data(), ld_, k, i_low, std::min(j_high, k + 3), reflect, tau, v1, v2);
     }
-    for (Eigen::Index i = k_low + 2; i <= j_high; ++i) {  // round-off below the Hessenberg band
-        for (int lane = 0; lane < L; ++lane) {
+    for (int lane = 0; lane < count_; ++lane) {  // round-off below the Hessenberg band, each lane's own
+        if (!sweeping_[lane]) continue;
+        for (Eigen::Index i = im_[lane] + 2; i <= iu_[lane]; ++i) {
             at(i, i - 2, lane) = 0.0;
-            if (i > k_low + 2) at(i, i - 3, lane) = 0.0;
+            if (i > im_[lane] + 2) at(i, i - 3, lane) = 0.0;
         }
     }
 }

@@ -1,5 +1,6 @@
 #include <doctest/doctest.h>
 
+#include <cstring>
 #include <limits>
 #include <random>
 #include <stdexcept>
@@ -114,9 +115,8 @@ void check_lanes_equal_one_at_a_time(const std::vector<Eigen::MatrixXd>& group) 
         const Eigen::VectorXcd alone = one.compute(group[l]);
         const Eigen::VectorXcd& lane = four.values(static_cast<int>(l));
         REQUIRE(lane.size() == alone.size());
-        for (Eigen::Index i = 0; i < alone.size(); ++i) {
-            CHECK(lane(i).real() == alone(i).real());
-            CHECK(lane(i).imag() == alone(i).imag());
+        for (Eigen::Index i = 0; i < alone.size(); ++i) {  // bit patterns: the sign of a zero too
+            CHECK(std::memcmp(&lane(i), &alone(i), sizeof(std::complex<double>)) == 0);
         }
     }
 }
@@ -156,6 +156,19 @@ TEST_CASE("four matrices in lockstep give each one's eigenvalues to the bit, wha
         Eigen::MatrixXd D = Eigen::MatrixXd::Zero(n, n);
         for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = normal(rng);
         check_lanes_equal_one_at_a_time({P, S, D, P.transpose()});
+    }
+    // A column the Hessenberg reduction skips (its entries below 1.5e-154) leaves them below the
+    // band: another lane's sweep must not clean them up (the review's case; t = 1e-170).
+    {
+        const double t = 1e-170;
+        Eigen::MatrixXd A(6, 6);
+        A << 0, 0, 0, 0, 0, 0, 1e-8, 0, 0, -.429422, .213561, .996228, -t, 1e-11, 0, -.952626, 0, -.554459,
+            t, 0, 0, 0, -.470017, -1.20213, -t, t, 0, .984792, -.867065, -.857432, 0, 0, 0, .423421, .640574, -1.72409;
+        for (int trial = 0; trial < 20; ++trial) {
+            Eigen::MatrixXd D(6, 6);
+            for (Eigen::Index i = 0; i < D.size(); ++i) D.data()[i] = normal(rng);
+            check_lanes_equal_one_at_a_time({A, D, A, D});
+        }
     }
     // Half the entries -0.0: a lane's identity reflector must keep a zero's sign (it steers the next
     // reflector's), as the one-matrix solver, which skips the reflector, does.

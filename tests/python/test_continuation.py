@@ -64,6 +64,33 @@ def test_the_corrector_takes_one_jacobian_per_cycle_and_chord_steps_of_one_run(m
     assert calls["difference"] >= 2 * corrections
 
 
+def test_a_corrector_run_that_blows_up_halves_the_step(monkeypatch):
+    # A run that diverged (non-finite end state) once reached the least-squares solve, whose SVD
+    # raised and ended the branch; it now fails the correction like a too long step.
+    # The second run of the fourth correction diverges: after a Broyden update from it, the
+    # Jacobian would hold NaN.
+    calls = {"since_jacobian": 0, "jacobians": 0, "diverged": 0}
+    difference, jacobian = ShootingProblem.difference, ShootingProblem.jacobian
+
+    def counted_jacobian(self, *args):
+        calls["since_jacobian"], calls["jacobians"] = 0, calls["jacobians"] + 1
+        return jacobian(self, *args)
+
+    def sometimes_diverging(self, *args):
+        calls["since_jacobian"] += 1
+        result = difference(self, *args)
+        if calls["jacobians"] >= 4 and calls["since_jacobian"] == 2 and not calls["diverged"]:
+            calls["diverged"] = 1
+            return np.full_like(result, np.nan)
+        return result
+
+    monkeypatch.setattr(ShootingProblem, "jacobian", counted_jacobian)
+    monkeypatch.setattr(ShootingProblem, "difference", sometimes_diverging)
+    linear = critical_speed(CASE.params(BASE), None, "passive").speed_kmh
+    branch = continue_branch(CASE, BASE, start_speed_kmh=1.1 * linear, max_points=6)
+    assert calls["diverged"] and branch.status == "max_points reached" and len(branch.cycles) == 6
+
+
 def test_cycles_integrated_forward_repeat_themselves(branch):
     # With a step other than the shooting's (T / 1000 against T / 400), so the cycle is one of the
     # flow and not only of the discrete map: back to the start to RK4's error at T / 400, measured

@@ -9,8 +9,9 @@
 // lane of every entry (entries interleaved), so that the reflectors' loops run over four lanes:
 // 1.2 times the throughput at n = 16 (bench/bench_zeta_max.py). Every reflector is applied to all
 // four lanes, as the identity where a lane has nothing to do (its window elsewhere, or done). A
-// lane's arithmetic is the one-matrix solver's, operation for operation (no contraction into FMA: see
-// CMakeLists.txt), so its eigenvalues are the same to the last bit (the unit tests check this).
+// lane's arithmetic is the one-matrix solver's (no contraction into FMA: see CMakeLists.txt; the
+// last 2 x 2 reflector is a 3 x 3 one with a zero component, which can flip the sign of a zero
+// entry), so its eigenvalues are the same to the last bit (the unit tests check this).
 #pragma once
 
 #include <array>

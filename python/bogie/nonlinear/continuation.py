@@ -5,17 +5,19 @@ Poincare section; the orbit crosses it upwards). The point ``p`` is the state ``
 ``tau`` in the control the loop's state also holds the past actuator forces, so ``p`` is ``x0``
 followed by the forces ``u(theta_j)`` at the Chebyshev nodes on ``[-tau, 0]`` (their interpolant is
 the history the C++ run starts from, and the run returns the forces at the same nodes before its
-end). ``Phi`` is the C++ RK4 flow over one period with the step ``T / steps_per_period``. Each
-Newton step makes one batch call of ``2 m + 3`` runs (``m`` unknowns in ``p``): the orbit, one run
+end). ``Phi`` is the C++ RK4 flow over one period with the step ``T / steps_per_period``. A
+Jacobian is one batch call of ``2 m + 3`` runs (``m`` unknowns in ``p``): the orbit, one run
 per perturbed component (the monodromy matrix ``M = dPhi/dp`` by central differences) and two at
-perturbed speeds (``dPhi/dv``); two more runs at ``T +- dT`` give ``dPhi/dT``. The Floquet
+perturbed speeds (``dPhi/dv``); two more runs at ``T +- dT`` give ``dPhi/dT``. Newton's method
+(:func:`periodic_orbit`) takes one per iteration; the continuation's corrector takes chord steps
+of one run each and one Jacobian at the converged cycle. The Floquet
 multipliers are the eigenvalues of ``M`` (with a delay, those of the discretised monodromy
 operator: the dominant ones converge with the nodes, see ``docs/continuation.md``); one of them is
 1 (the trivial one, the orbit's own direction), reported as a check.
 
 The branch is followed in speed by pseudo-arclength continuation (unknowns ``p, T, v``, scaled),
-through folds, which are located where the tangent's speed component changes sign (bisection on
-the step). Started from a stable cycle of a direct integration, it runs down to the fold and back
+through folds, which are located where the tangent's speed component changes sign (regula falsi
+on the step). Started from a stable cycle of a direct integration, it runs down to the fold and back
 up along the unstable branch until the amplitude vanishes at the Hopf point, whose speed is then
 extrapolated to zero amplitude and compared with the linear critical speed.
 
@@ -29,6 +31,7 @@ only).
 from __future__ import annotations
 
 import dataclasses
+import functools
 from typing import Any, Sequence
 
 import numpy as np
@@ -62,7 +65,7 @@ class Cycle(Result):
     amplitude_m: float        # max |y_w1| over the orbit
     multipliers: np.ndarray   # Floquet multipliers, by decreasing modulus
     residual_m: float         # max |Phi(p, T) - p| over the state at convergence
-    iterations: int
+    iterations: int           # Newton's iterations (periodic_orbit), or the corrector's runs (a branch's cycles)
     converged: bool
     #: With a delay: the commanded forces u1, u2 [N] at the history nodes before the section (rows;
     #: a force limit clips them when they act).
@@ -568,6 +571,8 @@ def continue_branch(
                 return None  # a period gone non-physical or a speed beyond the model's: the step was too long
             residual = problem.difference(z_new[:n], z_new[n], z_new[n + 1])
             size = _residual(problem, residual, z_new[:n])
+            if not np.isfinite(size):
+                return None  # the run blew up: the step was too long
             if size <= 1e-10 and abs(z_new[0]) <= 1e-12:
                 residual, J, M, orbit = problem.jacobian(z_new[:n], z_new[n], z_new[n + 1])
                 return z_new, J, M, orbit, update + 1, _residual(problem, residual, z_new[:n]), jacobians
@@ -610,7 +615,7 @@ def continue_branch(
             continue
         if np.sign(new_tangent[-1]) != np.sign(tangent[-1]):
             fold_points.append(_locate_fold(z, tangent, ds, new_tangent[-1], scale,
-                                            lambda z_pred, t: correct(z_pred, t, J), tangent_at))
+                                            functools.partial(correct, J_chord=J), tangent_at))
         cycle = _cycle(problem, z_new[:n], z_new[n], z_new[n + 1], M, orbit, residual, iterations, True)
         shrink = cycles[-1].amplitude_m - cycle.amplitude_m
         cycles.append(cycle)
