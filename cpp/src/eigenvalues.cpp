@@ -138,38 +138,20 @@ double considered_zero(double norm) { return std::max(norm * kEps * kEps, std::n
 // at all): a select would keep the loops from vectorising.
 inline double zero_for(bool reflect) { return reflect ? -0.0 : 0.0; }
 
-// Rows k, k+1, k+2 of columns j_low..j_high <- P (rows), P = I - tau v v^T with v = (1, v1, v2), in
-// the lanes with ``reflect``.
+// P = I - tau v v^T, v = (1, v1, v2) per lane (the identity where not reflect_in), applied to count
+// triples of entries: the e-th at entry first + e stride, its three entries step apart (rows k..k+2
+// of columns k.., from the left: first (k, k), stride ld, step 1; columns k..k+2 of rows i.., from the
+// right: first (i, k), stride 1, step ld). Entries are numbered i + j ld.
 template <int L>
-void reflect_rows(double* __restrict h, Eigen::Index ld, Eigen::Index k, Eigen::Index j_low,
-                                    Eigen::Index j_high, const bool* reflect_in, const double* tau_in,
-                                    const double* v1_in, const double* v2_in) {
+void apply_reflector(double* __restrict h, Eigen::Index first, Eigen::Index stride, Eigen::Index step,
+                     Eigen::Index count, const bool* reflect_in, const double* tau_in, const double* v1_in,
+                     const double* v2_in) {
     double tau[L], v1[L], v2[L], zero[L];
     for (int l = 0; l < L; ++l) tau[l] = tau_in[l], v1[l] = v1_in[l], v2[l] = v2_in[l], zero[l] = zero_for(reflect_in[l]);
-    for (Eigen::Index j = j_low; j <= j_high; ++j) {
-        double* a = h + (k + j * ld) * L;
-        double* b = a + L;
-        double* c = b + L;
-        for (int l = 0; l < L; ++l) {
-            const double t = tau[l] * (a[l] + v1[l] * b[l] + v2[l] * c[l]) + zero[l];
-            a[l] -= t;
-            b[l] -= t * v1[l];
-            c[l] -= t * v2[l];
-        }
-    }
-}
-
-// Columns k, k+1, k+2 of rows i_low..i_high <- (columns) P.
-template <int L>
-void reflect_columns(double* __restrict h, Eigen::Index ld, Eigen::Index k, Eigen::Index i_low,
-                                       Eigen::Index i_high, const bool* reflect_in, const double* tau_in,
-                                       const double* v1_in, const double* v2_in) {
-    double tau[L], v1[L], v2[L], zero[L];
-    for (int l = 0; l < L; ++l) tau[l] = tau_in[l], v1[l] = v1_in[l], v2[l] = v2_in[l], zero[l] = zero_for(reflect_in[l]);
-    for (Eigen::Index i = i_low; i <= i_high; ++i) {
-        double* a = h + (i + k * ld) * L;
-        double* b = a + ld * L;
-        double* c = b + ld * L;
+    for (Eigen::Index e = 0; e < count; ++e) {
+        double* a = h + (first + e * stride) * L;
+        double* b = a + step * L;
+        double* c = b + step * L;
         for (int l = 0; l < L; ++l) {
             const double t = tau[l] * (a[l] + v1[l] * b[l] + v2[l] * c[l]) + zero[l];
             a[l] -= t;
@@ -443,8 +425,9 @@ void EigenvalueSolver4::sweep() {
             v1[lane] = hv[1];
             v2[lane] = hv[2];
         }
-        reflect_rows<L>(h_.data(), ld_, k, k, j_high, reflect, tau, v1, v2);
-        reflect_columns<L>(h_.data(), ld_, k, i_low, std::min(j_high, k + 3), reflect, tau, v1, v2);
+        apply_reflector<L>(h_.data(), k + k * ld_, ld_, 1, j_high - k + 1, reflect, tau, v1, v2);
+        apply_reflector<L>(h_.data(), i_low + k * ld_, 1, ld_, std::min(j_high, k + 3) - i_low + 1, reflect, tau, v1,
+                           v2);
     }
     for (int lane = 0; lane < count_; ++lane) {  // round-off below the Hessenberg band, each lane's own
         if (!sweeping_[lane]) continue;
