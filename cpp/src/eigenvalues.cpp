@@ -11,26 +11,49 @@ namespace {
 constexpr double kEps = std::numeric_limits<double>::epsilon();
 constexpr int kSweepsPerRow = 40;
 
-// Householder vector of a 3-vector x (a 2-vector: x[2] = 0): (I - tau v v^T) x = beta e1 with
-// v(0) = 1. Returns false when x is already a multiple of e1 (no reflection needed).
-template <int N>
+// The reflectors are made in the sweeps' innermost loops: a call there cost a quarter of the QR.
 #if defined(__GNUC__)
-__attribute__((always_inline))  // in the sweeps' innermost loops: a call costs a quarter of the QR
+#define BOGIE_ALWAYS_INLINE __attribute__((always_inline))
+#else
+#define BOGIE_ALWAYS_INLINE
 #endif
-inline bool make_householder(const double* x, double* v, double& tau, double& beta) {
-    double tail = 0.0;
-    for (int i = 1; i < N; ++i) tail += x[i] * x[i];
-    if (tail <= std::numeric_limits<double>::min()) {
-        tau = 0.0;
-        beta = x[0];
-        return false;
-    }
-    beta = -std::copysign(std::sqrt(x[0] * x[0] + tail), x[0]);
-    const double scale = 1.0 / (x[0] - beta);
-    v[0] = 1.0;
-    for (int i = 1; i < N; ++i) v[i] = x[i] * scale;
-    tau = (beta - x[0]) / beta;
+
+// The reflector P = I - tau v v^T, v = (1, x_tail / (alpha - beta)), with P (alpha, x_tail) = beta e1,
+// from alpha and tail = |x_tail|^2; false when x is already a multiple of e1 (no reflection).
+BOGIE_ALWAYS_INLINE inline bool householder(double alpha, double tail, double& beta, double& tau, double& scale) {
+    if (tail <= std::numeric_limits<double>::min()) return false;
+    beta = -std::copysign(std::sqrt(alpha * alpha + tail), alpha);
+    tau = (beta - alpha) / beta;
+    scale = 1.0 / (alpha - beta);
     return true;
+}
+
+// The reflector of a QR sweep at k in the window [il, iu] whose bulge starts at im (first column of
+// the shift polynomial there: bulge): on rows k..k+2, from the bulge at im, else from column k - 1
+// (rows k..k+1 at the window's last k = iu - 1: v2 = 0), with the subdiagonal entry set as the chase
+// leaves it. False where there is nothing to reflect. h(i, j) is the matrix's entry.
+template <class H>
+BOGIE_ALWAYS_INLINE inline bool chase_reflector(H h, Eigen::Index k, Eigen::Index il, Eigen::Index iu, Eigen::Index im, const double* bulge,
+                            double& tau, double& v1, double& v2) {
+    const bool last = k == iu - 1;
+    const double x0 = k == im ? bulge[0] : h(k, k - 1), x1 = k == im ? bulge[1] : h(k + 1, k - 1);
+    const double x2 = last ? 0.0 : k == im ? bulge[2] : h(k + 2, k - 1);
+    double beta, scale;
+    if (!householder(x0, x1 * x1 + x2 * x2, beta, tau, scale)) return false;
+    v1 = x1 * scale;
+    v2 = x2 * scale;
+    if (k == im && k > il) h(k, k - 1) = -h(k, k - 1);
+    else if (k != im) h(k, k - 1) = beta;
+    return true;
+}
+
+// Round-off below the Hessenberg band that a sweep from im on [., iu] leaves: zeroed.
+template <class H>
+void clean_below_band(H h, Eigen::Index im, Eigen::Index iu) {
+    for (Eigen::Index i = im + 2; i <= iu; ++i) {
+        h(i, i - 2) = 0.0;
+        if (i > im + 2) h(i, i - 3) = 0.0;
+    }
 }
 
 // The QR's bookkeeping between sweeps, shared by both solvers: h(i, j) is one matrix's entry.
@@ -135,7 +158,8 @@ double considered_zero(double norm) { return std::max(norm * kEps * kEps, std::n
 // A lane whose reflector is the identity must keep its entries to the bit: h - t with t = 0 * x = -0.0
 // would turn a -0.0 into +0.0, and the sign of a zero steers the next reflector (copysign). So its
 // t gets + 0.0 (t = +0.0, and h - +0.0 = h for every h), a reflecting lane's t gets + -0.0 (no change
-// at all): a select would keep the loops from vectorising.
+// at all): a select would keep the loops from vectorising. (The ctest's case of a skipped Hessenberg
+// column beside a reflecting one differs without it.)
 inline double zero_for(bool reflect) { return reflect ? -0.0 : 0.0; }
 
 // P = I - tau v v^T, v = (1, v1, v2) per lane (the identity where not reflect_in), applied to count
@@ -237,11 +261,9 @@ void EigenvalueSolver::reduce_to_hessenberg() {
         // Reflector P = I - tau v v^T on indices k+1..n-1 that zeroes column k below the subdiagonal.
         const Eigen::Index first = k + 1;
         const double alpha = h_(first, k);
-        double tail = 0.0;
+        double tail = 0.0, beta, tau, scale;
         for (Eigen::Index i = first + 1; i < n; ++i) tail += h_(i, k) * h_(i, k);
-        if (tail <= std::numeric_limits<double>::min()) continue;
-        const double beta = -std::copysign(std::sqrt(alpha * alpha + tail), alpha);
-        const double tau = (beta - alpha) / beta, scale = 1.0 / (alpha - beta);
+        if (!householder(alpha, tail, beta, tau, scale)) continue;
         v[first] = 1.0;
         for (Eigen::Index i = first + 1; i < n; ++i) v[i] = h_(i, k) * scale;
         h_(first, k) = beta;
@@ -261,53 +283,39 @@ void EigenvalueSolver::reduce_to_hessenberg() {
 }
 
 // One Francis double-shift sweep on the window [il, iu]: the bulge from im chased down, each
-// reflector applied to the window only.
+// reflector applied to the window only (the last, at iu - 1, on two rows and columns).
 void EigenvalueSolver::francis_step(Eigen::Index il, Eigen::Index iu, Eigen::Index im, const double* bulge) {
-    for (Eigen::Index k = im; k <= iu - 2; ++k) {
-        double xk[3], hv[3], tau, beta;
-        if (k == im) {
-            std::copy(bulge, bulge + 3, xk);
-        } else {
-            for (int i = 0; i < 3; ++i) xk[i] = h_(k + i, k - 1);
-        }
-        if (!make_householder<3>(xk, hv, tau, beta)) continue;
-        if (k == im && k > il) h_(k, k - 1) = -h_(k, k - 1);
-        else if (k != im) h_(k, k - 1) = beta;
-        for (Eigen::Index j = k; j <= iu; ++j) {
-            const double t = tau * (h_(k, j) + hv[1] * h_(k + 1, j) + hv[2] * h_(k + 2, j));
-            h_(k, j) -= t;
-            h_(k + 1, j) -= t * hv[1];
-            h_(k + 2, j) -= t * hv[2];
-        }
-        const Eigen::Index last = std::min(iu, k + 3);
-        for (Eigen::Index i = il; i <= last; ++i) {
-            const double t = tau * (h_(i, k) + hv[1] * h_(i, k + 1) + hv[2] * h_(i, k + 2));
-            h_(i, k) -= t;
-            h_(i, k + 1) -= t * hv[1];
-            h_(i, k + 2) -= t * hv[2];
-        }
-    }
-    {
-        const double xk[2] = {h_(iu - 1, iu - 2), h_(iu, iu - 2)};
-        double hv[2], tau, beta;
-        if (make_householder<2>(xk, hv, tau, beta)) {
-            h_(iu - 1, iu - 2) = beta;
+    const auto h = [this](Eigen::Index i, Eigen::Index j) -> double& { return h_(i, j); };
+    for (Eigen::Index k = im; k <= iu - 1; ++k) {
+        double tau, v1, v2;
+        if (!chase_reflector(h, k, il, iu, im, bulge, tau, v1, v2)) continue;
+        if (k == iu - 1) {
             for (Eigen::Index j = iu - 1; j <= iu; ++j) {
-                const double t = tau * (h_(iu - 1, j) + hv[1] * h_(iu, j));
+                const double t = tau * (h_(iu - 1, j) + v1 * h_(iu, j));
                 h_(iu - 1, j) -= t;
-                h_(iu, j) -= t * hv[1];
+                h_(iu, j) -= t * v1;
             }
             for (Eigen::Index i = il; i <= iu; ++i) {
-                const double t = tau * (h_(i, iu - 1) + hv[1] * h_(i, iu));
+                const double t = tau * (h_(i, iu - 1) + v1 * h_(i, iu));
                 h_(i, iu - 1) -= t;
-                h_(i, iu) -= t * hv[1];
+                h_(i, iu) -= t * v1;
             }
+            continue;
+        }
+        for (Eigen::Index j = k; j <= iu; ++j) {
+            const double t = tau * (h_(k, j) + v1 * h_(k + 1, j) + v2 * h_(k + 2, j));
+            h_(k, j) -= t;
+            h_(k + 1, j) -= t * v1;
+            h_(k + 2, j) -= t * v2;
+        }
+        for (Eigen::Index i = il; i <= std::min(iu, k + 3); ++i) {
+            const double t = tau * (h_(i, k) + v1 * h_(i, k + 1) + v2 * h_(i, k + 2));
+            h_(i, k) -= t;
+            h_(i, k + 1) -= t * v1;
+            h_(i, k + 2) -= t * v2;
         }
     }
-    for (Eigen::Index i = im + 2; i <= iu; ++i) {  // round-off below the Hessenberg band
-        h_(i, i - 2) = 0.0;
-        if (i > im + 2) h_(i, i - 3) = 0.0;
-    }
+    clean_below_band(h, im, iu);
 }
 
 const Eigen::VectorXcd& EigenvalueSolver::compute(const Eigen::MatrixXd& A) {
@@ -366,17 +374,14 @@ void EigenvalueSolver4::reduce_to_hessenberg() {
         bool reflect[L] = {}, any = false;
         for (int lane = 0; lane < count_; ++lane) {
             const double alpha = at(first, k, lane);
-            double tail = 0.0;
+            double tail = 0.0, beta, scale;
             for (Eigen::Index i = first + 1; i < n; ++i) tail += at(i, k, lane) * at(i, k, lane);
             v[first * L + lane] = 1.0;
-            if (tail <= std::numeric_limits<double>::min()) {
+            if (!householder(alpha, tail, beta, tau[lane], scale)) {  // tau stays 0
                 for (Eigen::Index i = first + 1; i < n; ++i) v[i * L + lane] = 0.0;
                 continue;
             }
             any = reflect[lane] = true;
-            const double beta = -std::copysign(std::sqrt(alpha * alpha + tail), alpha);
-            const double scale = 1.0 / (alpha - beta);
-            tau[lane] = (beta - alpha) / beta;
             for (Eigen::Index i = first + 1; i < n; ++i) v[i * L + lane] = at(i, k, lane) * scale;
             at(first, k, lane) = beta;
             for (Eigen::Index i = first + 1; i < n; ++i) at(i, k, lane) = 0.0;
@@ -409,39 +414,20 @@ void EigenvalueSolver4::sweep() {
         bool reflect[L] = {};
         for (int lane = 0; lane < count_; ++lane) {
             if (!sweeping_[lane] || k < im_[lane] || k > iu_[lane] - 1) continue;
-            double x[3], hv[3], t, beta;
-            if (k == im_[lane]) {
-                std::copy(bulge_[lane].begin(), bulge_[lane].end(), x);
-            } else {
-                x[0] = at(k, k - 1, lane);
-                x[1] = at(k + 1, k - 1, lane);
-                x[2] = k == iu_[lane] - 1 ? 0.0 : at(k + 2, k - 1, lane);
-            }
-            if (!make_householder<3>(x, hv, t, beta)) continue;
-            if (k == im_[lane] && k > il_[lane]) at(k, k - 1, lane) = -at(k, k - 1, lane);
-            else if (k != im_[lane]) at(k, k - 1, lane) = beta;
-            reflect[lane] = true;
-            tau[lane] = t;
-            v1[lane] = hv[1];
-            v2[lane] = hv[2];
+            reflect[lane] = chase_reflector(lane_of(lane), k, il_[lane], iu_[lane], im_[lane], bulge_[lane].data(),
+                                            tau[lane], v1[lane], v2[lane]);  // writes nothing where false
         }
         apply_reflector<L>(h_.data(), k + k * ld_, ld_, 1, j_high - k + 1, reflect, tau, v1, v2);
         apply_reflector<L>(h_.data(), i_low + k * ld_, 1, ld_, std::min(j_high, k + 3) - i_low + 1, reflect, tau, v1,
                            v2);
     }
-    for (int lane = 0; lane < count_; ++lane) {  // round-off below the Hessenberg band, each lane's own
-        if (!sweeping_[lane]) continue;
-        for (Eigen::Index i = im_[lane] + 2; i <= iu_[lane]; ++i) {
-            at(i, i - 2, lane) = 0.0;
-            if (i > im_[lane] + 2) at(i, i - 3, lane) = 0.0;
-        }
-    }
+    for (int lane = 0; lane < count_; ++lane)  // each lane's own range
+        if (sweeping_[lane]) clean_below_band(lane_of(lane), im_[lane], iu_[lane]);
 }
 
 void EigenvalueSolver4::iterate() {
     for (int lane = 0; lane < count_; ++lane) {
-        const auto h = [this, lane](Eigen::Index i, Eigen::Index j) -> double& { return at(i, j, lane); };
-        norm_[lane] = band_norm(h, n_);
+        norm_[lane] = band_norm(lane_of(lane), n_);
         considered_zero_[lane] = considered_zero(norm_[lane]);
         iu_[lane] = n_ - 1;
         iter_[lane] = total_[lane] = 0;
@@ -450,7 +436,7 @@ void EigenvalueSolver4::iterate() {
     for (bool any = true; any;) {
         any = false;
         for (int lane = 0; lane < count_; ++lane) {
-            const auto h = [this, lane](Eigen::Index i, Eigen::Index j) -> double& { return at(i, j, lane); };
+            const auto h = lane_of(lane);
             sweeping_[lane] = false;
             if (failed_[lane] || iu_[lane] < 0) continue;
             il_[lane] = deflate(h, iu_[lane], iter_[lane], exshift_[lane], norm_[lane], considered_zero_[lane],

@@ -170,15 +170,16 @@ TEST_CASE("four matrices in lockstep give each one's eigenvalues to the bit, wha
             check_lanes_equal_one_at_a_time({A, D, A, D});
         }
     }
-    // Half the entries -0.0: a lane's identity reflector must keep a zero's sign (it steers the next
-    // reflector's), as the one-matrix solver, which skips the reflector, does.
-    for (int n = 4; n <= 16; ++n) {
-        std::vector<Eigen::MatrixXd> group;
-        for (int l = 0; l < EigenvalueSolver4::kLanes; ++l) {
-            Eigen::MatrixXd A(n, n);
-            for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = (i + l) % 2 ? -0.0 : normal(rng);
-            group.push_back(A);
-        }
-        check_lanes_equal_one_at_a_time(group);
+    // A lane whose Hessenberg column is skipped while another lane reflects must keep a -0.0 entry:
+    // here the next column's alpha, whose sign steers its reflector (copysign). Without the +0.0 of
+    // zero_for, 1970 of 2000 such cases differed.
+    for (int trial = 0; trial < 200; ++trial) {
+        const int n = 4 + trial % 8;
+        Eigen::MatrixXd A(n, n), B(n, n);
+        for (Eigen::Index i = 0; i < A.size(); ++i) A.data()[i] = normal(rng), B.data()[i] = normal(rng);
+        for (int i = 2; i < n; ++i) A(i, 0) = 0.0;  // column 0: no reflector in A's lane
+        A(1, 1) = -std::abs(A(1, 1));               // there t = 0 * h(1, 1) = -0.0
+        A(2, 1) = -0.0;
+        check_lanes_equal_one_at_a_time({A, B, B, A});
     }
 }

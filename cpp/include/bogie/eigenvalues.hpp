@@ -9,9 +9,9 @@
 // lane of every entry (entries interleaved), so that the reflectors' loops run over four lanes:
 // 1.2 times the throughput at n = 16 (bench/bench_zeta_max.py). Every reflector is applied to all
 // four lanes, as the identity where a lane has nothing to do (its window elsewhere, or done). A
-// lane's arithmetic is the one-matrix solver's (no contraction into FMA: see CMakeLists.txt; the
-// last 2 x 2 reflector is a 3 x 3 one with a zero component, which can flip the sign of a zero
-// entry), so its eigenvalues are the same to the last bit (the unit tests check this).
+// lane's arithmetic is the one-matrix solver's (the same reflectors, chase_reflector; no contraction
+// into FMA: see CMakeLists.txt; the last 2 x 2 reflector is applied as a 3 x 3 one with v2 = 0, which
+// can flip the sign of a zero entry), so its eigenvalues are the same to the last bit (unit tests).
 #pragma once
 
 #include <array>
@@ -55,6 +55,10 @@ public:
 
 private:
     double& at(Eigen::Index i, Eigen::Index j, int lane) { return h_[(i + j * ld_) * kLanes + lane]; }
+    // One lane's entries as one matrix's, h(i, j), for the bookkeeping both solvers share.
+    auto lane_of(int lane) {
+        return [this, lane](Eigen::Index i, Eigen::Index j) -> double& { return at(i, j, lane); };
+    }
     void reduce_to_hessenberg();
     void iterate();
     void sweep();
