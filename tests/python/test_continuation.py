@@ -46,7 +46,7 @@ def test_the_branch_is_subcritical_and_ends_at_the_linear_critical_speed(branch)
     assert np.argmin(speeds) in (first_unstable - 1, first_unstable)
 
 
-def test_the_corrector_takes_one_jacobian_per_cycle_and_chord_steps_of_one_run(monkeypatch):
+def test_the_corrector_takes_at_most_two_jacobians_per_cycle_and_chord_steps_of_one_run(monkeypatch):
     # Newton's corrector took a Jacobian (2 m + 3 runs) per iteration, 3.3 per cycle; the chord steps
     # with Broyden's update reuse the last point's and compute the converged cycle's own once.
     calls = {"jacobian": 0, "difference": 0}

@@ -7,7 +7,7 @@
 //
 // EigenvalueSolver4 runs the same algorithm on four matrices of one size in lockstep, each in one
 // lane of every entry (entries interleaved), so that the reflectors' loops run over four lanes:
-// 1.2 times the throughput at n = 16 (bench/bench_zeta_max.py). Every reflector is applied to all
+// 1.15 times the throughput at n = 16 (13.7 against 15.7 us a matrix). Every reflector is applied to all
 // four lanes, as the identity where a lane has nothing to do (its window elsewhere, or done). A
 // lane's arithmetic is the one-matrix solver's (the same reflectors, chase_reflector; no contraction
 // into FMA: see CMakeLists.txt; the last 2 x 2 reflector is applied as a 3 x 3 one with v2 = 0, which

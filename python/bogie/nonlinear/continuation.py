@@ -118,6 +118,11 @@ class Cycle(Result):
         return rows
 
 
+def _check_period(period_s: float) -> None:
+    if not (np.isfinite(period_s) and period_s > 0):
+        raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+
+
 class ShootingProblem:
     """The flow of one case's nonlinear model over one period, and its derivatives.
 
@@ -173,8 +178,7 @@ class ShootingProblem:
 
     def flow(self, point: np.ndarray, period_s: float, speed_kmh: float):
         """``Phi``, ``M = dPhi/dp``, ``dPhi/dT``, ``dPhi/dv`` and the orbit's run (its amplitude)."""
-        if not (np.isfinite(period_s) and period_s > 0):
-            raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+        _check_period(period_s)
         m = point.size
         # Central differences (error O(step^2)), in one batch: the orbit, +-step on each component,
         # +-dv on the speed; then the period's +-dT (another step length, so another call).
@@ -195,8 +199,7 @@ class ShootingProblem:
 
     def difference(self, point: np.ndarray, period_s: float, speed_kmh: float) -> np.ndarray:
         """``Phi - p`` from the orbit's run alone (the corrector's chord steps need no derivatives)."""
-        if not (np.isfinite(period_s) and period_s > 0):
-            raise ValueError(f"period = {period_s} s is outside the allowed range (0, inf)")
+        _check_period(period_s)
         return self.point(self.runs(point[None], speed_kmh, period_s, period_s / self.steps)[0]) - point
 
     def jacobian(self, point: np.ndarray, period_s: float, speed_kmh: float):

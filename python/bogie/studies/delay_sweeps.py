@@ -38,7 +38,7 @@ import numpy as np
 from bogie._internal.result import Result, new_axes
 from bogie.delay.cta import delayed_index
 from bogie.design.eq13 import DESIGN_METHODS, minimum_zeta_max, select_gains
-from bogie.design.gradient import FEASIBILITY, least_zeta_from
+from bogie.design.gradient import least_zeta_from
 from bogie.design.optimize import DEFAULT_GAIN_BOUND, delays_tuple, gain_bounds
 from bogie.linear.model import PAPER_GAINS
 from bogie.linear.parameters import BogieParameters, check_conditions
@@ -51,8 +51,10 @@ FIG5_MASSES_KG = (10.0, 100.0, 300.0, 850.0)
 FIG6_FREQUENCIES_HZ = (3.0, 5.0, 7.0, 9.0)
 FIG6_DAMPING_RATIOS = (0.2, 0.5, 0.8)
 #: SQP iterations of the check whether a Fig. 7 design's least zeta_max is lower from the next
-#: frequency's (a hint: where it is, the design is made again from there in full).
+#: frequency's (a hint: where it is, the design is made again from there in full), and by how much
+#: lower it must be (the SQP's own resolution of a minimum is far finer).
 DOWNWARDS_ITERATIONS = 40
+DOWNWARDS_MARGIN = 1e-6
 #: What a row of Figs. 5-7 records besides zeta_max (part of the stores' headers: an older store is refused).
 READINGS = ("zeta_least", "zeta_paper_gains")
 
@@ -139,7 +141,7 @@ def _continue_downwards(designs: list, cases: Sequence[BogieParameters], speed_k
     for i in range(len(cases) - 2, -1, -1):
         _, zeta = least_zeta_from(cases[i], speed_kmh, low, high, designs[i + 1].gains_min, delays, threads=1,
                                   iterations=DOWNWARDS_ITERATIONS)
-        if zeta < designs[i].zeta_min - FEASIBILITY:
+        if zeta < designs[i].zeta_min - DOWNWARDS_MARGIN:
             again = _design(cases[i], speed_kmh, settings, delay_s, designs[i + 1])
             if again.zeta_min < designs[i].zeta_min:
                 designs[i] = again
