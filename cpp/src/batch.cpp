@@ -75,8 +75,6 @@ void eigenvalues_by_four(const CaseBatch& cases, long long begin, long long end,
     std::array<Eigen::MatrixXd, kLanes> built;
     const Eigen::MatrixXd* lanes[kLanes];
     const long long grouped = begin + (end - begin) / kLanes * kLanes;
-    for (long long i = grouped; i < end; ++i)
-        use(i, for_case(cases, i, [&]() -> const Eigen::VectorXcd& { return one.compute(matrices.system_matrix(i)); }));
     for (long long first = begin; first < grouped; first += kLanes) {
         for (int l = 0; l < kLanes; ++l) {
             built[l] = for_case(cases, first + l, [&]() -> const Eigen::MatrixXd& { return matrices.system_matrix(first + l); });
@@ -89,6 +87,8 @@ void eigenvalues_by_four(const CaseBatch& cases, long long begin, long long end,
             else use(i, four.values(l));
         }
     }
+    for (long long i = grouped; i < end; ++i)  // in order, so that the matrices' cache keeps its state space
+        use(i, for_case(cases, i, [&]() -> const Eigen::VectorXcd& { return one.compute(matrices.system_matrix(i)); }));
 }
 
 Eigen::VectorXd zeta_max_batch(const CaseBatch& cases, double neutral_tolerance, int threads) {
